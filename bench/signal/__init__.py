@@ -1,0 +1,1 @@
+"""Orbit pipeline (integration, speed, orbits), filled by a later issue."""

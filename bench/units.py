@@ -1,0 +1,196 @@
+"""Quantity parsing at the edges: "250g", "13Hz", "95mm", "100 mV/g" -> SI floats.
+
+bench computes in SI throughout and has no unit library. Strings with units are parsed once, where
+they enter (command-line options, channel maps), by :func:`parse_quantity` and :func:`parse_range`.
+A plain number is taken to be already in the SI unit of its kind (see :data:`SI_UNITS`).
+Frequencies are returned in Hz (the paper gives the spin as 13 Hz); use ``2*pi*f`` for rad/s.
+"""
+
+import math
+import re
+from typing import Final, Literal, get_args
+
+from bench.errors import UnitError
+
+__all__ = ["SI_UNITS", "UNIT_FACTORS", "Kind", "parse_quantity", "parse_range"]
+
+Kind = Literal[
+    "mass",
+    "length",
+    "frequency",
+    "stress",
+    "stiffness",
+    "damping",
+    "time",
+    "voltage",
+    "sensitivity",
+    "dimensionless",
+]
+
+#: Standard acceleration of gravity [m/s^2], used for sensitivities given per g.
+G_N: Final = 9.80665
+
+#: The unit a plain number of each kind is taken to be in, and the unit every result is returned in.
+SI_UNITS: Final[dict[str, str]] = {
+    "mass": "kg",
+    "length": "m",
+    "frequency": "Hz",
+    "stress": "Pa",
+    "stiffness": "N/m",
+    "damping": "N s/m",
+    "time": "s",
+    "voltage": "V",
+    "sensitivity": "V/(m/s^2)",
+    "dimensionless": "1",
+}
+
+#: Accepted unit spellings per kind and the factor that converts a value in that unit to SI.
+UNIT_FACTORS: Final[dict[str, dict[str, float]]] = {
+    "mass": {"kg": 1.0, "g": 1e-3, "mg": 1e-6},
+    "length": {"m": 1.0, "cm": 1e-2, "mm": 1e-3},
+    "frequency": {
+        "Hz": 1.0,
+        "hz": 1.0,
+        "kHz": 1e3,
+        "rpm": 1.0 / 60.0,
+        "rad/s": 1.0 / (2.0 * math.pi),
+    },
+    "stress": {"Pa": 1.0, "kPa": 1e3, "MPa": 1e6, "GPa": 1e9},
+    "stiffness": {"N/m": 1.0, "kN/m": 1e3},
+    "damping": {"N s/m": 1.0, "Ns/m": 1.0},
+    "time": {"s": 1.0, "ms": 1e-3},
+    "voltage": {"V": 1.0, "mV": 1e-3},
+    "sensitivity": {
+        "V/(m/s^2)": 1.0,
+        "mV/(m/s^2)": 1e-3,
+        "V/g": 1.0 / G_N,
+        "mV/g": 1e-3 / G_N,
+    },
+    "dimensionless": {},
+}
+
+_KINDS: Final = get_args(Kind)
+_QUANTITY = re.compile(r"\s*([+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?)\s*(.*?)\s*")
+
+
+def _accepted(kind: str) -> str:
+    units = list(UNIT_FACTORS[kind])
+    if not units:
+        return "a plain number"
+    return f"a plain number in {SI_UNITS[kind]} or a number with one of {', '.join(units)}"
+
+
+def parse_quantity(text: str | float, kind: Kind) -> float:
+    """Parse a quantity with an optional unit into an SI float.
+
+    Parameters
+    ----------
+    text : str or float
+        A number (taken as SI for ``kind``), or a string such as ``"250g"``, ``"95 mm"``,
+        ``"13Hz"``, ``"100 mV/g"``. Whitespace between number and unit is allowed.
+    kind : {'mass', 'length', 'frequency', 'stress', 'stiffness', 'damping', 'time', 'voltage', \
+'sensitivity', 'dimensionless'}
+        What the quantity measures; selects the accepted units (:data:`UNIT_FACTORS`).
+
+    Returns
+    -------
+    float
+        The value in the SI unit of ``kind`` (:data:`SI_UNITS`): [kg], [m], [Hz], [Pa], [N/m],
+        [N s/m], [s], [V], [V/(m/s^2)] or [1].
+
+    Raises
+    ------
+    UnitError
+        If the text is empty, not a number, not finite, or carries a unit not valid for ``kind``;
+        the message names the text, the kind and the accepted units.
+
+    Examples
+    --------
+    >>> parse_quantity("250g", "mass")
+    0.25
+    >>> parse_quantity("95 mm", "length")
+    0.095
+    >>> parse_quantity("780 rpm", "frequency")
+    13.0
+    >>> round(parse_quantity("100 mV/g", "sensitivity"), 6)
+    0.010197
+    >>> parse_quantity(2100, "stiffness")
+    2100.0
+    """
+    if kind not in _KINDS:
+        raise UnitError(f"unknown quantity kind {kind!r}; expected one of {', '.join(_KINDS)}")
+    if isinstance(text, bool) or not isinstance(text, str | int | float):
+        raise UnitError(f"cannot parse {text!r} as {kind}: expected {_accepted(kind)}")
+    if isinstance(text, str):
+        match = _QUANTITY.fullmatch(text)
+        if match is None:
+            raise UnitError(f"cannot parse {text!r} as {kind}: expected {_accepted(kind)}")
+        number, unit = match.groups()
+        unit = " ".join(unit.split())
+        value = float(number)
+        if unit:
+            factors = UNIT_FACTORS[kind]
+            if unit not in factors:
+                raise UnitError(
+                    f"cannot parse {text!r} as {kind}: unknown unit {unit!r}; expected {_accepted(kind)}"
+                )
+            value *= factors[unit]
+    else:
+        value = float(text)
+    if not math.isfinite(value):
+        raise UnitError(f"cannot parse {text!r} as {kind}: value must be finite")
+    return value
+
+
+def parse_range(text: str, kind: Kind) -> tuple[float, float, int]:
+    """Parse a ``"START:STOP:COUNT"`` range, such as a frequency sweep ``"1Hz:30Hz:500"``.
+
+    Parameters
+    ----------
+    text : str
+        ``START`` and ``STOP`` are quantities as accepted by :func:`parse_quantity` (units allowed);
+        ``COUNT`` is an integer number of points, at least 2.
+    kind : str
+        Kind of ``START`` and ``STOP``, as for :func:`parse_quantity`.
+
+    Returns
+    -------
+    start : float
+        First value, SI unit of ``kind``.
+    stop : float
+        Last value (inclusive), SI unit of ``kind``, greater than ``start``.
+    count : int
+        Number of points [1], at least 2.
+
+    Raises
+    ------
+    UnitError
+        If the text does not have three ``:``-separated fields, a bound does not parse, ``COUNT`` is
+        not an integer >= 2, or ``START >= STOP``.
+
+    Examples
+    --------
+    >>> parse_range("1Hz:30Hz:500", "frequency")
+    (1.0, 30.0, 500)
+    >>> parse_range("60 rpm : 1800 rpm : 3", "frequency")
+    (1.0, 30.0, 3)
+    """
+    parts = text.split(":")
+    if len(parts) != 3:
+        raise UnitError(f"cannot parse range {text!r}: expected START:STOP:COUNT, e.g. '1Hz:30Hz:500'")
+    start = parse_quantity(parts[0], kind)
+    stop = parse_quantity(parts[1], kind)
+    try:
+        count = int(parts[2].strip())
+    except ValueError:
+        raise UnitError(
+            f"cannot parse range {text!r}: COUNT must be an integer >= 2, got {parts[2].strip()!r}"
+        ) from None
+    if count < 2:
+        raise UnitError(f"cannot parse range {text!r}: COUNT must be an integer >= 2, got {count}")
+    if not start < stop:
+        raise UnitError(
+            f"cannot parse range {text!r}: START must be less than STOP, got {start} >= {stop} "
+            f"{SI_UNITS[kind]}"
+        )
+    return start, stop, count

@@ -1,0 +1,396 @@
+"""Tests of bench.cases: built-in cases against the paper, user TOML files, overrides.
+
+Published values: Campos & Nicoletti (2014), Tables 1 and 2 and Eqs. 25-26,
+DOI 10.1007/s40430-014-0161-1.
+"""
+
+import dataclasses
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from bench.cases import (
+    PARAMETER_KEYS,
+    UNITS,
+    Params,
+    apply_overrides,
+    builtin_cases,
+    load_case,
+    parse_override,
+    with_unbalance,
+)
+from bench.errors import BenchError, InputFormatError, ParameterError
+
+TABLE_1 = {
+    "m": 30.0,
+    "I_P": 0.632,
+    "I_T": 3.658,
+    "L": -0.007,
+    "L_B": 0.46,
+    "k": 2100.0,
+    "k_t": 100.0,
+    "d": 60.0,
+    "d_t": 10.0,
+    "m_D": 0.25,
+    "L_D": 0.15,
+    "e_D": 0.23,
+    "spin_hz": 13.0,
+}
+TABLE_2 = TABLE_1 | {
+    "m": 25.0,
+    "L": -0.101,
+    "m_a": 5.0,
+    "L_C": 0.56,
+    "k_a": 45086.8,
+    "d_a": 10.0,
+}
+EQ_25_K_A = 33359.3  # N/m
+
+TUNED_TOML = """\
+description = "user case"
+absorber = "free"
+m = 25.0
+I_P = 0.632
+I_T = 3.658
+L = -0.101
+L_B = 0.46
+k = 2100
+k_t = 100.0
+d = 60.0
+d_t = 10.0
+m_D = 0.5
+e_D = 0.23
+L_D = 0.15
+spin_hz = 13.0
+m_a = 5.0
+L_C = 0.56
+k_a = 40000.0
+d_a = 10.0
+
+[rods]
+n_rods = 8
+rod_diameter = 0.0025
+rod_length = 0.1
+E_rod = 210e9
+"""
+
+
+def _rod_stiffness(p: Params) -> float:
+    """Total stiffness [N/m] of n clamped-clamped rods, Eq. (26): 12 E I / l^3 each."""
+    area_moment = math.pi * p.rod_diameter**4 / 64.0
+    return p.n_rods * 12.0 * p.E_rod * area_moment / p.rod_length**3
+
+
+def _write(tmp_path: Path, text: str, name: str = "user.toml") -> Path:
+    path = tmp_path / name
+    path.write_text(text, encoding="utf-8")
+    return path
+
+
+def test_builtin_cases_listed() -> None:
+    assert builtin_cases() == ["mistuned", "tuned", "tuned-105mm"]
+
+
+@pytest.mark.parametrize("name", ["mistuned", "tuned", "tuned-105mm"])
+def test_builtin_case_loads(name: str) -> None:
+    p = load_case(name)
+    assert p.name == name
+    assert p.source == name
+    assert p.description
+    assert p.n_rods == 8
+    assert p.rod_diameter == 0.0025
+    assert p.E_rod == 210e9
+    assert p.spin == pytest.approx(2 * math.pi * 13.0)
+
+
+def test_mistuned_is_table_1() -> None:
+    p = load_case("mistuned")
+    assert {key: getattr(p, key) for key in TABLE_1} == TABLE_1
+    assert p.absorber is False
+    assert p.n_dof == 4
+    assert p.rod_length == 0.095
+
+
+def test_tuned_is_table_2() -> None:
+    p = load_case("tuned")
+    assert {key: getattr(p, key) for key in TABLE_2} == TABLE_2
+    assert p.absorber is True
+    assert p.n_dof == 6
+    assert p.rod_length == 0.095
+
+
+def test_tuned_105mm_is_eq_25() -> None:
+    p = load_case("tuned-105mm")
+    assert {key: getattr(p, key) for key in TABLE_2} == TABLE_2 | {"k_a": EQ_25_K_A}
+    assert p.rod_length == 0.105
+    assert "collapsed" in p.description
+
+
+def test_tuned_k_a_agrees_with_eq_26() -> None:
+    """Independent route: Table 2's k_a from the 95 mm rod geometry through Eq. (26)."""
+    p = load_case("tuned")
+    assert _rod_stiffness(p) == pytest.approx(p.k_a, abs=0.1)
+    assert _rod_stiffness(p) / p.n_rods == pytest.approx(5635.8, abs=0.1)  # Sect. 8
+
+
+def test_tuned_105mm_k_a_tunes_to_spin() -> None:
+    """Eq. (25): k_a = m_a * omega_a^2 with omega_a the 13 Hz spin."""
+    p = load_case("tuned-105mm")
+    assert p.m_a is not None
+    assert p.k_a == pytest.approx(p.m_a * (2 * math.pi * 13.0) ** 2, abs=1.0)
+    assert p.k_a is not None
+    assert p.k_a / p.n_rods == pytest.approx(4169.9, abs=0.1)  # Sect. 8
+
+
+def test_tuned_absorber_frequency_is_15_1_hz() -> None:
+    p = load_case("tuned")
+    assert p.k_a is not None
+    assert p.m_a is not None
+    assert math.sqrt(p.k_a / p.m_a) / (2 * math.pi) == pytest.approx(15.1, abs=0.05)  # Sect. 8
+
+
+def test_keys_and_units_cover_the_fields() -> None:
+    fields = [f.name for f in dataclasses.fields(Params)]
+    assert set(PARAMETER_KEYS) == set(UNITS)
+    assert set(PARAMETER_KEYS) == set(fields) - {"name", "description", "absorber", "source"}
+    assert [key for key in fields if key in PARAMETER_KEYS] == list(PARAMETER_KEYS)
+
+
+def test_glossary_lists_every_key() -> None:
+    glossary = (Path(__file__).parents[1] / "docs" / "glossary.md").read_text(encoding="utf-8")
+    for key in PARAMETER_KEYS:
+        assert f"| `{key}` |" in glossary, key
+
+
+def test_to_dict_is_json_safe_and_round_trips() -> None:
+    p = load_case("mistuned")
+    data = json.loads(json.dumps(p.to_dict()))
+    assert data["k_a"] is None
+    assert data["absorber"] is False
+    assert Params(**data) == p
+
+
+def test_user_toml_loads(tmp_path: Path) -> None:
+    path = _write(tmp_path, TUNED_TOML)
+    p = load_case(path)
+    assert p.name == "user"
+    assert p.source == str(path)
+    assert p.k == 2100.0
+    assert isinstance(p.k, float)
+    assert p.k_a == 40000.0
+    assert p.m_D == 0.5
+    assert load_case(str(path)) == p
+
+
+def test_locked_user_case_may_omit_absorber_keys(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace('"free"', '"locked"')
+    text = "\n".join(line for line in text.splitlines() if not line.startswith(("m_a", "L_C", "k_a", "d_a")))
+    p = load_case(_write(tmp_path, text))
+    assert p.absorber is False
+    assert (p.m_a, p.L_C, p.k_a, p.d_a) == (None, None, None, None)
+
+
+def test_unknown_case_name() -> None:
+    with pytest.raises(
+        ParameterError, match=r"unknown case 'nope': not a built-in case \(mistuned, tuned, tuned"
+    ):
+        load_case("nope")
+
+
+def test_directory_is_not_a_case(tmp_path: Path) -> None:
+    with pytest.raises(ParameterError, match="nor an existing file"):
+        load_case(tmp_path)
+
+
+def test_toml_syntax_error_names_file_and_line(tmp_path: Path) -> None:
+    path = _write(tmp_path, TUNED_TOML.replace("k_t = 100.0", "k_t = = 100"), "broken.toml")
+    with pytest.raises(InputFormatError, match=r"broken\.toml: invalid TOML: .*line 9"):
+        load_case(path)
+
+
+def test_non_utf8_file(tmp_path: Path) -> None:
+    path = tmp_path / "latin1.toml"
+    path.write_bytes('description = "d\xe9j\xe0"\n'.encode("latin-1"))
+    with pytest.raises(InputFormatError, match=r"latin1\.toml: case file is not valid UTF-8"):
+        load_case(path)
+
+
+def test_unknown_key(tmp_path: Path) -> None:
+    path = _write(tmp_path, "omega = 3.0\n" + TUNED_TOML)
+    with pytest.raises(ParameterError, match=r"unknown key\(s\) omega; allowed: description"):
+        load_case(path)
+
+
+def test_unknown_rod_key(tmp_path: Path) -> None:
+    path = _write(tmp_path, TUNED_TOML + "yield_stress = 1e9\n")
+    with pytest.raises(ParameterError, match=r"unknown key\(s\) in \[rods\] yield_stress"):
+        load_case(path)
+
+
+def test_rods_must_be_a_table(tmp_path: Path) -> None:
+    path = _write(tmp_path, "rods = 3\n" + TUNED_TOML.split("[rods]")[0])
+    with pytest.raises(ParameterError, match="rods must be a table, got 3"):
+        load_case(path)
+
+
+def test_missing_keys(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace("k_a = 40000.0\n", "").replace("rod_length = 0.1\n", "")
+    with pytest.raises(ParameterError, match=r"missing required key\(s\) k_a, rod_length"):
+        load_case(_write(tmp_path, text))
+
+
+@pytest.mark.parametrize("mode", ['"on"', "true", "[1]", None])
+def test_bad_absorber_mode(tmp_path: Path, mode: str | None) -> None:
+    line = 'absorber = "free"\n'
+    text = TUNED_TOML.replace(line, "" if mode is None else f"absorber = {mode}\n")
+    with pytest.raises(ParameterError, match=r"absorber must be one of 'locked', 'free', got"):
+        load_case(_write(tmp_path, text))
+
+
+def test_bad_description(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace('"user case"', "3")
+    with pytest.raises(ParameterError, match="description must be a string, got 3"):
+        load_case(_write(tmp_path, text))
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "match"),
+    [
+        ("k = 2100", "k = -2100", r"case 'user': k must be > 0 N/m, got -2100.0"),
+        ("d_a = 10.0", "d_a = -1.0", r"d_a must be >= 0 N s/m, got -1.0"),
+        ("k_a = 40000.0", "k_a = nan", r"k_a must be finite, got nan"),
+        ("m = 25.0", 'm = "25 kg"', r"m must be a number, got '25 kg'"),
+        ("m = 25.0", "m = true", r"m must be a number, got True"),
+        ("n_rods = 8", "n_rods = 8.5", r"n_rods must be an integer, got 8.5"),
+        ("n_rods = 8", 'n_rods = "8"', r"n_rods must be an integer, got '8'"),
+        ("n_rods = 8", "n_rods = 0", r"n_rods must be > 0 1, got 0"),
+        ("E_rod = 210e9", "E_rod = inf", r"E_rod must be finite, got inf"),
+    ],
+)
+def test_invalid_value_in_file(tmp_path: Path, old: str, new: str, match: str) -> None:
+    assert old in TUNED_TOML
+    with pytest.raises(ParameterError, match=match):
+        load_case(_write(tmp_path, TUNED_TOML.replace(old, new)))
+
+
+def test_integral_float_rod_count_is_accepted(tmp_path: Path) -> None:
+    p = load_case(_write(tmp_path, TUNED_TOML.replace("n_rods = 8", "n_rods = 8.0")))
+    assert p.n_rods == 8
+    assert isinstance(p.n_rods, int)
+
+
+@pytest.mark.parametrize(
+    ("key", "value", "match"),
+    [
+        ("k_a", -1.0, r"case 'tuned': k_a must be > 0 N/m, got -1.0"),
+        ("m", 0.0, r"case 'tuned': m must be > 0 kg, got 0.0"),
+        ("spin_hz", -13.0, r"spin_hz must be > 0 Hz"),
+        ("d", -0.1, r"d must be >= 0 N s/m, got -0.1"),
+        ("d_t", math.nan, r"d_t must be finite, got nan"),
+        ("L", math.inf, r"L must be finite, got inf"),
+        ("rod_diameter", 0.0, r"rod_diameter must be > 0 m"),
+        ("k_a", None, r"k_a \[N/m\] is required when the absorber is free"),
+        ("m_a", None, r"m_a \[kg\] is required when the absorber is free"),
+    ],
+)
+def test_post_init_validation(key: str, value: float | None, match: str) -> None:
+    p = load_case("tuned")
+    with pytest.raises(ParameterError, match=match):
+        dataclasses.replace(p, **{key: value})
+
+
+def test_absorber_must_be_bool() -> None:
+    with pytest.raises(ParameterError, match="absorber must be a bool, got 'free'"):
+        dataclasses.replace(load_case("tuned"), absorber="free")
+
+
+def test_locked_case_with_given_absorber_values_still_checks_them() -> None:
+    with pytest.raises(ParameterError, match=r"case 'mistuned': m_a must be > 0 kg, got -5.0"):
+        load_case("mistuned").with_overrides(m_a=-5.0)
+
+
+def test_negative_l_is_allowed() -> None:
+    assert load_case("mistuned").with_overrides(L=-0.5).L == -0.5
+
+
+def test_params_is_frozen() -> None:
+    p = load_case("tuned")
+    with pytest.raises(dataclasses.FrozenInstanceError):
+        p.k = 1.0  # type: ignore[misc]
+
+
+def test_with_overrides() -> None:
+    p = load_case("tuned")
+    q = p.with_overrides(k_a=40000.0, d_a=0.0, n_rods=6.0)
+    assert (q.k_a, q.d_a, q.n_rods) == (40000.0, 0.0, 6)
+    assert isinstance(q.n_rods, int)
+    assert q.name == p.name
+    assert q.source == p.source
+    assert p.k_a == 45086.8  # the original is untouched
+
+
+def test_with_overrides_unknown_key() -> None:
+    with pytest.raises(ParameterError, match=r"unknown parameter\(s\) omega, zeta; allowed keys: m, I_P"):
+        load_case("tuned").with_overrides(zeta=1.0, omega=2.0)
+
+
+def test_with_overrides_rejects_fractional_rod_count() -> None:
+    with pytest.raises(ParameterError, match=r"n_rods must be an integer, got 7\.5"):
+        load_case("tuned").with_overrides(n_rods=7.5)
+
+
+def test_with_unbalance() -> None:
+    assert with_unbalance(load_case("mistuned"), 0.5).m_D == 0.5
+    with pytest.raises(ParameterError, match=r"m_D must be > 0 kg, got 0\.0"):
+        with_unbalance(load_case("mistuned"), 0.0)
+
+
+@pytest.mark.parametrize(
+    ("text", "expected"),
+    [
+        ("k_a=40000", ("k_a", 40000.0)),
+        (" m_D = 0.5 ", ("m_D", 0.5)),
+        ("L=-0.1", ("L", -0.1)),
+        ("E_rod=2.1e11", ("E_rod", 2.1e11)),
+    ],
+)
+def test_parse_override(text: str, expected: tuple[str, float]) -> None:
+    assert parse_override(text) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "match"),
+    [
+        ("k_a", r"bad override 'k_a': expected KEY=VALUE"),
+        ("=3", r"bad override '=3': expected KEY=VALUE"),
+        ("omega=3", r"unknown key 'omega'; allowed keys: m, I_P, I_T"),
+        ("k_a=stiff", r"k_a needs a finite number in N/m, got 'stiff'"),
+        ("k_a=", r"k_a needs a finite number in N/m, got ''"),
+        ("m_D=250g", r"m_D needs a finite number in kg, got '250g'"),
+        ("k_a=nan", r"k_a needs a finite number in N/m, got 'nan'"),
+        ("k_a=inf", r"k_a needs a finite number"),
+    ],
+)
+def test_parse_override_rejects(text: str, match: str) -> None:
+    with pytest.raises(ParameterError, match=match):
+        parse_override(text)
+
+
+def test_apply_overrides() -> None:
+    p = apply_overrides(load_case("tuned"), ["k_a=40000", "m_D=0.5", "k_a=41000"])
+    assert p.k_a == 41000.0
+    assert p.m_D == 0.5
+    assert apply_overrides(p, []) == p
+
+
+def test_apply_overrides_fails_on_bad_value() -> None:
+    with pytest.raises(ParameterError, match=r"case 'tuned': k_a must be > 0 N/m, got -1\.0"):
+        apply_overrides(load_case("tuned"), ["k_a=-1"])
+
+
+def test_errors_are_bench_errors() -> None:
+    assert issubclass(ParameterError, BenchError)
+    assert issubclass(ParameterError, ValueError)
+    assert issubclass(InputFormatError, ValueError)
