@@ -126,6 +126,7 @@ def residual(
     ----------
     Eqs. (1)-(8), (10)-(12), (15)-(20), (22)-(23).
     """
+    check_formulation(formulation)
     q, qd, qdd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float), np.asarray(qdd)
     p = params
     beta, gamma = q[..., 2], q[..., 3]
