@@ -1,0 +1,149 @@
+"""Options shared by the commands, defined once: ``--case``, ``--set``, ``--unbalance``,
+``--formulation``, ``--json``, ``--overwrite``, ``-v/-q``; and the click types that parse quantities
+with units ("250g", "13Hz", "1.5GPa") and ranges ("0.1Hz:30Hz:300") at the edge.
+"""
+
+from collections.abc import Callable
+from typing import Any, TypeVar
+
+import click
+
+from bench.errors import UnitError
+from bench.model.eom import FORMULATIONS
+from bench.units import SI_UNITS, Kind, parse_quantity, parse_range
+
+__all__ = [
+    "Quantity",
+    "Range",
+    "case_option",
+    "formulation_option",
+    "json_option",
+    "overwrite_option",
+    "plot_option",
+    "set_option",
+    "unbalance_option",
+    "verbosity",
+    "verbosity_option",
+]
+
+F = TypeVar("F", bound=Callable[..., Any])
+
+_VERBOSITY_KEY = "bench.verbosity"
+
+
+class Quantity(click.ParamType):
+    """A quantity with an optional unit, converted to SI by :func:`bench.units.parse_quantity`."""
+
+    name = "quantity"
+
+    def __init__(self, kind: Kind, *, positive: bool = False) -> None:
+        self.kind: Kind = kind
+        self.positive = positive
+
+    def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> float:
+        """Parse ``value``; a bad one fails with the accepted units listed."""
+        if isinstance(value, float):
+            return value
+        try:
+            number = parse_quantity(value, self.kind)
+        except UnitError as err:
+            self.fail(str(err), param, ctx)
+        if self.positive and not number > 0:
+            self.fail(f"{value!r} must be > 0 {SI_UNITS[self.kind]}", param, ctx)
+        return number
+
+
+class Range(click.ParamType):
+    """A ``START:STOP:COUNT`` range, parsed by :func:`bench.units.parse_range`."""
+
+    name = "range"
+
+    def __init__(self, kind: Kind) -> None:
+        self.kind: Kind = kind
+
+    def convert(
+        self, value: Any, param: click.Parameter | None, ctx: click.Context | None
+    ) -> tuple[float, float, int]:
+        """Parse ``value`` into ``(start, stop, count)``."""
+        if isinstance(value, tuple):
+            return value
+        try:
+            return parse_range(value, self.kind)
+        except UnitError as err:
+            self.fail(str(err), param, ctx)
+
+
+json_option = click.option(
+    "--json", "as_json", is_flag=True, help="Print one JSON document (SI and mm) instead of tables."
+)
+overwrite_option = click.option("--overwrite", is_flag=True, help="Replace output files that exist.")
+case_option = click.option(
+    "--case",
+    "case",
+    required=True,
+    metavar="NAME|FILE",
+    help="Built-in case name (see `bench cases`) or a case TOML file.",
+)
+set_option = click.option(
+    "--set",
+    "overrides",
+    multiple=True,
+    metavar="KEY=VALUE",
+    help="Override a case parameter, plain SI number (repeatable), e.g. --set k_a=40000.",
+)
+unbalance_option = click.option(
+    "--unbalance",
+    type=Quantity("mass"),
+    default="250g",
+    show_default=True,
+    help="Unbalance mass m_D, e.g. 250g or 0.5kg.",
+)
+formulation_option = click.option(
+    "--formulation",
+    type=click.Choice(FORMULATIONS),
+    default="paper",
+    show_default=True,
+    help="Equations of motion: as published, or Lagrange-consistent absorber coupling.",
+)
+plot_option = click.option(
+    "--plot",
+    "plot_path",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="FILE",
+    help="Write the figure to FILE (format from the suffix: .png, .pdf, .svg).",
+)
+
+
+def _add_verbosity(step: int) -> Callable[[click.Context, click.Parameter, int], None]:
+    def callback(ctx: click.Context, param: click.Parameter, count: int) -> None:
+        root = ctx.find_root()
+        root.meta[_VERBOSITY_KEY] = root.meta.get(_VERBOSITY_KEY, 0) + step * count
+
+    return callback
+
+
+def verbosity_option(func: F) -> F:
+    """``-v/--verbose`` (more detail) and ``-q/--quiet`` (less; errors only when repeated)."""
+    func = click.option(
+        "-v",
+        "--verbose",
+        count=True,
+        expose_value=False,
+        callback=_add_verbosity(+1),
+        help="Print more detail (repeatable).",
+    )(func)
+    return click.option(
+        "-q",
+        "--quiet",
+        count=True,
+        expose_value=False,
+        callback=_add_verbosity(-1),
+        help="Print less (repeatable).",
+    )(func)
+
+
+def verbosity() -> int:
+    """The net verbosity of the current invocation: ``#-v - #-q`` (0 by default)."""
+    ctx = click.get_current_context(silent=True)
+    return 0 if ctx is None else int(ctx.find_root().meta.get(_VERBOSITY_KEY, 0))
