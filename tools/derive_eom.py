@@ -341,7 +341,7 @@ def _canonical(trig_poly: sp.Expr) -> sp.Expr:
 def _readable(trig_poly: sp.Expr) -> str:
     if trig_poly == 0:
         return "0"
-    return sp.sstr(sp.factor(trig_poly).subs(_UNTRIG))
+    return sp.sstr(sp.factor(sp.trigsimp(trig_poly.subs(_UNTRIG))))
 
 
 @dataclass(frozen=True)
@@ -454,6 +454,12 @@ def _checks() -> list[tuple[str, bool]]:
             ),
         ),
         (
+            "Eq. (21): the derived absorber rows have no term in y, y_a gamma'^2 or y_a beta' gamma'",
+            not any(
+                mono.has(y) or mono in (y_a * gd**2, y_a * bd * gd) for i in (4, 5) for mono in _terms(ne6[i])
+            ),
+        ),
+        (
             "6-DOF body rows: print (Eqs. 9, 13 + Sect. 6 additions) - derivation = the 4-DOF differences",
             all(equivalent(pr6[i] - ne6[i], pr4[i] - ne4[i]) for i in (0, 1))
             and all(equivalent(pr6[i] - ne6[i], pr4[i] - ne4[i]) for i in (2, 3)),
@@ -488,15 +494,18 @@ y2 components as Eq. (13) does, Eq. (12) as printed, the absorber reaction `-f_a
    (the absorber's plane is at C, `r_C/A = L_C k2`, Eq. 16; the other L-terms of Eq. 21 already use L_C).
 6. **Eq. (21), lines 2 and 6**: `m_a y gamma' (gamma' - beta') sin(beta) sin(gamma)` and
    `m_a y beta' (beta' - gamma') sin(beta) sin(gamma) cos(gamma)` have no counterpart in the derivation,
-   neither with y nor with y_a (the `y_a beta' gamma' cos(gamma)` terms of `Omega_2' x r` and
-   `Omega_2 x (Omega_2 x r)` cancel in the x2 row; in the y2 row no y_a beta' gamma' term arises). They
-   are spurious.
+   neither with y nor with y_a: the derived absorber rows contain no term in y at all, and no
+   `y_a gamma'^2` or `y_a beta' gamma'` term (in the x2 row the `y_a beta' gamma' cos(gamma)` terms of
+   `Omega_2' x r` and `Omega_2 x (Omega_2 x r)` cancel). They are spurious.
 7. **Eqs. (22)-(23)**: with the Sect. 6 additions (`-f_a` in translation, `L_B k2 x (-f_a)` in the
    moment law) the 6-DOF body rows differ from the derivation only by items 1-4.
 
 Other print issues met while transcribing (not term differences): Eq. (19) reads
-`T_gamma T_beta {}_{B2} w_a` for `T_gamma T_beta {}_I w_a`; Eq. (22)'s `T_nu` is `T_gamma`; Eq. (11)
-prints `beta` for `beta'` in `T_gamma {}_{B1} beta'`.
+`T_gamma T_beta {}_{B2} w_a` for `T_gamma T_beta {}_I w_a`; Eq. (22)'s `T_nu` is `T_gamma`; the text of
+Eq. (11) reads `T_gamma {}_{B1} beta` for `T_gamma {}_{B1} beta'` (possibly an extraction artefact).
+Modelling note (not a typo): the suspension moment of Eq. (12), `-(k_t gamma + d_t gamma') cos(beta) j`,
+does not derive from the potential `k_t (beta^2 + gamma^2) / 2`; the consistent model of
+`bench.model.eom` applies the gamma moment about j1 instead (`docs/errata.md`).
 
 Symbolic checks of these statements (computed by this script):
 """
@@ -534,8 +543,8 @@ def main() -> int:
     out += [
         "## 2. Printed Eq. (13) vs printed Eq. (2) taken literally (no transport term), 4 DOF",
         "",
-        "Attribution of the velocity-product terms of section 1: with `h_A` differentiated as printed,",
-        "only the beta'' typo and the k_t sign remain.",
+        "Attribution of the velocity-product terms of section 1: with `h_A` differentiated as printed",
+        "(Eq. 13 line 1 read with beta''), only the k_t sign of line 7 remains.",
         "",
     ]
     lit, pr = newton_euler_paper(4, transport=False), printed_equations(4)

@@ -6,18 +6,54 @@ clobbering without ``--overwrite``). Library errors become one line ``Error: ...
 (:mod:`bench.cli.errors`). Nothing in the library imports this package.
 """
 
+import importlib
+
 import click
 
 from bench import __version__
-from bench.cli.campbell import campbell_command
-from bench.cli.cases import cases_command
 from bench.cli.errors import BenchGroup
-from bench.cli.response import response_command
 
 __all__ = ["cli", "main"]
 
+#: command name -> (module, attribute, one-line help). Commands are imported only when run, so that
+#: ``bench --help`` does not pay for numpy, scipy or matplotlib.
+COMMANDS: dict[str, tuple[str, str, str]] = {
+    "cases": ("bench.cli.cases", "cases_command", "List the built-in cases with their key parameters."),
+    "response": (
+        "bench.cli.response",
+        "response_command",
+        "Unbalance response (Figs. 9/12), landmarks, operating point, rod stress.",
+    ),
+    "campbell": (
+        "bench.cli.campbell",
+        "campbell_command",
+        "Natural frequencies versus spin (forward/backward) and critical speeds.",
+    ),
+}
 
-@click.group(cls=BenchGroup, context_settings={"help_option_names": ["-h", "--help"]})
+
+class LazyBenchGroup(BenchGroup):
+    """The bench group: subcommands from :data:`COMMANDS`, imported on first use."""
+
+    def list_commands(self, ctx: click.Context) -> list[str]:
+        """Names of the subcommands, in the order of :data:`COMMANDS`."""
+        return list(COMMANDS)
+
+    def get_command(self, ctx: click.Context, cmd_name: str) -> click.Command | None:
+        """Import and return one subcommand (None for an unknown name)."""
+        if cmd_name not in COMMANDS:
+            return None
+        module, attribute, _ = COMMANDS[cmd_name]
+        command: click.Command = getattr(importlib.import_module(module), attribute)
+        return command
+
+    def format_commands(self, ctx: click.Context, formatter: click.HelpFormatter) -> None:
+        """List the subcommands with their one-line help, without importing them."""
+        with formatter.section("Commands"):
+            formatter.write_dl([(name, text) for name, (_, _, text) in COMMANDS.items()])
+
+
+@click.group(cls=LazyBenchGroup, context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, "--version", prog_name="bench")
 def cli() -> None:
     """Virtual test bench for the rotating dynamic absorber of a vertical washing machine.
@@ -25,11 +61,6 @@ def cli() -> None:
     After Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1. Quantities take units
     (250g, 13Hz, 1.5GPa); --set values are plain SI numbers.
     """
-
-
-cli.add_command(cases_command)
-cli.add_command(response_command)
-cli.add_command(campbell_command)
 
 
 def main() -> None:
