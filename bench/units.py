@@ -24,6 +24,8 @@ Kind = Literal[
     "time",
     "voltage",
     "sensitivity",
+    "acceleration",
+    "noise_density",
     "dimensionless",
 ]
 
@@ -41,6 +43,8 @@ SI_UNITS: Final[dict[str, str]] = {
     "time": "s",
     "voltage": "V",
     "sensitivity": "V/(m/s^2)",
+    "acceleration": "m/s^2",
+    "noise_density": "m/s^2/rtHz",
     "dimensionless": "1",
 }
 
@@ -66,6 +70,14 @@ UNIT_FACTORS: Final[dict[str, dict[str, float]]] = {
         "V/g": 1.0 / G_N,
         "mV/g": 1e-3 / G_N,
     },
+    "acceleration": {"m/s^2": 1.0, "g": G_N, "mg": 1e-3 * G_N, "ug": 1e-6 * G_N},
+    "noise_density": {
+        "m/s^2/rtHz": 1.0,
+        "g/rtHz": G_N,
+        "mg/rtHz": 1e-3 * G_N,
+        "ug/rtHz": 1e-6 * G_N,
+        "ug/sqrt(Hz)": 1e-6 * G_N,
+    },
     "dimensionless": {},
 }
 
@@ -89,14 +101,14 @@ def parse_quantity(text: str | float, kind: Kind) -> float:
         A number (taken as SI for ``kind``), or a string such as ``"250g"``, ``"95 mm"``,
         ``"13Hz"``, ``"100 mV/g"``. Whitespace between number and unit is allowed.
     kind : {'mass', 'length', 'frequency', 'stress', 'stiffness', 'damping', 'time', 'voltage', \
-'sensitivity', 'dimensionless'}
+'sensitivity', 'acceleration', 'noise_density', 'dimensionless'}
         What the quantity measures; selects the accepted units (:data:`UNIT_FACTORS`).
 
     Returns
     -------
     float
         The value in the SI unit of ``kind`` (:data:`SI_UNITS`): [kg], [m], [Hz], [Pa], [N/m],
-        [N s/m], [s], [V], [V/(m/s^2)] or [1].
+        [N s/m], [s], [V], [V/(m/s^2)], [m/s^2], [m/s^2/sqrt(Hz)] or [1].
 
     Raises
     ------
@@ -116,6 +128,8 @@ def parse_quantity(text: str | float, kind: Kind) -> float:
     0.010197
     >>> parse_quantity(2100, "stiffness")
     2100.0
+    >>> round(parse_quantity("10ug/rtHz", "noise_density"), 10)
+    9.80665e-05
     """
     if kind not in _KINDS:
         raise UnitError(f"unknown quantity kind {kind!r}; expected one of {', '.join(_KINDS)}")

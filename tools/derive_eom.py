@@ -124,9 +124,7 @@ def lagrange_consistent(n_dof: int) -> list[sp.Expr]:
     kin = _kinematics(n)
     rot, v_a, om, omega, inertia = kin["R"], kin["v_A"], kin["Omega"], kin["omega"], kin["I"]
     kinetic = (
-        m / 2 * v_a.dot(v_a)
-        + m * v_a.dot(rot * om.cross(L * K2))
-        + (omega.T * inertia * omega)[0, 0] / 2
+        m / 2 * v_a.dot(v_a) + m * v_a.dot(rot * om.cross(L * K2)) + (omega.T * inertia * omega)[0, 0] / 2
     )
     potential = k / 2 * (x**2 + y**2) + k_t / 2 * (beta**2 + gamma**2) + m * g * kin["r_CG"][2]
     rayleigh = d / 2 * (xd**2 + yd**2) + d_t / 2 * (bd**2 + gd**2)
@@ -141,9 +139,7 @@ def lagrange_consistent(n_dof: int) -> list[sp.Expr]:
     rows = []
     for i in range(n):
         q_gen = f_d.dot(v_d.diff(QD[i]))
-        rows.append(
-            ddt(lagrangian.diff(QD[i]), n) - lagrangian.diff(Q[i]) + rayleigh.diff(QD[i]) - q_gen
-        )
+        rows.append(ddt(lagrangian.diff(QD[i]), n) - lagrangian.diff(Q[i]) + rayleigh.diff(QD[i]) - q_gen)
     return rows
 
 
@@ -242,33 +238,74 @@ def printed_lines(n_dof: int) -> list[PrintedLine]:
     lines = [
         # Eq. (9)
         pl("9", 0, 1, "lhs", r"m\ddot{x} + mL\ddot{\gamma}\cos\gamma", m * xdd + m * L * gdd * cg),
-        pl("9", 0, 1, "rhs", r"mL\dot{\gamma}^{2}\sin\gamma - kx + F_{Dx}\cos\gamma",
-           m * L * gd**2 * sg - k * x + F_DX * cg),
-        pl("9", 1, 2, "lhs", r"m\ddot{y} - mL\ddot{\beta}\cos\beta\cos\gamma + mL\ddot{\gamma}\sin\beta\sin\gamma",
-           m * ydd - m * L * bdd * cb * cg + m * L * gdd * sb * sg),
-        pl("9", 1, 3, "rhs", r"-mL\dot{\beta}^{2}\sin\beta\cos\gamma - 2mL\dot{\beta}\dot{\gamma}\cos\beta\sin\gamma",
-           -m * L * bd**2 * sb * cg - 2 * m * L * bd * gd * cb * sg),
-        pl("9", 1, 4, "rhs", r"-mL\dot{\gamma}^{2}\sin\beta\cos\gamma - ky + F_{Dy}\cos\beta + F_{Dx}\sin\beta\sin\gamma",
-           -m * L * gd**2 * sb * cg - k * y + F_DY * cb + F_DX * sb * sg),
-        # Eq. (13)
-        pl("13", 2, 1, "lhs", r"I_T \dot{\beta} \cos \gamma - mL \ddot{y} \cos \beta  [read: \ddot{\beta}]",
-           I_T * bdd * cg - m * L * ydd * cb),
-        pl("13", 2, 1, "rhs", r"(2I_T - I_P) \dot{\beta} \dot{\gamma} \sin \gamma",
-           (2 * I_T - I_P) * bd * gd * sg),
-        pl("13", 2, 2, "rhs", r"- mL \dot{y} \dot{\beta} \sin \beta \cos^2 \gamma - I_P \dot{\phi} \dot{\gamma} + mL \dot{x} \dot{\beta} \sin \gamma \cos \gamma",
-           -m * L * yd * bd * sb * cg**2 - I_P * phi * gd + m * L * xd * bd * sg * cg),
-        pl("13", 2, 3, "rhs", r"+ mgL \sin \beta - k_t \beta \cos \gamma - k_t \gamma \sin \beta \cos \beta \sin \gamma",
-           m * g * L * sb - k_t * beta * cg - k_t * gamma * sb * cb * sg),
-        pl("13", 2, 4, "rhs", r"- d_t \dot{\beta} \cos \gamma - d_t \dot{\gamma} \sin \beta \cos \beta \sin \gamma - L_D F_{Dy}",
-           -d_t * bd * cg - d_t * gd * sb * cb * sg - L_D * F_DY),
-        pl("13", 3, 5, "lhs", r"I_T \ddot{\gamma} + mL \ddot{x} \cos \gamma + mL \ddot{y} \sin \beta \sin \gamma",
-           I_T * gdd + m * L * xdd * cg + m * L * ydd * sb * sg),
+        pl(
+            "9", 0, 1, "rhs", r"mL\dot{\gamma}^{2}\sin\gamma - kx + F_{Dx}\cos\gamma",
+            m * L * gd**2 * sg - k * x + F_DX * cg,
+        ),
+        pl(
+            "9", 1, 2, "lhs",
+            r"m\ddot{y} - mL\ddot{\beta}\cos\beta\cos\gamma + mL\ddot{\gamma}\sin\beta\sin\gamma",
+            m * ydd - m * L * bdd * cb * cg + m * L * gdd * sb * sg,
+        ),
+        pl(
+            "9", 1, 3, "rhs",
+            r"-mL\dot{\beta}^{2}\sin\beta\cos\gamma - 2mL\dot{\beta}\dot{\gamma}\cos\beta\sin\gamma",
+            -m * L * bd**2 * sb * cg - 2 * m * L * bd * gd * cb * sg,
+        ),
+        pl(
+            "9", 1, 4, "rhs",
+            r"-mL\dot{\gamma}^{2}\sin\beta\cos\gamma - ky + F_{Dy}\cos\beta "
+            r"+ F_{Dx}\sin\beta\sin\gamma",
+            -m * L * gd**2 * sb * cg - k * y + F_DY * cb + F_DX * sb * sg,
+        ),
+        # Eq. (13); line 1 prints \dot{\beta}, read as \ddot{\beta}
+        pl(
+            "13", 2, 1, "lhs", r"I_T \dot{\beta} \cos \gamma - mL \ddot{y} \cos \beta",
+            I_T * bdd * cg - m * L * ydd * cb,
+        ),
+        pl(
+            "13", 2, 1, "rhs", r"(2I_T - I_P) \dot{\beta} \dot{\gamma} \sin \gamma",
+            (2 * I_T - I_P) * bd * gd * sg,
+        ),
+        pl(
+            "13", 2, 2, "rhs",
+            r"- mL \dot{y} \dot{\beta} \sin \beta \cos^2 \gamma - I_P \dot{\phi} \dot{\gamma} "
+            r"+ mL \dot{x} \dot{\beta} \sin \gamma \cos \gamma",
+            -m * L * yd * bd * sb * cg**2 - I_P * phi * gd + m * L * xd * bd * sg * cg,
+        ),
+        pl(
+            "13", 2, 3, "rhs",
+            r"+ mgL \sin \beta - k_t \beta \cos \gamma - k_t \gamma \sin \beta \cos \beta \sin \gamma",
+            m * g * L * sb - k_t * beta * cg - k_t * gamma * sb * cb * sg,
+        ),
+        pl(
+            "13", 2, 4, "rhs",
+            r"- d_t \dot{\beta} \cos \gamma - d_t \dot{\gamma} \sin \beta \cos \beta \sin \gamma "
+            r"- L_D F_{Dy}",
+            -d_t * bd * cg - d_t * gd * sb * cb * sg - L_D * F_DY,
+        ),
+        pl(
+            "13", 3, 5, "lhs",
+            r"I_T \ddot{\gamma} + mL \ddot{x} \cos \gamma + mL \ddot{y} \sin \beta \sin \gamma",
+            I_T * gdd + m * L * xdd * cg + m * L * ydd * sb * sg,
+        ),
         pl("13", 3, 5, "rhs", r"mL \dot{x} \dot{\gamma} \sin \gamma", m * L * xd * gd * sg),
-        pl("13", 3, 6, "rhs", r"- mL \dot{y} \dot{\gamma} \sin \beta \cos \gamma + (I_P - I_T) \dot{\beta}^2 \sin \gamma \cos \gamma",
-           -m * L * yd * gd * sb * cg + (I_P - I_T) * bd**2 * sg * cg),
-        pl("13", 3, 7, "rhs", r"+ I_P \dot{\phi} \dot{\beta} \cos \gamma + mgL \cos \beta \sin \gamma + k_t \gamma \cos^2 \beta",
-           I_P * phi * bd * cg + m * g * L * cb * sg + k_t * gamma * cb**2),
-        pl("13", 3, 8, "rhs", r"- d_t \dot{\gamma} \cos^2 \beta + L_D F_{Dx}", -d_t * gd * cb**2 + L_D * F_DX),
+        pl(
+            "13", 3, 6, "rhs",
+            r"- mL \dot{y} \dot{\gamma} \sin \beta \cos \gamma "
+            r"+ (I_P - I_T) \dot{\beta}^2 \sin \gamma \cos \gamma",
+            -m * L * yd * gd * sb * cg + (I_P - I_T) * bd**2 * sg * cg,
+        ),
+        pl(
+            "13", 3, 7, "rhs",
+            r"+ I_P \dot{\phi} \dot{\beta} \cos \gamma + mgL \cos \beta \sin \gamma "
+            r"+ k_t \gamma \cos^2 \beta",
+            I_P * phi * bd * cg + m * g * L * cb * sg + k_t * gamma * cb**2,
+        ),
+        pl(
+            "13", 3, 8, "rhs", r"- d_t \dot{\gamma} \cos^2 \beta + L_D F_{Dx}",
+            -d_t * gd * cb**2 + L_D * F_DX,
+        ),
     ]  # fmt: skip
     if n == 6:
         f_ax, f_ay = -k_a * x_a - d_a * x_ad, -k_a * y_a - d_a * y_ad  # Eq. (20), B2
@@ -282,21 +319,47 @@ def printed_lines(n_dof: int) -> list[PrintedLine]:
         ]
         ma = m_a
         lines += [
-            pl("21", 4, 1, "lhs", r"m_a \ddot{x} \cos \gamma + m_a \ddot{y} \sin \beta \sin \gamma + m_a \ddot{x}_a + m_a L_B \ddot{\gamma}",
-               ma * xdd * cg + ma * ydd * sb * sg + ma * x_add + ma * L_B * gdd),
+            pl(
+                "21", 4, 1, "lhs",
+                r"m_a \ddot{x} \cos \gamma + m_a \ddot{y} \sin \beta \sin \gamma + m_a \ddot{x}_a "
+                r"+ m_a L_B \ddot{\gamma}",
+                ma * xdd * cg + ma * ydd * sb * sg + ma * x_add + ma * L_B * gdd,
+            ),
             pl("21", 4, 2, "lhs", r"- m_a y_a \ddot{\beta} \sin \gamma", -ma * y_a * bdd * sg),
-            pl("21", 4, 2, "rhs", r"m_a y \dot{\gamma} \left(\dot{\gamma} - \dot{\beta} \right) \sin \beta \sin \gamma",
-               ma * y * gd * (gd - bd) * sb * sg),
-            pl("21", 4, 3, "rhs", r"+ m_a x_a \left(\dot{\gamma}^2 + \dot{\beta}^2 \sin^2 \gamma \right) - m_a L_C \dot{\beta}^2 \sin \gamma \cos \gamma - k_a x_a",
-               ma * x_a * (gd**2 + bd**2 * sg**2) - ma * L_C * bd**2 * sg * cg - k_a * x_a),
-            pl("21", 4, 4, "rhs", r"+ 2m_a \dot{y}_a \dot{\beta} \sin \gamma - d_a \dot{x}_a + m_a g \cos \beta \sin \gamma",
-               2 * ma * y_ad * bd * sg - d_a * x_ad + ma * g * cb * sg),
-            pl("21", 5, 5, "lhs", r"m_a \ddot{y} \cos \beta + m_a x_a \ddot{\beta} \sin \gamma - m_a L_B \ddot{\beta} \cos \gamma + m_a \ddot{y}_a",
-               ma * ydd * cb + ma * x_a * bdd * sg - ma * L_B * bdd * cg + ma * y_add),
-            pl("21", 5, 6, "rhs", r"- 2m_a x_a \dot{\beta} \dot{\gamma} \cos \gamma + m_a y \dot{\beta} \left(\dot{\beta} - \dot{\gamma} \right) \sin \beta \sin \gamma \cos \gamma",
-               -2 * ma * x_a * bd * gd * cg + ma * y * bd * (bd - gd) * sb * sg * cg),
-            pl("21", 5, 7, "rhs", r"- 2m_a \dot{\beta} (\dot{x}_a + L_C \dot{\gamma}) \sin \gamma + m_a y_a \dot{\beta}^2 - k_a y_a",
-               -2 * ma * bd * (x_ad + L_C * gd) * sg + ma * y_a * bd**2 - k_a * y_a),
+            pl(
+                "21", 4, 2, "rhs",
+                r"m_a y \dot{\gamma} \left(\dot{\gamma} - \dot{\beta} \right) \sin \beta \sin \gamma",
+                ma * y * gd * (gd - bd) * sb * sg,
+            ),
+            pl(
+                "21", 4, 3, "rhs",
+                r"+ m_a x_a \left(\dot{\gamma}^2 + \dot{\beta}^2 \sin^2 \gamma \right) "
+                r"- m_a L_C \dot{\beta}^2 \sin \gamma \cos \gamma - k_a x_a",
+                ma * x_a * (gd**2 + bd**2 * sg**2) - ma * L_C * bd**2 * sg * cg - k_a * x_a,
+            ),
+            pl(
+                "21", 4, 4, "rhs",
+                r"+ 2m_a \dot{y}_a \dot{\beta} \sin \gamma - d_a \dot{x}_a + m_a g \cos \beta \sin \gamma",
+                2 * ma * y_ad * bd * sg - d_a * x_ad + ma * g * cb * sg,
+            ),
+            pl(
+                "21", 5, 5, "lhs",
+                r"m_a \ddot{y} \cos \beta + m_a x_a \ddot{\beta} \sin \gamma "
+                r"- m_a L_B \ddot{\beta} \cos \gamma + m_a \ddot{y}_a",
+                ma * ydd * cb + ma * x_a * bdd * sg - ma * L_B * bdd * cg + ma * y_add,
+            ),
+            pl(
+                "21", 5, 6, "rhs",
+                r"- 2m_a x_a \dot{\beta} \dot{\gamma} \cos \gamma + m_a y \dot{\beta} "
+                r"\left(\dot{\beta} - \dot{\gamma} \right) \sin \beta \sin \gamma \cos \gamma",
+                -2 * ma * x_a * bd * gd * cg + ma * y * bd * (bd - gd) * sb * sg * cg,
+            ),
+            pl(
+                "21", 5, 7, "rhs",
+                r"- 2m_a \dot{\beta} (\dot{x}_a + L_C \dot{\gamma}) \sin \gamma + m_a y_a \dot{\beta}^2 "
+                r"- k_a y_a",
+                -2 * ma * bd * (x_ad + L_C * gd) * sg + ma * y_a * bd**2 - k_a * y_a,
+            ),
             pl("21", 5, 8, "rhs", r"- d_a \dot{y}_a - m_a g \sin \beta", -d_a * y_ad - ma * g * sb),
         ]  # fmt: skip
     return lines
@@ -341,7 +404,8 @@ def _canonical(trig_poly: sp.Expr) -> sp.Expr:
 def _readable(trig_poly: sp.Expr) -> str:
     if trig_poly == 0:
         return "0"
-    return sp.sstr(sp.factor(sp.trigsimp(trig_poly.subs(_UNTRIG))))
+    candidates = (sp.factor(trig_poly), sp.factor(_canonical(trig_poly)))  # e.g. sin^2 + cos^2 -> 1
+    return sp.sstr(min(candidates, key=sp.count_ops).subs(_UNTRIG))
 
 
 @dataclass(frozen=True)
@@ -404,7 +468,9 @@ def _table(diffs: Sequence[TermDifference]) -> list[str]:
     return [*out, ""]
 
 
-def _section(title: str, n_dof: int, printed: list[sp.Expr], derived: list[sp.Expr], with_lines: bool) -> list[str]:
+def _section(
+    title: str, n_dof: int, printed: list[sp.Expr], derived: list[sp.Expr], with_lines: bool
+) -> list[str]:
     lines = printed_lines(n_dof) if with_lines else []
     out = [f"### {title}", ""]
     for i in range(n_dof):
@@ -517,7 +583,8 @@ def main() -> int:
         "",
         "<!-- generated file: regenerate with `python tools/derive_eom.py > docs/errata-derivation.md` -->",
         "",
-        "Generated by `tools/derive_eom.py` (sympy). Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1.",
+        "Generated by `tools/derive_eom.py` (sympy) from Campos & Nicoletti (2014),",
+        "DOI 10.1007/s40430-014-0161-1.",
         "Source of the transcription: the paper text file, lines "
         + ", ".join(f"{v} (Eq. {key})" for key, v in SOURCE_LINES.items())
         + "; display lines are numbered within each equation as in the print (split at `\\\\`).",
@@ -552,6 +619,25 @@ def main() -> int:
     for i in (2, 3):
         out += [f"**Row {ROW_TITLES[i]}**", ""]
         out += _table(compare(pr[i], lit[i], [e for e in lines4 if e.row == i]))
+    out += [
+        "## 3. Transcription of the printed equations used above",
+        "",
+        "Source text of each display line (LaTeX of the text extraction) and the sympy expression it was",
+        "transcribed to, on its side of `=`. Line 0: the Sect. 6 additions for 6 DOF, built from Eq. (20).",
+        "",
+        "| Eq. | row | line | side | source text | transcribed |",
+        "|---|---|---|---|---|---|",
+    ]
+    for e in printed_lines(6):
+        cells = (
+            f"({e.eq})",
+            DOF_NAMES[e.row],
+            str(e.line),
+            e.side.upper(),
+            f"`{e.text}`",
+            f"`{sp.sstr(e.expr)}`",
+        )
+        out.append("| " + " | ".join(cells) + " |")
     sys.stdout.write("\n".join(out).rstrip() + "\n")
     return 0
 

@@ -24,7 +24,10 @@ Two formulations (``formulation=``):
     (potential ``k_t (beta^2 + gamma^2) / 2``), the moment law is projected on the same axes (the partial
     angular velocities, as in Kane's or Lagrange's method), and the full rod force (spring, damper and the
     axial force that holds CGa in its plane) acts on the basket through CGa. With damping and unbalance off
-    it conserves the energy returned by :func:`energy`.
+    it conserves the energy returned by :func:`energy`. With the absorber locked its rows are Lagrange's
+    equations; with it free, the body rows are the basket's own Newton-Euler equations, which equal
+    Lagrange's rows recombined by a unit triangular matrix (same accelerations; checked symbolically by
+    ``tools/derive_eom.py`` and ``tests/model/test_derivation.py``).
 
 Coordinates: ``q = (x, y, beta, gamma)`` (4-DOF, absorber locked) or ``(x, y, beta, gamma, x_a, y_a)``
 (6-DOF) [m, m, rad, rad, m, m]; arrays broadcast over leading axes, shape ``(..., n)``.

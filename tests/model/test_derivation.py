@@ -22,8 +22,12 @@ from bench.model import eom  # noqa: E402
 
 _TOOL = Path(__file__).resolve().parents[2] / "tools" / "derive_eom.py"
 _SPEC = importlib.util.spec_from_file_location("derive_eom", _TOOL)
-derive = sys.modules.setdefault("derive_eom", importlib.util.module_from_spec(_SPEC))
-_SPEC.loader.exec_module(derive)
+if "derive_eom" in sys.modules:  # --doctest-modules imports this file a second time
+    derive = sys.modules["derive_eom"]
+else:
+    derive = importlib.util.module_from_spec(_SPEC)
+    sys.modules["derive_eom"] = derive  # dataclasses look their module up there
+    _SPEC.loader.exec_module(derive)
 
 CASES = ("mistuned", "tuned")
 N_STATES = 20
@@ -70,7 +74,9 @@ def sym():
 def _states(n_dof, seed):
     rng = np.random.default_rng(seed)
     for _ in range(N_STATES):
-        q = np.concatenate([rng.uniform(-0.02, 0.02, 2), rng.uniform(-0.3, 0.3, 2), rng.uniform(-0.01, 0.01, 2)])
+        q = np.concatenate(
+            [rng.uniform(-0.02, 0.02, 2), rng.uniform(-0.3, 0.3, 2), rng.uniform(-0.01, 0.01, 2)]
+        )
         yield q[:n_dof], rng.normal(size=n_dof), rng.normal(size=n_dof), rng.uniform(0.0, 1.0)
 
 
@@ -114,3 +120,17 @@ def test_lagrange_accelerations_match_eom_consistent(sym):
         qdd_sym = np.linalg.solve((res[1:] - res[0]).T, -res[0])
         state = eom.state_derivative(params, t, np.concatenate([q, qd]), formulation="consistent")
         _close(state[6:], qdd_sym)
+
+
+def test_errata_statements_hold():
+    # every statement of the report's summary is verified symbolically by the tool
+    failed = [statement for statement, ok in derive._checks() if not ok]
+    assert not failed
+
+
+def test_generated_report_is_up_to_date(capsys):
+    derive.main()
+    report = _TOOL.parents[1] / "docs" / "errata-derivation.md"
+    assert report.read_text(encoding="utf-8") == capsys.readouterr().out, (
+        "regenerate: python tools/derive_eom.py > docs/errata-derivation.md"
+    )
