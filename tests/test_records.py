@@ -78,7 +78,7 @@ def test_truncated_file_is_a_format_error(tmp_path):
     path = write_record(_record(), tmp_path / "r.h5")
     raw = path.read_bytes()
     (tmp_path / "t.h5").write_bytes(raw[: len(raw) // 3])
-    with pytest.raises(InputFormatError, match="t.h5"):
+    with pytest.raises(InputFormatError, match=r"t\.h5"):
         read_record(tmp_path / "t.h5")
 
 
