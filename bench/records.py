@@ -11,7 +11,6 @@ HDFView read without bench. Writing is atomic; reading validates the layout and 
 
 from __future__ import annotations
 
-import json
 import os
 from collections.abc import Mapping
 from dataclasses import dataclass, field
@@ -213,7 +212,10 @@ def _plain(value: Any) -> Any:
 
 
 def _write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
-    """Scalars become attributes; nested mappings become subgroups. None is omitted; bools are 0/1."""
+    """Scalars become attributes; nested mappings become subgroups. None is omitted; bools are 0/1;
+    lists of strings are string arrays, other lists float arrays."""
+    import h5py
+
     for key, value in values.items():
         if isinstance(value, Mapping):
             _write_attrs(obj.require_group(key), value)
@@ -222,8 +224,8 @@ def _write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
         elif isinstance(value, bool | np.bool_):
             obj.attrs[key] = np.uint8(value)
         elif isinstance(value, list | tuple):
-            if all(isinstance(v, str) for v in value):
-                obj.attrs[key] = json.dumps(list(value))
+            if value and all(isinstance(v, str) for v in value):
+                obj.attrs.create(key, list(value), dtype=h5py.string_dtype())
             else:
                 obj.attrs[key] = np.asarray(value, dtype=float)
         else:
@@ -237,6 +239,8 @@ def _read_attrs(obj: Any) -> dict[str, Any]:
     for key, value in obj.attrs.items():
         if isinstance(value, bytes):
             value = value.decode()
+        elif isinstance(value, np.ndarray) and value.dtype.kind in "OSU":
+            value = [v.decode() if isinstance(v, bytes) else str(v) for v in value.tolist()]
         out[key] = _plain(value)
     for key, child in obj.items():
         if isinstance(child, h5py.Group):
@@ -300,7 +304,7 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
                 for key, (arr, unit) in items.items():
                     ds = tg.create_dataset(key, data=arr)
                     ds.attrs["unit"] = unit
-                tg.attrs["planes"] = json.dumps(["bottom", "top"])
+                tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
 
     return write_atomic(path, write, overwrite=overwrite)
 
@@ -346,7 +350,8 @@ def _read_open(f: Any, path: Path) -> Record:
         path,
         f"format_version {version!r} (this bench reads version {FORMAT_VERSION})",
     )
-    names = json.loads(attrs["channel_names"])
+    names = attrs["channel_names"]
+    names = [names] if isinstance(names, str) else names
     _require("channels" in f, path, "no /channels group")
     n = int(attrs["n_samples"])
     columns, code_columns, infos = [], [], []

@@ -29,6 +29,12 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "campbell_command",
         "Natural frequencies versus spin (forward/backward) and critical speeds.",
     ),
+    "record": (
+        "bench.cli.record",
+        "record_command",
+        "Simulate the four-accelerometer NI USB-6009 recording into an HDF5 record.",
+    ),
+    "info": ("bench.cli.info", "info_command", "What a record holds: channels, rate, case, clipping."),
 }
 
 

@@ -1,0 +1,209 @@
+"""``bench record``: simulate the paper's four-accelerometer recording into an HDF5 record."""
+
+from __future__ import annotations
+
+from typing import Any
+
+import click
+
+from bench.cli.helpers import echo, echo_json, format_table, load_params
+from bench.cli.options import (
+    Quantity,
+    case_option,
+    formulation_option,
+    json_option,
+    overwrite_option,
+    set_option,
+    unbalance_option,
+    verbosity_option,
+)
+from bench.errors import ParameterError
+
+
+def _range(text: str) -> float | None:
+    from bench.daq.usb6009 import check_range
+    from bench.units import parse_quantity
+
+    if text.strip() == "auto":
+        return None
+    return check_range(parse_quantity(text, "voltage"))
+
+
+@click.command("record")
+@case_option
+@set_option
+@unbalance_option
+@formulation_option
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    help="Output record (HDF5); default CASE-UNBALANCE.h5.",
+)
+@click.option(
+    "--seed", type=int, default=0, show_default=True, help="Seed of noise and calibration tolerances."
+)
+@click.option(
+    "--spin",
+    type=Quantity("frequency", positive=True),
+    default=None,
+    help="Spin, e.g. 13Hz (default: the case's).",
+)
+@click.option(
+    "--duration", type=Quantity("time", positive=True), default="3s", show_default=True, help="Record length."
+)
+@click.option(
+    "--rate", type=Quantity("frequency", positive=True), default="1kHz", show_default=True, help="Scan rate."
+)
+@click.option(
+    "--range", "range_text", default="auto", show_default=True, help="USB-6009 input range, e.g. 1V, or auto."
+)
+@click.option(
+    "--noise",
+    type=Quantity("noise_density"),
+    default="10ug/rtHz",
+    show_default=True,
+    help="Sensor noise density.",
+)
+@click.option(
+    "--noise-corner", type=Quantity("frequency"), default="0Hz", show_default=True, help="1/f noise corner."
+)
+@click.option(
+    "--filter",
+    "filter_text",
+    default="butterworth:8:300Hz",
+    show_default=True,
+    help="Anti-alias filter KIND:ORDER:CUTOFF (butterworth, bessel, elliptic) or none.",
+)
+@click.option(
+    "--sensitivity",
+    type=Quantity("sensitivity", positive=True),
+    default="100mV/g",
+    show_default=True,
+    help="Accelerometer sensitivity.",
+)
+@click.option(
+    "--iepe-tau",
+    type=Quantity("time"),
+    default="1s",
+    show_default=True,
+    help="IEPE discharge time constant (0 = DC coupled).",
+)
+@click.option(
+    "--mux",
+    type=click.Choice(["burst", "round-robin"]),
+    default="burst",
+    show_default=True,
+    help="Multiplexer timing between channels.",
+)
+@click.option(
+    "--transverse",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Transverse sensitivity ratio of the sensors.",
+)
+@click.option(
+    "--gain-tolerance",
+    type=float,
+    default=0.0,
+    show_default=True,
+    help="Per-channel gain tolerance (relative, uniform +-).",
+)
+@click.option(
+    "--phase-tolerance", type=float, default=0.0, show_default=True, help="Per-channel phase tolerance [deg]."
+)
+@click.option(
+    "--radius",
+    type=Quantity("length"),
+    default="0.25m",
+    show_default=True,
+    help="Sensor radius on the tank wall.",
+)
+@overwrite_option
+@json_option
+@verbosity_option
+def record_command(
+    case: str,
+    overrides: tuple[str, ...],
+    unbalance: float,
+    formulation: Any,
+    output: str | None,
+    seed: int,
+    spin: float | None,
+    duration: float,
+    rate: float,
+    range_text: str,
+    noise: float,
+    noise_corner: float,
+    filter_text: str,
+    sensitivity: float,
+    iepe_tau: float,
+    mux: Any,
+    transverse: float,
+    gain_tolerance: float,
+    phase_tolerance: float,
+    radius: float,
+    overwrite: bool,
+    as_json: bool,
+) -> None:
+    """Simulate the paper's experiment: 4 accelerometers, 300 Hz filter, NI USB-6009 at 1 kHz for 3 s.
+
+    The machine's periodic steady state at the spin is sampled at the exact instants of every channel,
+    through the sensor, conditioning and 14-bit converter. The record holds raw codes, accelerations,
+    the whole configuration and the ground truth (docs/record-format.md).
+    """
+    from bench.analog import AntiAliasFilter
+    from bench.cases import with_unbalance
+    from bench.outputs import check_output
+    from bench.records import write_record
+    from bench.simulate import DaqConfig, default_output_name, simulate_record
+
+    params = with_unbalance(load_params(case, overrides), unbalance)
+    if spin is not None:
+        params = params.with_overrides(spin_hz=spin)
+    target = check_output(output or default_output_name(params), overwrite=overwrite)
+    if target.suffix.lower() not in (".h5", ".hdf5"):
+        raise ParameterError(f"-o {target}: a record is an HDF5 file; use the suffix .h5")
+    config = DaqConfig(
+        sample_rate=rate,
+        duration=duration,
+        range_v=_range(range_text),
+        sensitivity=sensitivity,
+        noise_density=noise,
+        noise_corner=noise_corner,
+        iepe_tau=iepe_tau,
+        filter=AntiAliasFilter.parse(filter_text),
+        mux=mux,
+        transverse=transverse,
+        gain_tolerance=gain_tolerance,
+        phase_tolerance_deg=phase_tolerance,
+        sensor_radius=radius,
+    )
+    rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
+    write_record(rec, target, overwrite=overwrite)
+    for warning in rec.metadata["warnings"]:
+        click.echo(f"Warning: {warning}", err=True)
+    if as_json:
+        echo_json({"path": str(target), **rec.info()})
+        return
+    daq = rec.metadata["daq"]
+    echo(f"wrote {target}")
+    what = f"case {params.name}, unbalance {params.m_D * 1e3:g} g, spin {params.spin_hz:g} Hz"
+    echo(f"{what}, {formulation} formulation")
+    shape = f"{rec.n_samples} samples x {len(rec.channels)} channels at {rec.sample_rate:g} Hz"
+    echo(f"{shape} ({rec.duration:g} s), range +-{daq['range_v']:g} V, seed {seed}")
+    rows = [
+        [
+            ch.name,
+            f"{rec.data[:, i].std():.3f}",
+            f"{abs(rec.data[:, i]).max():.3f}",
+            f"{ch.delay * 1e6:.1f}",
+            str(ch.clipped),
+        ]
+        for i, ch in enumerate(rec.channels)
+    ]
+    for line in format_table(["channel", "rms [m/s^2]", "peak [m/s^2]", "delay [us]", "clipped"], rows):
+        echo(line)
+    echo(f"steady state: {rec.metadata['solver']['message']}", level=1)
