@@ -23,6 +23,8 @@ demo: $(STAMP)
 	mkdir -p demo
 	$(BIN)/bench response --case mistuned --plot demo/fig9_mistuned.png --overwrite
 	$(BIN)/bench response --case tuned --plot demo/fig12_tuned.png --overwrite
+	$(BIN)/bench record --case mistuned -o demo/mistuned-250g.h5 --overwrite
+	$(BIN)/bench record --case tuned -o demo/tuned-250g.h5 --overwrite
 	$(BIN)/bench cases
 
 clean:

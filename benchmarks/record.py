@@ -1,0 +1,106 @@
+"""``bench record`` against the naive route, measured in the same run. Not a test.
+
+Run: ``.venv/bin/python benchmarks/record.py [--max-sim SECONDS]``.
+
+* **bench**: the whole ``bench record --case tuned`` process (interpreter start, imports, harmonic
+  balance, chain, HDF5 write), best of 3. Target: under 1.5 s on a 2-core machine.
+* **baseline**: what one would do without the periodic steady state: ``solve_ivp`` RK45 from rest,
+  integrated in 1 s chunks until the orbit radius at B over the last period is within 1e-4 of its final
+  value (the steady value), then 3 s more with dense output at the 1 kHz instants. Tolerances
+  (rtol 1e-8, atol 1e-11) keep the recorded motion as accurate as the bench's (checked at the end).
+  Target ratio: >= 20x.
+* ``bench --help`` wall time (target < 0.3 s), against ``python -c pass`` as the interpreter's floor.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import scipy.integrate
+
+from bench.cases import load_case
+from bench.model.eom import state_derivative
+from bench.model.linear import output_rows, output_rows_y
+from bench.model.steady import periodic_steady_state
+
+BENCH = str(Path(sys.executable).with_name("bench"))
+
+
+def wall(cmd: list[str], repeat: int = 3) -> float:
+    """Best wall time of a command [s]."""
+    best = np.inf
+    for _ in range(repeat):
+        t0 = time.perf_counter()
+        subprocess.run(cmd, check=True, capture_output=True)
+        best = min(best, time.perf_counter() - t0)
+    return float(best)
+
+
+def b_radius(params, q: np.ndarray) -> float:
+    """Orbit radius at B over the given samples [m] (max distance from the mean)."""
+    x = q @ output_rows(params)["B"]
+    y = q @ output_rows_y(params)["B"]
+    return float(np.max(np.hypot(x - x.mean(), y - y.mean())))
+
+
+def baseline(params, max_sim: float) -> tuple[float, float, float]:
+    """Wall time [s], simulated settling time [s] and final radius error of the naive route."""
+    ss = periodic_steady_state(params)
+    period = ss.period
+    t_ref = np.linspace(0, period, 64, endpoint=False)
+    target = b_radius(params, ss.evaluate(t_ref).q)
+    n = params.n_dof
+
+    def fun(t, y):
+        return state_derivative(params, t, y)
+
+    t0 = time.perf_counter()
+    y = np.zeros(2 * n)
+    t = 0.0
+    settled = np.nan
+    while t < max_sim:
+        sol = scipy.integrate.solve_ivp(
+            fun, (t, t + 1.0), y, method="RK45", rtol=1e-8, atol=1e-11, dense_output=True
+        )
+        y, t = sol.y[:, -1], t + 1.0
+        q = sol.sol(t - period + t_ref).T[:, :n]
+        if abs(b_radius(params, q) / target - 1) < 1e-4:
+            settled = t
+            break
+    fs = 1000.0
+    sol = scipy.integrate.solve_ivp(
+        fun, (t, t + 3.0), y, method="RK45", rtol=1e-8, atol=1e-11, dense_output=True
+    )
+    q = sol.sol(t + np.arange(3000) / fs).T[:, :n]
+    elapsed = time.perf_counter() - t0
+    err = abs(b_radius(params, q) / target - 1)
+    return elapsed, settled, err
+
+
+def main() -> None:
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--max-sim", type=float, default=300.0, help="cap on the baseline's simulated time [s]")
+    args = ap.parse_args()
+    with tempfile.TemporaryDirectory() as tmp:
+        out = str(Path(tmp) / "t.h5")
+        t_bench = wall([BENCH, "record", "--case", "tuned", "-o", out, "--overwrite"])
+    t_help = wall([BENCH, "--help"], repeat=5)
+    t_python = wall([sys.executable, "-c", "pass"], repeat=5)
+    print(f"bench record --case tuned (whole process, best of 3): {t_bench:.2f} s (target < 1.5 s)")
+    print(f"bench --help: {t_help:.3f} s (target < 0.3 s); bare interpreter {t_python:.3f} s")
+    t_base, settled, err = baseline(load_case("tuned"), args.max_sim)
+    print(
+        f"baseline RK45 from rest: {t_base:.1f} s wall, settled (B radius within 1e-4) after {settled:g} s "
+        f"simulated, recorded-orbit radius error {err:.1e}"
+    )
+    print(f"ratio baseline / bench record: {t_base / t_bench:.0f}x (target >= 20x)")
+
+
+if __name__ == "__main__":
+    main()
