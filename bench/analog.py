@@ -12,7 +12,6 @@ from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
 import numpy as np
-import scipy.signal
 from numpy.typing import ArrayLike, NDArray
 
 from bench.errors import ParameterError
@@ -61,26 +60,35 @@ class AntiAliasFilter:
         return cls(kind=parts[0].strip(), order=order, cutoff=parse_quantity(parts[2], "frequency"))  # type: ignore[arg-type]
 
     def zpk(self) -> tuple[NDArray, NDArray, float]:
-        """Analog zeros, poles [rad/s] and gain of the filter."""
+        """Analog zeros, poles [rad/s] and gain of the filter.
+
+        Butterworth from its closed form ``p_k = w_c exp(j pi (2k + n - 1) / (2n))``, ``k = 1..n``, gain
+        ``w_c^n`` (so ``bench record`` does not import scipy.signal); the others from scipy.signal.
+        """
         wc = 2.0 * np.pi * self.cutoff
-        if self.kind == "butterworth":
-            z, p, k = scipy.signal.butter(self.order, wc, analog=True, output="zpk")
-        elif self.kind == "bessel":
-            z, p, k = scipy.signal.bessel(self.order, wc, analog=True, output="zpk", norm="mag")
-        elif self.kind == "elliptic":
-            z, p, k = scipy.signal.ellip(self.order, 0.1, 80.0, wc, analog=True, output="zpk")
-        else:
+        if self.kind == "none":
             return np.array([]), np.array([]), 1.0
-        return z, p, float(k)
+        if self.kind == "butterworth":
+            k = np.arange(1, self.order + 1)
+            poles = wc * np.exp(1j * np.pi * (2 * k + self.order - 1) / (2 * self.order))
+            return np.array([]), poles, float(wc**self.order)
+        import scipy.signal
+
+        if self.kind == "bessel":
+            z, p, g = scipy.signal.bessel(self.order, wc, analog=True, output="zpk", norm="mag")
+        else:
+            z, p, g = scipy.signal.ellip(self.order, 0.1, 80.0, wc, analog=True, output="zpk")
+        return z, p, float(g)
 
     def response(self, f: ArrayLike) -> NDArray:
-        """Complex frequency response at ``f`` [Hz] (negative frequencies give the conjugate)."""
+        """Complex frequency response at ``f`` [Hz]: ``k prod(s - z) / prod(s - p)``, ``s = j 2 pi f``."""
         f = np.asarray(f, dtype=float)
         if self.kind == "none":
             return np.ones(f.shape, dtype=complex)
         z, p, k = self.zpk()
-        _, h = scipy.signal.freqs_zpk(z, p, k, worN=2.0 * np.pi * np.abs(f))
-        return np.where(f < 0, np.conj(h), h)
+        s = 2j * np.pi * f[..., None]
+        num = np.prod(s - z, axis=-1) if len(z) else np.ones(f.shape, dtype=complex)
+        return np.asarray(k * num / np.prod(s - p, axis=-1))
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-safe description."""

@@ -28,6 +28,26 @@ def test_butterworth_matches_its_pole_formula_and_the_notes():
     assert 20 * np.log10(abs(h[4])) == pytest.approx(-35.5, abs=0.05)
 
 
+@pytest.mark.parametrize("kind", ["butterworth", "bessel", "elliptic"])
+def test_filters_match_scipy_analog_designs(kind):
+    f = np.array([5.0, 13.0, 150.0, 299.0, 450.0, 900.0])
+    wc = 2 * np.pi * 300.0
+    design = {
+        "butterworth": lambda: scipy.signal.butter(8, wc, analog=True, output="zpk"),
+        "bessel": lambda: scipy.signal.bessel(8, wc, analog=True, output="zpk", norm="mag"),
+        "elliptic": lambda: scipy.signal.ellip(8, 0.1, 80.0, wc, analog=True, output="zpk"),
+    }[kind]
+    _, ref = scipy.signal.freqs_zpk(*design(), worN=2 * np.pi * f)
+    assert_allclose(AntiAliasFilter(kind, 8, 300.0).response(f), ref, rtol=1e-9, atol=1e-12)
+
+
+def test_phase_at_13_hz_of_each_filter():
+    # the notes' table: Bessel 8 -7.9 deg, elliptic 8 -12.6 deg
+    phase = {k: np.degrees(np.angle(AntiAliasFilter(k).response([13.0])[0])) for k in ("bessel", "elliptic")}
+    assert phase["bessel"] == pytest.approx(-7.9, abs=0.05)
+    assert phase["elliptic"] == pytest.approx(-12.6, abs=0.05)
+
+
 def test_bilinear_digital_filter_is_not_equivalent():
     # the reason the chain uses the analog response: butter(8, 300, fs=1000) lags only 8.7 deg at 13 Hz
     b, a = scipy.signal.butter(8, 300, fs=1000)
