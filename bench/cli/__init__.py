@@ -35,6 +35,16 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "Simulate the four-accelerometer NI USB-6009 recording into an HDF5 record.",
     ),
     "info": ("bench.cli.info", "info_command", "What a record holds: channels, rate, case, clipping."),
+    "design": (
+        "bench.cli.design",
+        "design_command",
+        "Absorber design (Eqs. 25-26): rod search under the stress limit, nonlinear check.",
+    ),
+    "sweep": (
+        "bench.cli.sweep",
+        "sweep_command",
+        "Parameter grids, linear or nonlinear, in-process or on Dask, resumable.",
+    ),
 }
 
 

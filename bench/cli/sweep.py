@@ -1,0 +1,190 @@
+"""``bench sweep``: every combination of ``--vary`` axes, in-process or on Dask, written as it runs."""
+
+import contextlib
+import sys
+import time
+from collections.abc import Callable
+from typing import Any
+
+import click
+
+from bench.cases import load_case
+from bench.cli.helpers import echo, echo_json, format_table, load_params
+from bench.cli.options import (
+    Quantity,
+    case_option,
+    formulation_option,
+    json_option,
+    overwrite_option,
+    set_option,
+    verbosity,
+    verbosity_option,
+)
+from bench.model.absorber import DEFAULT_YIELD
+from bench.model.eom import Formulation
+from bench.sweep import DEFAULT_CHUNK, OUTPUT_SUFFIXES, SweepSpec, best_rows, parse_vary, run_sweep
+
+#: rows of each best-points table
+BEST_ROWS = 3
+
+
+@click.command("sweep")
+@case_option
+@set_option
+@click.option(
+    "--vary",
+    "axes",
+    multiple=True,
+    required=True,
+    metavar="KEY=START:STOP:COUNT",
+    help="A parameter axis (repeatable); values take units (rod_length=90mm:110mm:21) "
+    "or a list (m_D=250g,500g).",
+)
+@click.option(
+    "--unbalance",
+    type=Quantity("mass", positive=True),
+    default=None,
+    help="Unbalance mass m_D for every point, e.g. 500g (default: the case's).",
+)
+@click.option(
+    "--nonlinear", is_flag=True, help="Nonlinear periodic steady state instead of the linear response."
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="FILE",
+    help=f"Write the rows to FILE ({', '.join(OUTPUT_SUFFIXES)}); finished chunks are kept in FILE.parts.",
+)
+@click.option("--resume", is_flag=True, help="Continue an interrupted sweep from FILE.parts.")
+@click.option(
+    "--workers",
+    type=click.IntRange(min=0),
+    default=None,
+    help="Dask LocalCluster of N worker processes; 0: in-process [default: one per core when Dask is "
+    "installed and there is more than one chunk].",
+)
+@click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Run on an existing Dask cluster.")
+@click.option(
+    "--chunk-size",
+    type=click.IntRange(min=1),
+    default=None,
+    help=f"Points per task [default: {DEFAULT_CHUNK['linear']} linear, "
+    f"{DEFAULT_CHUNK['nonlinear']} nonlinear].",
+)
+@click.option(
+    "--yield",
+    "yield_strength",
+    type=Quantity("stress", positive=True),
+    default=f"{DEFAULT_YIELD / 1e9:g}GPa",
+    show_default=True,
+    help="Yield strength of the rods, for the safety-factor column.",
+)
+@click.option(
+    "--reference",
+    default="mistuned",
+    show_default=True,
+    metavar="NAME|FILE",
+    help="Machine the reductions are measured against (same unbalance and spin).",
+)
+@formulation_option
+@json_option
+@overwrite_option
+@verbosity_option
+def sweep_command(
+    case: str,
+    overrides: tuple[str, ...],
+    axes: tuple[str, ...],
+    unbalance: float | None,
+    nonlinear: bool,
+    output: str | None,
+    resume: bool,
+    workers: int | None,
+    scheduler: str | None,
+    chunk_size: int | None,
+    yield_strength: float,
+    reference: str,
+    formulation: Formulation,
+    as_json: bool,
+    overwrite: bool,
+) -> None:
+    """Evaluate every combination of the --vary axes: orbit radii at A and B, ring orbit, rod stress and
+    reductions against the mistuned machine, one row per point (k_a and the rods tied by Eq. 26).
+    """
+    if workers is not None and scheduler is not None:
+        raise click.BadParameter("give --workers or --scheduler, not both")
+    params = load_params(case, overrides)
+    if unbalance is not None:
+        params = params.with_overrides(m_D=unbalance)
+    spec = SweepSpec(
+        params=params,
+        axes=tuple(parse_vary(text) for text in axes),
+        nonlinear=nonlinear,
+        formulation=formulation,
+        yield_strength=yield_strength,
+        reference=load_case(reference),
+    )
+    interactive = not as_json and verbosity() >= 0 and sys.stderr.isatty()
+    started = time.perf_counter()
+    with contextlib.ExitStack() as stack:
+        progress: Callable[[int, int], None] | None = None
+        if interactive:
+            bar = stack.enter_context(
+                click.progressbar(
+                    length=spec.n_points, label=f"{spec.method} sweep", file=sys.stderr, show_pos=True
+                )
+            )
+
+            def progress(done: int, total: int) -> None:
+                bar.update(done - bar.pos)
+
+        result = run_sweep(
+            spec,
+            output=output,
+            chunk_size=chunk_size,
+            workers=workers,
+            scheduler=scheduler,
+            resume=resume,
+            overwrite=overwrite,
+            progress=progress,
+        )
+    elapsed = time.perf_counter() - started
+    if as_json:
+        echo_json({**result.to_dict(rows=output is None), "elapsed_s": elapsed})
+        return
+    echo(f"case         {params.name}: {params.description}")
+    shape = " x ".join(f"{key} ({len(values)})" for key, values in spec.axes)
+    echo(f"grid         {shape} = {spec.n_points} points, {spec.method} ({formulation} formulation)")
+    backend = result.backend + (f" ({result.note})" if result.note else "")
+    echo(f"backend      {backend}")
+    resumed = f", {result.resumed} resumed from parts" if result.resumed else ""
+    rate = result.computed / elapsed if elapsed > 0 else float("inf")
+    echo(f"points       {result.computed} computed in {elapsed:.2f} s ({rate:,.0f} points/s){resumed}")
+    bad = int((result.table["status"] != "ok").sum())
+    if bad:
+        echo(f"             {bad} point(s) without a steady state (status column)")
+    for name, rows in best_rows(result.table, BEST_ROWS).items():
+        echo()
+        echo(f"best for {'the top plane (B)' if name == 'top' else 'both planes'}:")
+        for line in _rows_table(rows, spec.keys):
+            echo(line)
+    if result.output is not None:
+        echo(f"\nwrote {result.output}")
+
+
+def _rows_table(rows: Any, keys: tuple[str, ...]) -> list[str]:
+    headers = [*keys, "A [mm]", "B [mm]", "ring [mm]", "red. A", "red. B", "stress [MPa]"]
+    body = [
+        [
+            *(f"{r[k]:.6g}" for k in keys),
+            f"{1e3 * r['radius_A_m']:.3f}",
+            f"{1e3 * r['radius_B_m']:.3f}",
+            f"{1e3 * r['radius_absorber_m']:.3f}",
+            f"{100 * r['reduction_A']:.1f} %",
+            f"{100 * r['reduction_B']:.1f} %",
+            f"{r['rod_stress_pa'] / 1e6:.0f}",
+        ]
+        for _, r in rows.iterrows()
+    ]
+    return format_table(headers, body)

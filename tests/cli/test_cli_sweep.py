@@ -1,0 +1,91 @@
+"""``bench sweep``: the JSON contract, files and resume through the CLI, the in-process note, bad input."""
+
+from pathlib import Path
+
+import pytest
+
+from bench import sweep as sweep_module
+from bench.cases import load_case
+from bench.sweep import SweepSpec, default_spec, read_sweep, run_sweep
+
+GRID = ("--case", "tuned", "--vary", "k_a=35000:50000:4", "--vary", "d_a=5,10,20")
+
+
+def test_json_rows_without_output(bench) -> None:
+    doc = bench.json("sweep", *GRID, "--workers", "0")
+    assert doc["n_points"] == 12
+    assert doc["computed"] == 12
+    assert doc["backend"] == "in-process"
+    assert len(doc["rows"]) == 12
+    first = doc["rows"][0]
+    assert (first["k_a"], first["d_a"]) == (35000.0, 5.0)
+    for key in (
+        "radius_A_m",
+        "radius_B_m",
+        "radius_absorber_m",
+        "rod_stress_pa",
+        "reduction_A",
+        "reduction_B",
+    ):
+        assert isinstance(first[key], float)
+    assert doc["spec"]["method"] == "linear"
+
+
+def test_text_output_and_file(bench, tmp_path: Path) -> None:
+    out = tmp_path / "grid.parquet"
+    result = bench("sweep", *GRID, "--unbalance", "500g", "-o", str(out), "--workers", "0")
+    assert result.exit_code == 0, result.stderr
+    for text in ("12 points", "in-process", "best for the top plane", "best for both planes", "wrote"):
+        assert text in result.stdout
+    table = read_sweep(out)
+    assert len(table) == 12
+    again = bench("sweep", *GRID, "-o", str(out))
+    bench.assert_error(again, str(out), "--overwrite")
+
+
+def test_resume_through_the_cli(bench, tmp_path: Path) -> None:
+    out = tmp_path / "grid.h5"
+    base = default_spec(k_a=[35000.0, 40000.0, 45000.0, 50000.0], d_a=[5.0, 10.0, 20.0])
+    spec = SweepSpec(params=base.params, axes=base.axes, reference=load_case("mistuned"))  # as the CLI builds
+
+    def interrupt(done: int, total: int) -> None:
+        if done >= 4:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_sweep(spec, output=out, chunk_size=4, progress=interrupt)
+    doc = bench.json("sweep", *GRID, "-o", str(out), "--chunk-size", "4", "--resume", "--workers", "0")
+    assert (doc["resumed"], doc["computed"]) == (4, 8)
+    assert read_sweep(out)["point"].tolist() == list(range(12))
+
+
+def test_in_process_note_without_dask(bench, monkeypatch: pytest.MonkeyPatch) -> None:
+    monkeypatch.setattr(sweep_module, "dask_available", lambda: False)
+    result = bench("sweep", *GRID, "--chunk-size", "4")
+    assert result.exit_code == 0, result.stderr
+    assert "dask is not installed" in result.stdout
+    bench.assert_error(bench("sweep", *GRID, "--workers", "2"), "pip install")
+
+
+def test_nonlinear_sweep(bench) -> None:
+    doc = bench.json("sweep", "--case", "tuned", "--vary", "rod_length=90mm:100mm:3", "--nonlinear")
+    assert doc["spec"]["method"] == "nonlinear"
+    assert [row["status"] for row in doc["rows"]] == ["ok"] * 3
+    assert doc["rows"][1]["rod_length"] == pytest.approx(0.095)
+
+
+@pytest.mark.parametrize(
+    ("args", "needles"),
+    [
+        (("--case", "tuned", "--vary", "spring=1:2:3"), ("unknown key 'spring'",)),
+        (("--case", "tuned", "--vary", "k_a=1:2:3", "--vary", "rod_length=0.1,0.2"), ("not both",)),
+        (("--case", "tuned", "--vary", "d_a=5:10:3", "--resume"), ("--resume needs the output file",)),
+        (
+            ("--case", "tuned", "--vary", "d_a=5:10:3", "--workers", "1", "--scheduler", "tcp://x:1"),
+            ("not both",),
+        ),
+        (("--case", "tuned", "--vary", "d_a=5:10:3", "-o", "grid.xlsx"), ("unknown output format",)),
+    ],
+)
+def test_bad_input_is_one_line(bench, args, needles) -> None:
+    bench.assert_error(bench("sweep", *args), *needles)
