@@ -45,6 +45,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "sweep_command",
         "Parameter grids, linear or nonlinear, in-process or on Dask, resumable.",
     ),
+    "import": (
+        "bench.cli.imports",
+        "import_command",
+        "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
+    ),
 }
 
 

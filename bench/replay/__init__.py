@@ -1,0 +1,26 @@
+"""Replay of real lab exports: NI LabVIEW/SignalExpress/NI CSV/TDMS files become records.
+
+One reader per layout (:mod:`~bench.replay.lvm`, :mod:`~bench.replay.signalexpress`,
+:mod:`~bench.replay.nicsv`, :mod:`~bench.replay.delimited`, :mod:`~bench.replay.tdms`), content
+sniffing in :mod:`~bench.replay.detect`, the TOML channel map in :mod:`~bench.replay.channelmap`,
+and :mod:`~bench.replay.importer`, which turns what a reader found (an
+:class:`~bench.replay.export.Export`) into a :class:`~bench.records.Record` (``source="import"``)
+with the samples kept bit for bit. Shared rules: :mod:`~bench.replay.text` (decoding, number cells,
+time stamps, unit labels), :mod:`~bench.replay.timeaxis` (direction, uniformity, rate snapping),
+:mod:`~bench.replay.segments` (which segments make the record).
+What each reader accepts: ``docs/replay.md``; the map: ``docs/channel-map.md``.
+"""
+
+from bench.replay.channelmap import ChannelMap, load_channel_map
+from bench.replay.detect import FORMATS, detect_format
+from bench.replay.importer import import_file, read_export, to_record
+
+__all__ = [
+    "FORMATS",
+    "ChannelMap",
+    "detect_format",
+    "import_file",
+    "load_channel_map",
+    "read_export",
+    "to_record",
+]

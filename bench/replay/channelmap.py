@@ -1,0 +1,228 @@
+"""The channel map: which column of a lab export is which accelerometer (``docs/channel-map.md``).
+
+A TOML file::
+
+    [channels."Dev1/ai0"]        # column name as written in the file, or "#0", "#1", ... by position
+    sensor = "bottom-x"          # bottom-x | bottom-y | top-x | top-y (point A = bottom, B = top)
+    sensitivity = "100 mV/g"     # required for volt columns; omit for columns in g or m/s^2
+    sign = -1                    # optional, for a sensor mounted the other way
+    unit = "V"                   # optional: the column's unit when the file does not state it
+
+    [geometry]                   # optional: plane heights above point A
+    bottom_z = "0 m"
+    top_z = "0.46 m"
+
+Quantities are parsed once here (:func:`bench.units.parse_quantity`); errors name the map file, the
+line of the offending table and the allowed values.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any, Final
+
+from bench.errors import InputFormatError, UnitError
+from bench.records import SENSOR_NAMES
+from bench.units import parse_quantity
+
+__all__ = ["MAP_UNITS", "ChannelMap", "ChannelSpec", "load_channel_map"]
+
+#: units a map may give a column (``unit = ...``)
+MAP_UNITS: Final = ("V", "g", "m/s^2")
+_CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit")
+_GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
+
+
+@dataclass(frozen=True)
+class ChannelSpec:
+    """One ``[channels."COLUMN"]`` table of a map."""
+
+    #: the key as written: a column name, or ``"#N"`` for the N-th channel (0-based)
+    column: str
+    #: bottom-x | bottom-y | top-x | top-y, or None to keep the file's name
+    sensor: str | None
+    #: sensitivity [V/(m/s^2)], for volt columns
+    sensitivity: float | None
+    #: the sensitivity as written ("100 mV/g")
+    sensitivity_text: str
+    #: +1, or -1 for a sensor mounted the other way (applied by the analysis, not by the import)
+    sign: int
+    #: the column's unit when the map states it (V, g, m/s^2), else None
+    unit: str | None
+    #: line of the map where this table starts
+    line: int
+
+    @property
+    def position(self) -> int | None:
+        """N for a ``"#N"`` key, else None."""
+        if self.column.startswith("#") and self.column[1:].isdigit():
+            return int(self.column[1:])
+        return None
+
+
+@dataclass(frozen=True)
+class ChannelMap:
+    """A loaded channel map."""
+
+    #: the map file
+    path: Path
+    #: channel tables in file order
+    channels: tuple[ChannelSpec, ...]
+    #: plane heights above point A [m]: ``{"bottom_z_m": ..., "top_z_m": ...}`` (keys present if given)
+    geometry: Mapping[str, float] = field(default_factory=dict)
+
+    def error(self, spec: ChannelSpec, message: str) -> InputFormatError:
+        """An error naming the map, the line of ``spec`` and ``message``."""
+        return InputFormatError(f"{self.path}: line {spec.line}: [channels.{spec.column!r}]: {message}")
+
+    def resolve(self, names: Sequence[str], *, source: Path) -> dict[int, ChannelSpec]:
+        """Channel index -> spec for the channel ``names`` of an export (``source``).
+
+        A name matches exactly, else ignoring case and ``/`` versus ``_`` (``Dev1/ai0`` is
+        SignalExpress's ``Dev1_ai0``) when that is unambiguous.
+
+        Raises
+        ------
+        InputFormatError
+            If a map entry names a column the export does not have (listing the columns), or two
+            entries name the same column.
+        """
+        out: dict[int, ChannelSpec] = {}
+        for spec in self.channels:
+            index = spec.position
+            if index is not None:
+                if index >= len(names):
+                    raise self.error(
+                        spec, f"{source} has only {len(names)} channels (#0 to #{len(names) - 1})"
+                    )
+            elif spec.column in names:
+                index = list(names).index(spec.column)
+            else:
+                loose = [i for i, n in enumerate(names) if _loose(n) == _loose(spec.column)]
+                if len(loose) != 1:
+                    listed = ", ".join(repr(n) for n in names)
+                    raise self.error(spec, f"no column {spec.column!r} in {source} (columns: {listed})")
+                index = loose[0]
+            if index in out:
+                raise self.error(spec, f"column {names[index]!r} is already mapped by line {out[index].line}")
+            out[index] = spec
+        return out
+
+
+def _loose(name: str) -> str:
+    return name.strip().casefold().replace("/", "_")
+
+
+def _table_line(lines: list[str], column: str) -> int:
+    """Line number of the table ``[channels."column"]`` (or of a ``column = ...`` key) in the map."""
+    for i, line in enumerate(lines):
+        text = line.strip()
+        if text.startswith("[channels."):
+            rest = text[len("[channels.") :]
+            quoted = rest[:1] in ("'", '"')
+            key = rest[1:].split(rest[0], 1)[0] if quoted else rest.split("]", 1)[0].strip()
+            if key == column:
+                return i + 1
+        elif (text.startswith("[") and text.strip("[] ") == column) or (
+            "=" in text and text.split("=", 1)[0].strip().strip("'\"") == column
+        ):
+            return i + 1
+    return 1
+
+
+def _quantity(value: Any, kind: Any, where: str) -> float:
+    try:
+        return parse_quantity(value, kind)
+    except UnitError as err:
+        raise InputFormatError(f"{where}: {err}") from err
+
+
+def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
+    """Read and validate a channel map.
+
+    Raises
+    ------
+    InputFormatError
+        If the file is missing or not TOML (with the parser's line), or a table holds an unknown key,
+        an unknown sensor, a sensor twice, a sign other than +1/-1, a sensitivity or length that does
+        not parse, or a unit other than V, g, m/s^2.
+    """
+    path = Path(path)
+    try:
+        text = path.read_text(encoding="utf-8-sig")
+    except OSError as err:
+        raise InputFormatError(f"{path}: cannot read the channel map: {err.strerror or err}") from err
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputFormatError(f"{path}: not a valid TOML channel map: {err}") from err
+    lines = text.splitlines()
+    unknown = sorted(set(doc) - {"channels", "geometry"})
+    if unknown:
+        raise InputFormatError(
+            f"{path}: line {_table_line(lines, unknown[0])}: unknown table {unknown[0]!r}; "
+            "allowed: channels, geometry"
+        )
+    tables = doc.get("channels", {})
+    if not isinstance(tables, dict) or not tables:
+        raise InputFormatError(f'{path}: line 1: no [channels."COLUMN"] table')
+    specs: list[ChannelSpec] = []
+    seen: dict[str, int] = {}
+    for column, table in tables.items():
+        line = _table_line(lines, column)
+        where = f"{path}: line {line}: [channels.{column!r}]"
+        if not isinstance(table, dict):
+            raise InputFormatError(f"{where}: expected a table of {', '.join(_CHANNEL_KEYS)}")
+        bad = sorted(set(table) - set(_CHANNEL_KEYS))
+        if bad:
+            raise InputFormatError(f"{where}: unknown key {bad[0]!r}; allowed: {', '.join(_CHANNEL_KEYS)}")
+        sensor = table.get("sensor")
+        if sensor is not None and sensor not in SENSOR_NAMES:
+            raise InputFormatError(
+                f"{where}: sensor {sensor!r} unknown; expected one of {', '.join(SENSOR_NAMES)}"
+            )
+        if sensor is not None:
+            if sensor in seen:
+                raise InputFormatError(f"{where}: sensor {sensor!r} is already mapped at line {seen[sensor]}")
+            seen[sensor] = line
+        sign = table.get("sign", 1)
+        if isinstance(sign, bool) or sign not in (1, -1):
+            raise InputFormatError(f"{where}: sign must be 1 or -1, got {sign!r}")
+        unit = table.get("unit")
+        if unit is not None and unit not in MAP_UNITS:
+            raise InputFormatError(f"{where}: unit {unit!r} unknown; expected one of {', '.join(MAP_UNITS)}")
+        raw = table.get("sensitivity")
+        sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
+        if sensitivity is not None and not sensitivity > 0:
+            raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
+        if sensitivity is not None and unit in ("g", "m/s^2"):
+            raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
+        specs.append(
+            ChannelSpec(
+                column=column,
+                sensor=sensor,
+                sensitivity=sensitivity,
+                sensitivity_text="" if raw is None else str(raw),
+                sign=int(sign),
+                unit=unit,
+                line=line,
+            )
+        )
+    geometry: dict[str, float] = {}
+    geo = doc.get("geometry", {})
+    if not isinstance(geo, dict):
+        raise InputFormatError(f"{path}: line {_table_line(lines, 'geometry')}: [geometry] must be a table")
+    for key, value in geo.items():
+        where = f"{path}: line {_table_line(lines, key)}: [geometry]"
+        if key not in _GEOMETRY_KEYS:
+            raise InputFormatError(f"{where}: unknown key {key!r}; allowed: {', '.join(_GEOMETRY_KEYS)}")
+        geometry[_GEOMETRY_KEYS[key]] = _quantity(value, "length", f"{where} {key}")
+    if len(geometry) == 2 and not geometry["top_z_m"] > geometry["bottom_z_m"]:
+        raise InputFormatError(
+            f"{path}: line {_table_line(lines, 'top_z')}: [geometry]: top_z must be above bottom_z"
+        )
+    return ChannelMap(path=path, channels=tuple(specs), geometry=geometry)

@@ -1,0 +1,209 @@
+"""Reader of plain delimited exports: headerless LabVIEW spreadsheet files and Excel-saved CSV.
+
+Accepts tab, semicolon or comma delimiters (sniffed from the first rows, or Excel's ``sep=;`` first
+line), a decimal point or comma (a comma decimal needs a tab or semicolon delimiter; with it,
+``1.234,5`` thousands grouping is read as 1234.5), a UTF-8 BOM, quoted cells, and zero, one or two
+header rows (names, then optionally units such as ``s;V;V``). A unit at the end of a name
+(``bottom-x (V)``, ``a [g]``) is taken as the channel's unit.
+
+The first column is the time axis when its name says so (``time``, ``tempo``, ``t``, ``X_Value``, a
+name ending in ``(s)``...) or, without names, when it increases on every row; otherwise every column
+is a channel and the rate must come from ``--rate``.
+"""
+
+from __future__ import annotations
+
+import csv
+import re
+
+import numpy as np
+
+from bench.errors import InputFormatError
+from bench.replay.export import Channel, Export, Segment
+from bench.replay.text import NAN, TextFile, canonical_unit
+from bench.replay.timeaxis import check_forward, print_resolution
+
+__all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter"]
+
+#: first-column names that mean "time" (case-insensitive; units in brackets are ignored)
+TIME_NAMES = frozenset(
+    {"time", "t", "tempo", "tiempo", "temps", "zeit", "czas", "x_value", "x", "timestamp", "seconds", "s"}
+)
+_THOUSANDS = re.compile(r"^[+-]?[1-9]\d{0,2}(\.\d{3})+(,\d*)?([eE][+-]?\d+)?$")
+_COMMA_NUMBER = re.compile(r"^\s*[+-]?\d+,\d+(?:[eE][+-]?\d+)?\s*$")
+_NAME_UNIT = re.compile(r"^(.*?)\s*[(\[]\s*([^()\[\]]+?)\s*[)\]]\s*$")
+
+
+def sniff_delimiter(lines: list[str]) -> str | None:
+    """The delimiter that splits the sample lines into the same number (> 1) of cells, else None.
+
+    Examples
+    --------
+    >>> sniff_delimiter(["1,5;2,5", "3,0;4,0"]), sniff_delimiter(["1\\t2", "3\\t4"]), sniff_delimiter(["x"])
+    (';', '\\t', None)
+    """
+    sample = [line for line in lines[:50] if line.strip()]
+    for delimiter in ("\t", ";", ","):
+        counts = {line.count(delimiter) for line in sample}
+        if sample and min(counts) > 0 and len(counts) <= 2:
+            return delimiter
+    return None
+
+
+def _number(cell: str, decimal: str) -> float:
+    cell = cell.strip()
+    if not cell:
+        return NAN
+    if decimal == ",":
+        if "." in cell:
+            if not _THOUSANDS.match(cell):
+                raise ValueError(cell)
+            cell = cell.replace(".", "")
+        cell = cell.replace(",", ".")
+    return float(cell)
+
+
+def _is_numeric_row(cells: list[str], decimal: str) -> bool:
+    try:
+        for c in cells:
+            _number(c, decimal)
+    except ValueError:
+        return False
+    return any(c.strip() for c in cells)
+
+
+def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
+    """Read a delimited text export (see the module docstring for what is accepted).
+
+    Raises
+    ------
+    InputFormatError
+        Naming file, line and cause: no delimiter found, ragged rows, text in a numeric cell, a time
+        column that goes backwards, no data rows.
+    """
+    path, lines = tf.path, list(tf.lines)
+    notes = list(tf.notes)
+    offset = 0
+    if lines and lines[0].lower().startswith("sep=") and len(lines[0].strip()) == 5:
+        delimiter = lines[0].strip()[4]
+        notes.append(f"Excel 'sep={delimiter}' line")
+        lines, offset = lines[1:], 1
+    delimiter = delimiter or sniff_delimiter(lines)
+    if delimiter is None:
+        raise InputFormatError(
+            f"{path}: line {offset + 1}: unknown layout: no tab, ';' or ',' splits the lines into columns "
+            "(give --format)"
+        )
+    quoted = any('"' in line for line in lines[:50])
+
+    def split(line: str) -> list[str]:
+        return next(csv.reader([line], delimiter=delimiter)) if quoted else line.split(delimiter)
+
+    first = [i for i, line in enumerate(lines) if line.strip()]
+    body_cells = [c for i in first[:60] for c in split(lines[i])]
+    comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for c in body_cells)
+    decimal = "," if comma else "."
+    names: list[str] | None = None
+    units: list[str] | None = None
+    start = first[0] if first else 0
+    for _ in range(2):
+        if start >= len(lines):
+            break
+        cells = split(lines[start])
+        if _is_numeric_row(cells, decimal):
+            break
+        if names is None:
+            names = [c.strip() for c in cells]
+        else:
+            units = [c.strip() for c in cells]
+        start += 1
+        while start < len(lines) and not lines[start].strip():
+            start += 1
+    rows: list[list[float]] = []
+    row_lines: list[int] = []
+    texts: list[str] = []
+    width = None if names is None else len(names)
+    for j in range(start, len(lines)):
+        line = lines[j]
+        if not line.strip():
+            continue
+        cells = split(line)
+        if width is None:
+            width = len(cells)
+        while len(cells) > width and not cells[-1].strip():
+            cells.pop()
+        if len(cells) != width:
+            raise InputFormatError(
+                f"{path}: line {j + 1 + offset}: ragged row: {len(cells)} cells, expected {width}"
+            )
+        try:
+            rows.append([_number(c, decimal) for c in cells])
+        except ValueError:
+            bad = next(c for c in cells if not _is_numeric_row([c], decimal) and c.strip())
+            col = cells.index(bad)
+            label = names[col] if names and col < len(names) else f"#{col}"
+            raise InputFormatError(
+                f"{path}: line {j + 1 + offset}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
+            ) from None
+        if len(texts) < 100:
+            texts.append(cells[0].strip())
+        row_lines.append(j + 1 + offset)
+    if not rows or width is None:
+        raise InputFormatError(f"{path}: line {len(lines) + offset}: no data rows")
+    table = np.asarray(rows, dtype=float)
+    lines_arr = np.asarray(row_lines, dtype=np.int64)
+    had_names = names is not None
+    units = units or [""] * width
+    labels = [u or _unit_in_name(n) for u, n in zip(units, names or [""] * width, strict=False)]
+    time_col = _time_column(names, labels, table)
+    if names is None:  # "#N" counts channels, the time column excluded, as in the channel map
+        names = ["time"] * time_col + [f"#{k}" for k in range(width - time_col)]
+    else:  # "bottom-x (V)" is channel "bottom-x" in V
+        names = [_NAME_UNIT.sub(r"\1", n) if _unit_in_name(n) else n for n in names]
+    seg_notes = [f"delimiter {delimiter!r}, decimal {decimal!r}, data from line {row_lines[0]}"]
+    time = None
+    if time_col:
+        time = table[:, 0].copy()
+        check_forward(time, lines_arr, path, what=f"{names[0]!r}")
+        why = f"named {names[0]!r}" if had_names else "it rises on every row"
+        seg_notes.append(f"the first column is the time axis ({why})")
+    channels = []
+    for c in range(1 if time_col else 0, width):
+        channels.append(
+            Channel(
+                name=names[c] or f"#{c}",
+                values=table[:, c].copy(),
+                unit_label=labels[c] if c < len(labels) else "",
+                index=c - (1 if time_col else 0),
+                line=first[0] + 1 + offset if had_names else 0,
+            )
+        )
+    if not channels:
+        raise InputFormatError(f"{path}: line {row_lines[0]}: only a time column, no channel")
+    seg = Segment(
+        channels=tuple(channels),
+        time=time,
+        time_resolution=print_resolution(texts) if time_col else 0.0,
+        lines=lines_arr,
+        notes=tuple(seg_notes),
+    )
+    notes.append(f"line ends {tf.newline}")
+    return Export(path=path, format="delimited", segments=(seg,), notes=tuple(notes))
+
+
+def _unit_in_name(name: str) -> str:
+    """``"bottom-x (V)"`` -> ``"V"``: a known unit in brackets at the end of a name, else ""."""
+    m = _NAME_UNIT.match(name)
+    return m[2] if m and canonical_unit(m[2]) in ("V", "g", "m/s^2", "s") else ""
+
+
+def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) -> bool:
+    """Whether the first column is time: by its name, its unit, or (no names) rising on every row."""
+    if table.shape[1] < 2:
+        return False
+    if names is not None:
+        m = _NAME_UNIT.match(names[0])
+        base = (m[1] if m else names[0]).strip().lower()
+        return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or labels[0].lower() in ("s", "sec")
+    col = table[:, 0]
+    return bool(col.size >= 3 and np.all(np.diff(col) > 0))

@@ -1,0 +1,89 @@
+"""Which layout a lab export has, from its content (the extension is only a hint).
+
+Rules, in order: the TDMS signature ``TDSm``; a first line ``LabVIEW Measurement`` (LVM); a first
+line ``X_Value...`` (LVM with its headers stripped); ``channel names:`` (SignalExpress text); an NI
+CSV ``Timestamp`` row followed by ``Interval``; an LVM segment header block (``***End_of_Header***``
+within the first lines, no file header: SignalExpress CSV); a table that a tab, ``;`` or ``,`` splits
+evenly (delimited). Anything else is an unknown layout. ``--format`` overrides the detection.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+from typing import Final
+
+from bench.errors import InputFormatError
+from bench.replay.delimited import sniff_delimiter
+from bench.replay.lvm import MAGIC, SEGMENT_TAGS
+from bench.replay.tdms import TDMS_SIGNATURES
+from bench.replay.text import decode
+
+__all__ = ["FORMATS", "detect_format"]
+
+#: format name -> what it is (``--format`` accepts these names)
+FORMATS: Final[dict[str, str]] = {
+    "lvm": "LabVIEW Measurement File (full header; also SignalExpress LVM with a time-string X0)",
+    "lvm-noheader": "LVM with its headers stripped (first line is the 'X_Value' column line)",
+    "signalexpress-csv": "SignalExpress CSV: LVM segment header block without 'LabVIEW Measurement'",
+    "signalexpress-text": "SignalExpress text: channel names:/start times:/dt:/data:",
+    "nicsv": "NI CSV with Timestamp/Interval/Channel name/Unit rows and a time column per channel",
+    "delimited": "plain table (tab, ';' or ','; decimal '.' or ','; optional header rows), e.g. Excel CSV",
+    "tdms": "NI TDMS (binary), read by npTDMS, DAQmx raw data with its scaling",
+}
+
+#: bytes read to decide
+SNIFF_BYTES = 65536
+
+
+def _first_cell(line: str) -> str:
+    for sep in ("\t", ",", ";"):
+        line = line.split(sep, 1)[0]
+    return line.strip().strip('"')
+
+
+def detect_format(path: Path) -> str:
+    """The format name of ``path`` (a key of :data:`FORMATS`).
+
+    Raises
+    ------
+    InputFormatError
+        If the file cannot be read or matches no layout; the message names the file, line 1 and
+        lists the formats ``--format`` accepts.
+    """
+    try:
+        with path.open("rb") as f:
+            head = f.read(SNIFF_BYTES)
+    except OSError as err:
+        raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err
+    if head[:4] in TDMS_SIGNATURES:
+        return "tdms"
+    if not head.strip():
+        raise InputFormatError(f"{path}: line 1: empty file")
+    if b"\x00" in head:
+        raise InputFormatError(
+            f"{path}: line 1: unknown layout: binary content that is not TDMS; formats: {', '.join(FORMATS)}"
+        )
+    text, _, _ = decode(head)
+    lines = [line.rstrip("\r") for line in text.split("\n")[:200]]
+    if len(head) == SNIFF_BYTES and len(lines) > 1:
+        lines = lines[:-1]  # the last line may be cut
+    content = [line for line in lines if line.strip()]
+    first = content[0] if content else ""
+    cell = _first_cell(first)
+    if cell == MAGIC:
+        return "lvm"
+    if cell == "X_Value":
+        return "lvm-noheader"
+    if first.strip().lower() == "channel names:":
+        return "signalexpress-text"
+    if cell == "Timestamp" and len(content) > 1 and _first_cell(content[1]) == "Interval":
+        return "nicsv"
+    if cell in SEGMENT_TAGS and any(_first_cell(line) == "***End_of_Header***" for line in content[:40]):
+        return "signalexpress-csv"
+    body = content[1:] if first.lower().startswith("sep=") else content
+    if len(body) >= 1 and sniff_delimiter(body[2:] or body) is not None:
+        return "delimited"
+    raise InputFormatError(
+        f"{path}: line 1: unknown layout (starts {first[:40]!r}); not LVM, SignalExpress, NI CSV, TDMS or a "
+        f"delimited table; give --format, one of {', '.join(FORMATS)}"
+    )

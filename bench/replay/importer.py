@@ -1,0 +1,356 @@
+"""A lab export becomes a :class:`~bench.records.Record`: segment choice, rate, units, channel map.
+
+The import never scales: ``Record.data`` holds the file's values bit for bit, in the unit the file
+(or the channel map) states; a mapped sensor gets its name, ``sensitivity`` [V/(m/s^2)] and its
+sensing ``axis`` (``(-1, 0, 0)`` for an x sensor with ``sign = -1``; the sign is also kept in
+``extra["sign"]``, for information) so that the analysis calibrates. Everything the file says that
+a record has no field for (header fields, per-channel X0/Delta_X, comments, how the rate was
+derived, reader notes and warnings) goes to ``Record.metadata["import"]``; plane heights from the
+map to ``Record.metadata["geometry"]``. See ``docs/replay.md``.
+"""
+
+from __future__ import annotations
+
+import hashlib
+import os
+from dataclasses import replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.errors import InputFormatError
+from bench.records import ChannelInfo, Record
+from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
+from bench.replay.detect import FORMATS, detect_format
+from bench.replay.export import Channel, Export, Segment
+from bench.replay.segments import choose_segment
+from bench.replay.text import canonical_unit, parse_stamp
+from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
+
+__all__ = ["import_file", "read_export", "to_record"]
+
+#: what each format calls its stated sample interval
+INTERVAL_NAMES = {"signalexpress-text": "dt", "nicsv": "Interval", "tdms": "wf_increment"}
+#: longest run of identical extreme values that is still not called clipping
+CLIP_RUN = 3
+#: comment cells kept in the metadata (the count is always kept)
+MAX_COMMENTS = 200
+_ACCEL_UNITS = ("g", "m/s^2")
+
+
+def read_export(path: str | os.PathLike[str], *, fmt: str | None = None) -> Export:
+    """Read a lab export with the reader of its (detected or given) format.
+
+    Raises
+    ------
+    InputFormatError
+        If the file is missing, ``fmt`` is unknown, or the reader refuses the content.
+    """
+    from bench.replay.delimited import read_delimited
+    from bench.replay.lvm import read_lvm
+    from bench.replay.nicsv import read_nicsv
+    from bench.replay.signalexpress import read_signalexpress_csv, read_signalexpress_text
+    from bench.replay.tdms import read_tdms
+    from bench.replay.text import read_text
+
+    path = Path(path)
+    if not path.is_file():
+        raise InputFormatError(f"{path}: no such file")
+    if fmt is not None and fmt not in FORMATS:
+        raise InputFormatError(f"{path}: unknown format {fmt!r}; expected one of {', '.join(FORMATS)}")
+    name = fmt or detect_format(path)
+    if name == "tdms":
+        return read_tdms(path)
+    tf = read_text(path)
+    if not tf.lines:
+        raise InputFormatError(f"{path}: line 1: empty file")
+    if name in ("lvm", "lvm-noheader"):
+        return read_lvm(tf, fmt=name)
+    if name == "signalexpress-csv":
+        return read_signalexpress_csv(tf)
+    if name == "signalexpress-text":
+        return read_signalexpress_text(tf)
+    if name == "nicsv":
+        return read_nicsv(tf)
+    return read_delimited(tf)
+
+
+def import_file(
+    path: str | os.PathLike[str],
+    *,
+    channel_map: str | os.PathLike[str] | ChannelMap | None = None,
+    fmt: str | None = None,
+    rate: float | None = None,
+    segment: int | None = None,
+) -> Record:
+    """Read a LabVIEW/SignalExpress/NI CSV/TDMS/delimited export into a record (``source="import"``).
+
+    Parameters
+    ----------
+    path : path-like
+        The export; it is only read.
+    channel_map : path-like or ChannelMap, optional
+        TOML map naming the sensors, sensitivities and plane heights (``docs/channel-map.md``).
+    fmt : str, optional
+        Force a format (:data:`bench.replay.detect.FORMATS`) instead of detecting it.
+    rate : float, optional
+        Sample rate [Hz]; overrides the file's time axis (required when the file has none).
+    segment : int, optional
+        1-based segment to import; by default the first segment (with the compatible segments that
+        follow it joined), or the one holding the mapped columns.
+
+    Returns
+    -------
+    Record
+        Samples as in the file, shape (n_samples, n_channels), in each channel's unit.
+
+    Raises
+    ------
+    InputFormatError
+        One line naming the file, the line and the cause (see ``docs/replay.md``).
+    """
+    export = read_export(path, fmt=fmt)
+    cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
+    return to_record(export, channel_map=cmap, rate=rate, segment=segment)
+
+
+def _rate(
+    export: Export, seg: Segment, time: NDArray | None, report: TimeAxisReport | None, rate: float | None
+) -> tuple[RateEstimate, list[str]]:
+    warnings: list[str] = []
+    live = [ch for ch in seg.channels if ch.n_finite and ch.delta_x] or [
+        ch for ch in seg.channels if ch.delta_x
+    ]
+    step = None
+    if live and live[0].delta_x and live[0].delta_x > 0:
+        name = INTERVAL_NAMES.get(export.format, "Delta_X")
+        step = rate_from_step(live[0].delta_x, live[0].delta_x_text, name)
+    from_x = report.rate if report is not None else None
+    if rate is not None:
+        chosen = RateEstimate(rate, "--rate", rate, 0.0, False, f"{rate:.10g} Hz given by --rate")
+        for other in (from_x, step):
+            if other is not None and abs(other.estimate_hz - rate) > max(other.rel_tol, 1e-6) * rate:
+                warnings.append(f"--rate {rate:.10g} Hz overrides the file: {other.text}")
+    elif from_x is not None:
+        chosen = from_x
+        if step is not None and abs(step.estimate_hz - chosen.rate_hz) > step.rel_tol * chosen.rate_hz:
+            warnings.append(f"{step.source} disagrees with the X column: {step.text}; the X column is used")
+    elif step is not None:
+        chosen = step
+    else:
+        raise InputFormatError(
+            f"{export.path}: line {seg.first_line or 1}: no time axis (no X column, no stated interval); "
+            "give the sample rate with --rate"
+        )
+    return chosen, warnings
+
+
+def _clipping(values: NDArray, codes: NDArray | None) -> int:
+    """Samples at the range limit: codes at the integer type's ends, else flat tops at the extremes.
+
+    Without codes the range is unknown, so an extreme value counts as a limit only when it recurs
+    in at least two runs of ``CLIP_RUN`` or more samples (a saturated oscillation), not in one
+    plateau of a slow signal.
+    """
+    if codes is not None and np.issubdtype(codes.dtype, np.integer):
+        info = np.iinfo(codes.dtype)
+        return int(np.count_nonzero((codes == info.min) | (codes == info.max)))
+    v = values[~np.isnan(values)]
+    if v.size < 2 * CLIP_RUN or v.max() == v.min():
+        return 0
+    count = 0
+    for extreme in (v.max(), v.min()):
+        at = np.concatenate([[0], (v == extreme).astype(np.int8), [0]])
+        edges = np.flatnonzero(np.diff(at))
+        runs = edges[1::2] - edges[::2]
+        if np.count_nonzero(runs >= CLIP_RUN) >= 2:
+            count += int(np.count_nonzero(v == extreme))
+    return count
+
+
+def _unit(export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch: Channel) -> str:
+    unit = canonical_unit(ch.unit_label)
+    if spec is None or cmap is None:
+        return unit
+    here = f"column {ch.name!r} of {export.path}" + (f" (line {ch.line})" if ch.line else "")
+    if spec.unit is not None:
+        if unit in ("V", *_ACCEL_UNITS) and unit != spec.unit:
+            raise cmap.error(spec, f"unit = {spec.unit!r}, but {here} is labelled {ch.unit_label!r}")
+        unit = spec.unit
+    if spec.sensor is None:
+        return unit
+    if not unit:
+        if spec.sensitivity is None:
+            raise cmap.error(spec, f'{here} states no unit: give unit = "g" or "m/s^2", or a sensitivity')
+        return "V"
+    if unit == "V" and spec.sensitivity is None:
+        raise cmap.error(spec, f'{here} is in volts: sensor {spec.sensor!r} needs sensitivity = "100 mV/g"')
+    if unit in _ACCEL_UNITS and spec.sensitivity is not None:
+        raise cmap.error(spec, f"{here} is already in {unit}: remove the sensitivity")
+    if unit not in ("V", *_ACCEL_UNITS):
+        raise cmap.error(spec, f"{here} is in {unit!r}, not an acceleration (g, m/s^2) or a voltage (V)")
+    return unit
+
+
+def _channel_info(
+    export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch: Channel, clipped: int
+) -> ChannelInfo:
+    unit = _unit(export, cmap, spec, ch)
+    extra: dict[str, Any] = {
+        "column": ch.name,
+        "column_index": ch.index,
+        "unit_label": ch.unit_label,
+        "x0_s": ch.x0,
+        "delta_x_s": ch.delta_x,
+        "delta_x_text": ch.delta_x_text,
+        "start_datetime": ch.start_datetime,
+        "nan_samples": int(np.count_nonzero(np.isnan(ch.values))),
+    }
+    extra.update({f"header_{k}": v for k, v in ch.header.items()})
+    if spec is not None:
+        extra.update({"sensor": spec.sensor, "sign": spec.sign, "sensitivity_text": spec.sensitivity_text})
+    axis: tuple[float, float, float] | None = None
+    if spec is not None and spec.sensor:
+        # the sensing axis in tank axes; a sensor mounted the other way points along -x or -y
+        s = float(spec.sign)
+        axis = (s, 0.0, 0.0) if spec.sensor.endswith("-x") else (0.0, s, 0.0)
+    return ChannelInfo(
+        name=(spec.sensor if spec is not None and spec.sensor else ch.name),
+        unit=unit,
+        axis=axis,
+        sensitivity=None if spec is None else spec.sensitivity,
+        code_scale=ch.code_scale,
+        code_offset=ch.code_offset,
+        clipped=clipped,
+        extra={k: v for k, v in extra.items() if v is not None},
+    )
+
+
+def _unique(infos: list[ChannelInfo]) -> tuple[list[ChannelInfo], list[str]]:
+    seen: set[str] = set()
+    out, warnings = [], []
+    for info in infos:
+        name, n = info.name, 1
+        while name in seen:
+            name = f"{info.name} {n}"
+            n += 1
+        if name != info.name:
+            warnings.append(f"duplicate channel name {info.name!r} renamed {name!r}")
+            info = replace(info, name=name)
+        seen.add(name)
+        out.append(info)
+    return out, warnings
+
+
+def _file_facts(path: Path) -> dict[str, Any]:
+    digest = hashlib.sha256()
+    with path.open("rb") as f:
+        for block in iter(lambda: f.read(1 << 20), b""):
+            digest.update(block)
+    return {
+        "file": path.name,
+        "path": str(path.resolve()),
+        "sha256": digest.hexdigest(),
+        "size_bytes": path.stat().st_size,
+    }
+
+
+def to_record(
+    export: Export,
+    *,
+    channel_map: ChannelMap | None = None,
+    rate: float | None = None,
+    segment: int | None = None,
+) -> Record:
+    """Turn a read export into a record (see :func:`import_file` for the parameters and errors)."""
+    k, seg, warnings = choose_segment(export, channel_map, segment)
+    notes = list(export.notes) + list(seg.notes)
+    warnings = list(export.warnings) + list(seg.warnings) + warnings
+    time = seg.time
+    if time is None:
+        times = [ch.time for ch in seg.channels if ch.time is not None and ch.n_finite]
+        if times:
+            time = times[0]
+            if any(not np.array_equal(t, time, equal_nan=True) for t in times[1:]):
+                warnings.append("the channels' X columns differ; the first one sets the rate")
+    report = analyse_time(time, seg.lines, seg.time_resolution) if time is not None else None
+    chosen, rate_warnings = _rate(export, seg, time, report, rate)
+    warnings += rate_warnings
+    if report is not None and (w := report.warning()):
+        warnings.append(w)
+    specs = {} if channel_map is None else channel_map.resolve(seg.names, source=export.path)
+    infos = []
+    for i, ch in enumerate(seg.channels):
+        clipped = _clipping(ch.values, ch.codes)
+        n_nan = int(np.count_nonzero(np.isnan(ch.values)))
+        if not ch.n_finite:
+            warnings.append(f"channel {ch.name!r} holds no samples (every cell empty)")
+        elif n_nan:
+            warnings.append(f"channel {ch.name!r}: {n_nan} of {ch.values.size} samples are empty or NaN")
+        if clipped:
+            warnings.append(
+                f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)"
+            )
+        infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped))
+    infos, renamed = _unique(infos)
+    warnings += renamed
+    if channel_map is not None:
+        mapped = {s.sensor for s in specs.values() if s.sensor}
+        missing = [s for s in ("bottom-x", "bottom-y", "top-x", "top-y") if s not in mapped]
+        if missing:
+            notes.append(f"the channel map names no column for {', '.join(missing)}")
+    data = np.column_stack([ch.values for ch in seg.channels])
+    codes = None
+    if all(ch.codes is not None for ch in seg.channels):
+        codes = np.column_stack([ch.codes for ch in seg.channels if ch.codes is not None])
+    finite_t = None if time is None else time[~np.isnan(time)]
+    first = seg.channels[0]
+    start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (first.x0 or 0.0)
+    start_dt = next((ch.start_datetime for ch in seg.channels if ch.start_datetime), "")
+    if not start_dt and any(
+        parse_stamp(ch.header.get("Date", ""), ch.header.get("Time", ""))[1] for ch in seg.channels
+    ):
+        notes.append(
+            "the file's start date/time is LabVIEW's 1904 epoch in local time (t0 not set); "
+            "start_datetime left empty"
+        )
+    axis: dict[str, Any] = {"source": "X column" if time is not None else chosen.source}
+    if report is not None:
+        axis.update(report.to_dict())
+        if report.uniform and finite_t is not None:
+            nominal = finite_t[0] + np.arange(finite_t.size) / chosen.rate_hz
+            axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(finite_t - nominal)))
+    meta: dict[str, Any] = {
+        **_file_facts(export.path),
+        "format": export.format,
+        "format_description": FORMATS.get(export.format, ""),
+        "segment": seg.label,
+        "segment_index": k + 1,
+        "segments_in_file": len(export.segments),
+        "rows": seg.n_rows,
+        "first_line": seg.first_line,
+        "rate": chosen.to_dict(),
+        "time_axis": axis,
+        "header": dict(seg.file_header or export.header),
+        "segment_header": dict(seg.header),
+        "comments": list(seg.comments[:MAX_COMMENTS]),
+        "n_comments": len(seg.comments),
+        "channel_map": "" if channel_map is None else str(channel_map.path),
+        "notes": notes,
+        "warnings": warnings,
+    }
+    metadata: dict[str, Any] = {"import": meta}
+    if channel_map is not None and channel_map.geometry:
+        metadata["geometry"] = dict(channel_map.geometry)
+    return Record(
+        data=data,
+        channels=tuple(infos),
+        sample_rate=chosen.rate_hz,
+        source="import",
+        start_time=start_time,
+        start_datetime=start_dt,
+        codes=codes,
+        metadata=metadata,
+    )

@@ -1,0 +1,401 @@
+"""Reader of LabVIEW Measurement Files (``.lvm``), tolerant of what LabVIEW and SignalExpress write.
+
+Follows NI's "Specification for the LabVIEW Measurement File (.lvm)" (ni.com/tutorial/4139): a file
+header (``LabVIEW Measurement`` ... ``***End_of_Header***``), then segments, each a segment header
+(``Channels``, ``Samples``, ``Date``, ``Time``, ``Y_Unit_Label``, ``X0``, ``Delta_X``, one cell per
+channel) and a table under the column line ``X_Value<sep>name...<sep>Comment``. Also read: files
+whose headers were stripped (the first line is the column line), ``Tab``/``Comma``/other separators,
+a decimal comma in data, header numbers and times, a missing ``Decimal_Separator`` (Writer_Version
+0.92), ``X_Columns`` No/One/Multi (and X values present although ``No``), a ``Notes`` line, several
+segments, a file header repeated by a second session, one-header-only appends after a blank line,
+``Samples`` that disagrees with the rows (the rows win), the Comment column, ``***Start_Special***``
+blocks, empty cells (NaN), and ``X0`` written as an absolute time string (SignalExpress).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field, replace
+from pathlib import Path
+
+import numpy as np
+
+from bench.errors import InputFormatError
+from bench.replay.export import Channel, Export, Segment, split_by_time_base
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
+from bench.replay.timeaxis import check_forward, print_resolution
+
+__all__ = ["SEGMENT_TAGS", "read_lvm"]
+
+MAGIC = "LabVIEW Measurement"
+END = "***End_of_Header***"
+#: tags that may open a segment header
+SEGMENT_TAGS = frozenset(
+    {"Notes", "Test_Name", "Test_Numbers", "Test_Series", "UUT_M/N", "UUT_Name", "UUT_S/N", "Channels"}
+    | {"Samples", "Date", "Time", "Y_Unit_Label", "X_Dimension", "X0", "Delta_X", "X_Unit_Label"}
+    | {"Y_Dimension"}
+)
+_SEPARATORS = {"Tab": "\t", "Comma": ",", "Semicolon": ";", "Space": " "}
+_UNESCAPES = {"\\\\": "\\", "\\09": "\t", "\\2C": ",", "\\0D": "\r", "\\0A": "\n"}
+
+
+@dataclass
+class _State:
+    """Mutable state while reading one file."""
+
+    tf: TextFile
+    sep: str
+    decimal: str | None = None
+    file_header: dict[str, str] = field(default_factory=dict)
+    first_header: dict[str, str] = field(default_factory=dict)
+    segments: list[Segment] = field(default_factory=list)
+    notes: list[str] = field(default_factory=list)
+    layout: _Layout | None = None
+
+    @property
+    def path(self) -> Path:
+        return self.tf.path
+
+
+def _cells(line: str, sep: str) -> list[str]:
+    return line.split(sep)
+
+
+def _blank(line: str, sep: str) -> bool:
+    return not line.replace(sep, "").strip()
+
+
+def _sniff_separator(lines: list[str]) -> str:
+    first = lines[0] if lines else ""
+    if first.startswith(MAGIC) and len(first) > len(MAGIC):
+        return first[len(MAGIC)]  # the magic line ends with the separator
+    for line in lines[:30]:
+        head = line.split("\t", 1)[0].split(",", 1)[0]
+        if head == "Separator":
+            value = line[len("Separator") + 1 :].strip("\t,; ")
+            return _SEPARATORS.get(value, value[:1] or "\t")
+    return "," if "," in first and "\t" not in first else "\t"
+
+
+def _file_header(st: _State, i: int) -> int:
+    """Read a file header starting at line index ``i``; return the index after its end tag."""
+    header: dict[str, str] = {}
+    start = i
+    n = len(st.tf.lines)
+    i += 1
+    while i < n:
+        cells = _cells(st.tf.lines[i], st.sep)
+        if cells[0] == END:
+            break
+        if cells[0]:
+            header[cells[0]] = st.sep.join(cells[1:]).rstrip(st.sep).strip()
+        i += 1
+    else:
+        raise InputFormatError(f"{st.path}: line {start + 1}: file header has no {END} line")
+    if header.get("Separator") and _SEPARATORS.get(header["Separator"], header["Separator"]) != st.sep:
+        raise InputFormatError(
+            f"{st.path}: line {start + 1}: Separator {header['Separator']!r} but the lines are split by "
+            f"{st.sep!r}"
+        )
+    if not st.first_header:
+        st.first_header = header
+    else:
+        st.notes.append(f"file header repeated at line {start + 1} (a later session appended)")
+    st.file_header = header
+    declared = header.get("Decimal_Separator")
+    st.decimal = declared if declared in (".", ",") else None
+    return i + 1
+
+
+@dataclass(frozen=True)
+class _Layout:
+    """The column line of a segment: which cells are X values, channels and the comment."""
+
+    rows: dict[str, list[str]]
+    names: list[str]
+    chan_cols: list[int]
+    x_cols: list[int]
+    comment_col: int | None
+    column_line: int
+    header_line: int
+
+    @property
+    def width(self) -> int:
+        return max(self.chan_cols, default=0) + 1
+
+
+def _segment(st: _State, i: int) -> int:
+    """Read a segment (header, column line, rows) from line index ``i``; return the next index."""
+    lines = st.tf.lines
+    n = len(lines)
+    rows: dict[str, list[str]] = {}
+    start = i
+    if _cells(lines[i], st.sep)[0] != "X_Value":
+        while i < n and _cells(lines[i], st.sep)[0] != END:
+            cells = _cells(lines[i], st.sep)
+            if cells[0]:
+                rows[cells[0]] = cells
+            i += 1
+        if i >= n:
+            raise InputFormatError(f"{st.path}: line {start + 1}: segment header has no {END} line")
+        i += 1
+        while i < n and _blank(lines[i], st.sep):
+            i += 1
+    if i >= n or _cells(lines[i], st.sep)[0] != "X_Value":
+        where = i + 1 if i < n else n
+        raise InputFormatError(f"{st.path}: line {where}: expected the column line 'X_Value...' here")
+    names = _cells(lines[i], st.sep)
+    while names and names[-1] == "":
+        names.pop()
+    comment_col = len(names) - 1 if names and names[-1] == "Comment" else None
+    cols = [c for c in range(len(names)) if c != comment_col]
+    layout = _Layout(
+        rows=rows,
+        names=names,
+        chan_cols=[c for c in cols if names[c] != "X_Value"],
+        x_cols=[c for c in cols if names[c] == "X_Value"],
+        comment_col=comment_col,
+        column_line=i + 1,
+        header_line=start + 1,
+    )
+    if not layout.chan_cols:
+        raise InputFormatError(f"{st.path}: line {i + 1}: the column line names no channel")
+    st.layout = layout
+    return _rows(st, i + 1, layout, appended=False)
+
+
+def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
+    """Read the data rows of a segment from line index ``i``; return the index after them."""
+    lines = st.tf.lines
+    n = len(lines)
+    width = layout.width
+    first = i
+    table: list[list[str]] = []
+    row_lines: list[int] = []
+    comments: list[str] = []
+    while i < n:
+        line = lines[i]
+        if _blank(line, st.sep):
+            break
+        cells = _cells(line, st.sep)
+        head = cells[0]
+        if head in (MAGIC, END, "***Start_Special***", "X_Value") or head in SEGMENT_TAGS:
+            break
+        if len(cells) < width:
+            raise InputFormatError(
+                f"{st.path}: line {i + 1}: ragged row: {len(cells)} cells where the column line "
+                f"(line {layout.column_line}) has {width}"
+            )
+        extra = cells[width:]
+        if layout.comment_col is not None and extra and extra[0]:
+            text = extra[0]
+            for k, v in _UNESCAPES.items():
+                text = text.replace(k, v)
+            comments.append(f"line {i + 1}: {text}")
+            extra = extra[1:]
+        if any(c.strip() for c in extra):
+            raise InputFormatError(
+                f"{st.path}: line {i + 1}: ragged row: {len(cells)} cells where the column line "
+                f"(line {layout.column_line}) has {width}"
+                f"{' + Comment' if layout.comment_col is not None else ''}"
+            )
+        table.append(cells[:width])
+        row_lines.append(i + 1)
+        i += 1
+    if not table:
+        raise InputFormatError(f"{st.path}: line {layout.column_line}: column line with no data rows")
+    notes: list[str] = []
+    cols = layout.chan_cols + layout.x_cols
+    sample = [c for row in table[:200] for c in (row[k] for k in cols) if c]
+    decimal = "." if st.sep == "," else sniff_decimal(sample, st.decimal)
+    if st.decimal is not None and decimal != st.decimal:
+        notes.append(
+            f"Decimal_Separator says {st.decimal!r} but the data use {decimal!r}; read as {decimal!r}"
+        )
+    elif st.decimal is None:
+        notes.append(f"no Decimal_Separator line; data decimal sniffed as {decimal!r}")
+    if appended:
+        notes.append(
+            f"rows at lines {first + 1}-{i} follow a blank line without a header: appended with the "
+            f"layout of the column line at line {layout.column_line}"
+        )
+    values = _parse_table(st, table, row_lines, decimal, layout.names)
+    seg = _build_segment(st, layout, values, row_lines, table)
+    if not appended:
+        notes += _header_notes(layout.rows, seg, layout.header_line)
+    seg = replace(
+        seg,
+        label=f"segment {len(st.segments) + 1}",
+        header={k: st.sep.join(v[1:]).rstrip(st.sep) for k, v in layout.rows.items()},
+        file_header=dict(st.file_header),
+        comments=tuple(comments),
+        notes=tuple(notes),
+    )
+    st.segments.extend(split_by_time_base(seg))
+    return i
+
+
+def _parse_table(
+    st: _State, table: list[list[str]], row_lines: list[int], decimal: str, names: list[str]
+) -> np.ndarray:
+    out = np.empty((len(table), len(table[0])), dtype=float)
+    for r, row in enumerate(table):
+        try:
+            if decimal == ",":
+                out[r] = [float(c.replace(",", ".")) if c.strip() else NAN for c in row]
+            else:
+                out[r] = [float(c) if c.strip() else NAN for c in row]
+        except ValueError:
+            for c, cell in enumerate(row):
+                try:
+                    cell_number(cell, decimal)
+                except ValueError:
+                    name = names[c] if c < len(names) else f"#{c}"
+                    raise InputFormatError(
+                        f"{st.path}: line {row_lines[r]}: column {c + 1} ({name!r}): text {cell!r} in a "
+                        "numeric cell"
+                    ) from None
+            raise  # pragma: no cover - the loop always finds the bad cell
+    return out
+
+
+def _header_value(rows: dict[str, list[str]], tag: str, col: int) -> str:
+    cells = rows.get(tag)
+    if cells is None or col >= len(cells):
+        return ""
+    return cells[col].strip()
+
+
+def _header_number(text: str) -> float | None:
+    try:
+        value = cell_number(text, ",")
+    except ValueError:
+        return None
+    return None if np.isnan(value) else value
+
+
+def _build_segment(
+    st: _State, layout: _Layout, values: np.ndarray, row_lines: list[int], table: list[list[str]]
+) -> Segment:
+    rows, names, chan_cols, x_cols = layout.rows, layout.names, layout.chan_cols, layout.x_cols
+    lines_arr = np.asarray(row_lines, dtype=np.int64)
+    x_texts = [row[c] for row in table[:50] for c in x_cols if row[c]]
+    resolution = print_resolution(x_texts)
+    shared_time = None
+    x_of: dict[int, int] = {}
+    for c in chan_cols:
+        before = [x for x in x_cols if x < c]
+        if before:
+            x_of[c] = before[-1]
+    multi = len(x_cols) > 1
+    if not multi and x_cols:
+        col = x_cols[0]
+        if np.any(~np.isnan(values[:, col])):
+            shared_time = values[:, col]
+            check_forward(shared_time, lines_arr, st.path, what="X_Value")
+    channels = []
+    for k, c in enumerate(chan_cols):
+        time = None
+        if multi and c in x_of and np.any(~np.isnan(values[:, x_of[c]])):
+            time = values[:, x_of[c]]
+            check_forward(time, lines_arr, st.path, what=f"X_Value of {names[c]!r}")
+        header = {tag: _header_value(rows, tag, c) for tag in rows if tag not in ("Notes", "Channels")}
+        header = {t: v for t, v in header.items() if v}
+        x0_text = header.get("X0", "")
+        x0 = _header_number(x0_text)
+        start, unset = parse_stamp(header.get("Date", ""), header.get("Time", ""))
+        if x0 is None and x0_text:
+            stamp, _ = parse_stamp(x0_text)  # SignalExpress: X0 is an absolute time string
+            start = stamp or start
+            unset = False
+        dx_text = header.get("Delta_X", "")
+        channels.append(
+            Channel(
+                name=names[c],
+                values=values[:, c].copy(),
+                unit_label=header.get("Y_Unit_Label", ""),
+                time=None if time is None else time.copy(),
+                x0=x0,
+                delta_x=_header_number(dx_text),
+                delta_x_text=dx_text,
+                start_datetime="" if unset else start,
+                index=k,
+                line=layout.column_line,
+                header=header,
+            )
+        )
+    return Segment(channels=tuple(channels), time=shared_time, time_resolution=resolution, lines=lines_arr)
+
+
+def _header_notes(rows: dict[str, list[str]], seg: Segment, start: int) -> list[str]:
+    notes = []
+    declared = rows.get("Channels")
+    if declared and declared[1:2] and declared[1].strip().isdigit() and int(declared[1]) != len(seg.channels):
+        notes.append(f"Channels says {declared[1]} but the column line names {len(seg.channels)}")
+    samples = {ch.header.get("Samples", "") for ch in seg.channels if ch.n_finite}
+    for s in samples:
+        if s.isdigit() and int(s) != seg.n_rows:
+            notes.append(f"Samples says {s} but the segment holds {seg.n_rows} rows; the rows are taken")
+            break
+    x0s = [ch.header.get("X0", "") for ch in seg.channels]
+    if any(x and _header_number(x) is None for x in x0s):
+        notes.append("X0 is an absolute time string (SignalExpress), used as the start time")
+    if not rows:
+        notes.append(f"no segment header before the column line (line {start}): headers stripped")
+    return notes
+
+
+def _continuation(st: _State, i: int) -> int:
+    """Bare rows after a blank line: a one-header-only append, read with the previous layout."""
+    if st.layout is None:
+        raise InputFormatError(f"{st.path}: line {i + 1}: data row before any column line")
+    return _rows(st, i, st.layout, appended=True)
+
+
+def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
+    """Read an LVM file (full, header-stripped, or a SignalExpress header block) into an :class:`Export`.
+
+    Raises
+    ------
+    InputFormatError
+        Naming the file, the line and the cause: a header without its end tag, a missing column
+        line, ragged rows, text in numeric cells, a time axis that goes backwards, no data rows.
+    """
+    lines = tf.lines
+    st = _State(tf=tf, sep=_sniff_separator(lines))
+    i, n = 0, len(lines)
+    while i < n:
+        line = lines[i]
+        if _blank(line, st.sep):
+            i += 1
+            continue
+        head = _cells(line, st.sep)[0]
+        if head == MAGIC:
+            i = _file_header(st, i)
+        elif head == "***Start_Special***":
+            end = next((j for j in range(i, n) if lines[j].startswith("***End_Special***")), None)
+            if end is None:
+                raise InputFormatError(f"{st.path}: line {i + 1}: ***Start_Special*** without its end")
+            st.notes.append(f"special block at lines {i + 1}-{end + 1} skipped")
+            i = end + 1
+        elif head in SEGMENT_TAGS or head == "X_Value":
+            i = _segment(st, i)
+        elif head == END:
+            raise InputFormatError(f"{st.path}: line {i + 1}: {END} without a header before it")
+        else:
+            try:
+                cell_number(head or _cells(line, st.sep)[1], ",")
+            except (ValueError, IndexError):
+                raise InputFormatError(
+                    f"{st.path}: line {i + 1}: unexpected {head!r}: not an LVM tag, column line or data row"
+                ) from None
+            i = _continuation(st, i)
+    if not st.segments:
+        raise InputFormatError(f"{st.path}: line {n}: no segment with data (no 'X_Value' column line)")
+    notes = list(tf.notes)
+    notes.append(f"line ends {tf.newline}, separator {'Tab' if st.sep == chr(9) else repr(st.sep)}")
+    if st.first_header.get("Writer_Version"):
+        notes.append(f"Writer_Version {st.first_header['Writer_Version']}")
+    notes += st.notes
+    return Export(
+        path=tf.path, format=fmt, segments=tuple(st.segments), header=st.first_header, notes=tuple(notes)
+    )

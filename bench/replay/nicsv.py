@@ -1,0 +1,129 @@
+"""Reader of NI waveform CSV exports with ``Timestamp``/``Interval``/``Channel name``/``Unit`` rows.
+
+The layout (LabVIEW NXG / DAQExpress style) gives every channel two columns, its relative time and
+its value, under four header rows that repeat ``tag,value`` per channel::
+
+    Timestamp,2/7/2024 3:58:30 PM,Timestamp,2/7/2024 3:58:30 PM
+    Interval,0.0001,Interval,0.0001
+    Channel name,"Frame",Channel name,"Button"
+    Unit,"V",Unit,"V"
+    0,0.13845624891109765,0,0.025044171372428536
+
+Names may be quoted; values are full-precision doubles; channels may end early (empty pairs) and
+may differ in interval, in which case they form separate segments (one per time base).
+"""
+
+from __future__ import annotations
+
+import csv
+
+import numpy as np
+
+from bench.errors import InputFormatError
+from bench.replay.export import Channel, Export, Segment, split_by_time_base
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp
+from bench.replay.timeaxis import check_forward, print_resolution
+
+__all__ = ["HEADER_TAGS", "read_nicsv"]
+
+#: the four header rows, in order
+HEADER_TAGS = ("Timestamp", "Interval", "Channel name", "Unit")
+
+
+def _split(line: str, delimiter: str) -> list[str]:
+    return next(csv.reader([line], delimiter=delimiter))
+
+
+def read_nicsv(tf: TextFile) -> Export:
+    """Read an NI waveform CSV (time and value column per channel) into an :class:`Export`.
+
+    Raises
+    ------
+    InputFormatError
+        Naming file, line and cause: header rows missing or out of order, ragged rows, text in a
+        numeric cell, a channel's time going backwards.
+    """
+    path, lines = tf.path, tf.lines
+    delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
+    header: list[list[str]] = []
+    for k, tag in enumerate(HEADER_TAGS):
+        cells = _split(lines[k], delimiter) if k < len(lines) else []
+        while cells and not cells[-1].strip():
+            cells.pop()
+        if not cells or cells[0].strip() != tag or len(cells) % 2:
+            raise InputFormatError(
+                f"{path}: line {k + 1}: expected the header row '{tag},<value>,...' (one pair per channel)"
+            )
+        header.append(cells)
+    n_ch = len(header[0]) // 2
+    if any(len(h) // 2 != n_ch for h in header):
+        raise InputFormatError(f"{path}: line 1: the four header rows name different numbers of channels")
+    width = 2 * n_ch
+    cols: list[list[float]] = [[] for _ in range(width)]
+    row_lines: list[int] = []
+    time_texts: list[str] = []
+    for j in range(len(HEADER_TAGS), len(lines)):
+        line = lines[j]
+        if not line.strip():
+            continue
+        cells = _split(line, delimiter)
+        while len(cells) > width and not cells[-1].strip():
+            cells.pop()
+        if len(cells) != width:
+            raise InputFormatError(
+                f"{path}: line {j + 1}: ragged row: {len(cells)} cells, expected {width} (time and value "
+                f"for {n_ch} channels)"
+            )
+        for c, cell in enumerate(cells):
+            try:
+                cols[c].append(cell_number(cell) if cell.strip() else NAN)
+            except ValueError:
+                name = header[2][2 * (c // 2) + 1]
+                raise InputFormatError(
+                    f"{path}: line {j + 1}: column {c + 1} ({name!r}): text {cell!r} in a numeric cell"
+                ) from None
+        if len(time_texts) < 100:
+            time_texts += [c for c in cells[::2] if c.strip()]
+        row_lines.append(j + 1)
+    if not row_lines:
+        raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")
+    lines_arr = np.asarray(row_lines, dtype=np.int64)
+    channels = []
+    for k in range(n_ch):
+        time = np.asarray(cols[2 * k])
+        values = np.asarray(cols[2 * k + 1])
+        live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
+        n = int(live[-1]) + 1 if live.size else 0
+        name = header[2][2 * k + 1].strip()
+        check_forward(time[:n], lines_arr, path, what=f"time of {name!r}")
+        interval = header[1][2 * k + 1].strip()
+        try:
+            dx: float | None = cell_number(interval)
+        except ValueError:
+            dx = None
+        stamp_text = header[0][2 * k + 1].strip()
+        start, unset = parse_stamp(stamp_text)
+        channels.append(
+            Channel(
+                name=name,
+                values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
+                unit_label=header[3][2 * k + 1].strip(),
+                time=time,
+                x0=float(time[0]) if n else None,
+                delta_x=dx,
+                delta_x_text=interval,
+                start_datetime="" if unset else start,
+                index=k,
+                line=3,
+                header={"Timestamp": stamp_text, "Interval": interval, "samples_in_file": str(n)},
+            )
+        )
+    resolution = print_resolution(time_texts)
+    seg = Segment(channels=tuple(channels), lines=lines_arr, time_resolution=resolution)
+    parts = split_by_time_base(seg)
+    notes = (
+        *tf.notes,
+        f"line ends {tf.newline}, delimiter {delimiter!r}",
+        f"{n_ch} channels, a time column each",
+    )
+    return Export(path=path, format="nicsv", segments=tuple(parts), notes=notes)

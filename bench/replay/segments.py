@@ -1,0 +1,145 @@
+"""Which segments of an export make the record: choose one, or join the compatible ones that follow.
+
+A record has one rate. Files with several segments (LVM segments and appended sessions, TDMS groups,
+channels of different intervals) are imported one time base at a time: by default the first segment
+with data, joined with the following segments while they continue it (same channels, units and
+interval, time going forward), or the segment that holds the mapped columns, or ``--segment N``.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.errors import InputFormatError
+from bench.replay.channelmap import ChannelMap
+from bench.replay.export import Channel, Export, Segment
+
+__all__ = ["choose_segment"]
+
+
+def _compatible(a: Segment, b: Segment) -> bool:
+    same = a.names == b.names and all(
+        x.unit_label == y.unit_label and x.delta_x_text == y.delta_x_text and x.delta_x == y.delta_x
+        for x, y in zip(a.channels, b.channels, strict=True)
+    )
+    if not same or (a.time is None) != (b.time is None):
+        return False
+    if a.time is not None and b.time is not None:
+        ta, tb = a.time[~np.isnan(a.time)], b.time[~np.isnan(b.time)]
+        return bool(ta.size and tb.size and tb[0] > ta[-1])
+    return True
+
+
+def _join(parts: list[Segment]) -> Segment:
+    if len(parts) == 1:
+        return parts[0]
+    first = parts[0]
+    channels = tuple(
+        replace(
+            ch,
+            values=np.concatenate([p.channels[k].values for p in parts]),
+            time=None if ch.time is None else np.concatenate([_time(p.channels[k]) for p in parts]),
+        )
+        for k, ch in enumerate(first.channels)
+    )
+    lines = None if first.lines is None else np.concatenate([_lines(p) for p in parts])
+    return replace(
+        first,
+        channels=channels,
+        time=None if first.time is None else np.concatenate([_shared(p) for p in parts]),
+        lines=lines,
+        label=f"{first.label} to {parts[-1].label.split(',')[0]} (joined)",
+        comments=tuple(c for p in parts for c in p.comments),
+        notes=tuple(n for p in parts for n in p.notes),
+        warnings=tuple(w for p in parts for w in p.warnings),
+    )
+
+
+def _time(ch: Channel) -> NDArray:
+    assert ch.time is not None
+    return ch.time
+
+
+def _shared(seg: Segment) -> NDArray:
+    assert seg.time is not None
+    return seg.time
+
+
+def _lines(seg: Segment) -> NDArray:
+    return np.zeros(seg.n_rows, dtype=np.int64) if seg.lines is None else seg.lines
+
+
+def choose_segment(
+    export: Export, cmap: ChannelMap | None, segment: int | None
+) -> tuple[int, Segment, list[str]]:
+    """The segment to import: ``(index of its first part, the segment, warnings)``.
+
+    ``segment`` (1-based) picks one; else, with a map, the first segment holding every mapped
+    column; else the first segment with data. Without ``segment``, the compatible segments that
+    follow are joined (same channels, units and interval, time going forward).
+
+    Raises
+    ------
+    InputFormatError
+        If ``segment`` is out of range, a mapped column is absent, or mapped columns sit in
+        segments of different time bases.
+    """
+    segs = export.segments
+    labels = "; ".join(
+        f"{k + 1}: {s.label} ({len(s.channels)} ch, {s.n_rows} rows)" for k, s in enumerate(segs)
+    )
+    if segment is not None:
+        if not 1 <= segment <= len(segs):
+            raise InputFormatError(
+                f"{export.path}: --segment {segment}: the file has {len(segs)} segment(s): {labels}"
+            )
+        k = segment - 1
+        left = len(segs) - 1
+        return k, segs[k], [f"imported segment {segment} of {len(segs)} ({labels})"] if left else []
+    if cmap is not None:
+        errors: list[InputFormatError] = []
+        for k, seg in enumerate(segs):
+            try:
+                cmap.resolve(seg.names, source=export.path)
+            except InputFormatError as err:
+                errors.append(err)
+                continue
+            start = k
+            break
+        else:
+            _mixed_rates(export, cmap)
+            raise errors[0]
+    else:
+        start = next((k for k, s in enumerate(segs) if any(ch.n_finite for ch in s.channels)), 0)
+    parts = [segs[start]]
+    for seg in segs[start + 1 :]:
+        if not _compatible(parts[-1], seg):
+            break
+        parts.append(seg)
+    warnings = []
+    if len(parts) < len(segs):
+        warnings.append(
+            f"the file has {len(segs)} segments; imported {parts[0].label}"
+            f"{f' to {parts[-1].label}' if len(parts) > 1 else ''} (choose another with --segment N): "
+            f"{labels}"
+        )
+    return start, _join(parts), warnings
+
+
+def _mixed_rates(export: Export, cmap: ChannelMap) -> None:
+    """Raise when the mapped columns exist, but in different segments (rates / time bases)."""
+    where: dict[str, str] = {}
+    for spec in cmap.channels:
+        for seg in export.segments:
+            if spec.column in seg.names:
+                where[spec.column] = seg.label
+                break
+    if len(where) == len(cmap.channels) and len(set(where.values())) > 1:
+        listed = ", ".join(f"{c!r} in {s}" for c, s in where.items())
+        raise InputFormatError(
+            f"{cmap.path}: line {cmap.channels[0].line}: the mapped channels have different rates or time "
+            f"bases in {export.path} ({listed}); one orbit needs one rate: map one segment, or use --segment"
+        )

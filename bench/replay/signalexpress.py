@@ -1,0 +1,149 @@
+"""Readers of LabVIEW SignalExpress exports that are not plain LVM files.
+
+Two layouts, both seen in real SignalExpress output (jrbrodie77/AccelAnalysis):
+
+* the CSV export: an LVM segment header block (``Date``, ``Time``, ``Y_Unit_Label``, ``X_Dimension``,
+  ``X0``, ``Delta_X``, ``***End_of_Header***``) without the ``LabVIEW Measurement`` file header, comma
+  separated, two-digit years, then ``X_Value,<names>`` and the rows (read by :mod:`bench.replay.lvm`);
+* the text export: ``channel names:`` / ``start times:`` / ``dt:`` / ``data:`` blocks, one line per
+  item (tab separated when there are several channels), then one row of values per line.
+
+(The SignalExpress LVM whose ``X0`` is an absolute time string is an LVM file, read by
+:mod:`bench.replay.lvm`.)
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from bench.errors import InputFormatError
+from bench.replay.export import Channel, Export, Segment
+from bench.replay.lvm import read_lvm
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
+
+__all__ = ["TEXT_BLOCKS", "read_signalexpress_csv", "read_signalexpress_text"]
+
+#: the block titles of the text export, in order
+TEXT_BLOCKS = ("channel names:", "start times:", "dt:", "data:")
+
+
+def read_signalexpress_csv(tf: TextFile) -> Export:
+    """Read a SignalExpress CSV export (an LVM segment without the file header)."""
+    export = read_lvm(tf, fmt="signalexpress-csv")
+    return Export(
+        path=export.path,
+        format=export.format,
+        segments=export.segments,
+        header=export.header,
+        notes=(*export.notes, "SignalExpress header block without the 'LabVIEW Measurement' file header"),
+        warnings=export.warnings,
+    )
+
+
+def read_signalexpress_text(tf: TextFile) -> Export:
+    """Read a SignalExpress text export (``channel names:`` ... ``data:`` then one row per line).
+
+    Raises
+    ------
+    InputFormatError
+        Naming file, line and cause: a block title missing or out of order, a ``dt`` that is not a
+        positive number, a row with the wrong number of cells, text in a numeric cell.
+    """
+    path, lines = tf.path, tf.lines
+    values: dict[str, list[str]] = {}
+    i = 0
+    for title in TEXT_BLOCKS:
+        while i < len(lines) and not lines[i].strip():
+            i += 1
+        if i >= len(lines) or lines[i].strip().lower() != title:
+            found = lines[i].strip() if i < len(lines) else "end of file"
+            raise InputFormatError(
+                f"{path}: line {min(i + 1, len(lines))}: expected {title!r}, found {found!r}"
+            )
+        i += 1
+        if title != "data:":
+            if i >= len(lines):
+                raise InputFormatError(f"{path}: line {i}: {title!r} has no value line")
+            values[title] = [c.strip() for c in lines[i].split("\t")]
+            i += 1
+    names = [n for n in values["channel names:"] if n] or ["#0"]
+    n_ch = len(names)
+    dts = values["dt:"]
+    starts = values["start times:"]
+    data_start = i
+    rows: list[list[str]] = []
+    row_lines: list[int] = []
+    for j in range(i, len(lines)):
+        line = lines[j]
+        if not line.strip():
+            continue
+        cells = line.split("\t")
+        while len(cells) > n_ch and not cells[-1].strip():
+            cells.pop()
+        if len(cells) != n_ch:
+            raise InputFormatError(
+                f"{path}: line {j + 1}: ragged row: {len(cells)} cells for {n_ch} channel(s)"
+            )
+        rows.append(cells)
+        row_lines.append(j + 1)
+    if not rows:
+        raise InputFormatError(f"{path}: line {data_start}: 'data:' is followed by no values")
+    decimal = sniff_decimal([c for r in rows[:200] for c in r])
+    table = np.empty((len(rows), n_ch))
+    for r, cells in enumerate(rows):
+        for c, cell in enumerate(cells):
+            try:
+                table[r, c] = cell_number(cell, decimal) if cell.strip() else NAN
+            except ValueError:
+                raise InputFormatError(
+                    f"{path}: line {row_lines[r]}: text {cell!r} in a numeric cell (channel {names[c]!r})"
+                ) from None
+    channels = []
+    for k, name in enumerate(names):
+        dt_text = dts[k] if k < len(dts) else dts[0]
+        try:
+            dt = cell_number(dt_text, decimal)
+        except ValueError:
+            dt = NAN
+        if not dt > 0:
+            raise InputFormatError(f"{path}: line 6: dt {dt_text!r} is not a positive number of seconds")
+        start_text = starts[k] if k < len(starts) else starts[0]
+        start, unset = parse_stamp(start_text)
+        channels.append(
+            Channel(
+                name=name,
+                values=table[:, k].copy(),
+                unit_label=_unit_from_name(name),
+                delta_x=dt,
+                delta_x_text=dt_text,
+                start_datetime="" if unset else start,
+                index=k,
+                line=2,
+                header={"channel name": name, "start time": start_text, "dt": dt_text},
+            )
+        )
+    seg_notes = [f"values from line {data_start + 1}, decimal {decimal!r}"]
+    if any(ch.unit_label for ch in channels):
+        seg_notes.append(
+            "unit taken from the quantity in the channel name "
+            "(SignalExpress: Acceleration in g, Voltage in V)"
+        )
+    seg = Segment(
+        channels=tuple(channels), lines=np.asarray(row_lines, dtype=np.int64), notes=tuple(seg_notes)
+    )
+    notes = (
+        *tf.notes,
+        f"line ends {tf.newline}",
+        "SignalExpress text export (channel names:/start times:/dt:/data:)",
+    )
+    return Export(path=path, format="signalexpress-text", segments=(seg,), notes=notes)
+
+
+def _unit_from_name(name: str) -> str:
+    """SignalExpress names read ``<step> - <quantity> - <channel>``: Acceleration means g, Voltage V."""
+    parts = [p.strip().lower() for p in name.split(" - ")]
+    if "voltage" in parts:
+        return "Volts"
+    if "acceleration" in parts:
+        return "Acceleration (g)"
+    return ""

@@ -1,0 +1,180 @@
+"""Reader of NI TDMS files (binary) through npTDMS, including DAQmx raw data with its scaling.
+
+Each TDMS group is a segment, split further when its channels differ in ``wf_increment`` or length.
+Values are npTDMS's scaled float64 (volts for DAQmx voltage channels). For DAQmx raw data scaled by
+a single linear scale (``NI_Scale[n]_Scale_Type = Linear``), the raw integer codes are kept too,
+with ``code_scale`` = slope and ``code_offset`` = intercept, and the scaled values are checked to
+equal ``codes * slope + intercept`` exactly. ``wf_start_time`` is UTC; 1904-01-01 means unset.
+"""
+
+from __future__ import annotations
+
+import logging
+from collections.abc import Mapping
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from bench.errors import InputFormatError
+from bench.replay.export import Channel, Export, Segment, split_by_time_base
+
+__all__ = ["TDMS_SIGNATURES", "read_tdms"]
+
+#: first four bytes of a TDMS file and of its index file
+TDMS_SIGNATURES = (b"TDSm", b"TDSh")
+
+
+def _text(value: Any) -> str:
+    if isinstance(value, np.datetime64):
+        return str(value.astype("datetime64[us]"))
+    if isinstance(value, float | np.floating):
+        return repr(float(value))
+    return str(value)
+
+
+def _linear_scale(props: Mapping[str, Any]) -> tuple[float, float] | None:
+    """(slope, intercept) of a DAQmx channel scaled by one linear scale, else None."""
+    types = {k: v for k, v in props.items() if k.startswith("NI_Scale[") and k.endswith("_Scale_Type")}
+    linear = [k for k, v in types.items() if v == "Linear"]
+    if len(types) != 1 or len(linear) != 1:
+        return None
+    prefix = linear[0][: -len("_Scale_Type")]
+    try:
+        return float(props[f"{prefix}_Linear_Slope"]), float(props.get(f"{prefix}_Linear_Y_Intercept", 0.0))
+    except (KeyError, TypeError, ValueError):
+        return None
+
+
+def _channel(ch: Any, index: int) -> tuple[Channel, list[str]]:
+    notes: list[str] = []
+    props = dict(ch.properties)
+    try:
+        values = np.asarray(ch[:], dtype=float)
+    except (TypeError, ValueError) as err:
+        raise InputFormatError(f"channel {ch.name!r} does not hold numbers: {err}") from err
+    codes = scale = None
+    offset = 0.0
+    linear = _linear_scale(props) if props.get("NI_Scaling_Status") == "unscaled" else None
+    if linear is not None:
+        raw = ch.read_data(scaled=False)
+        if isinstance(raw, dict) and len(raw) == 1:
+            raw = next(iter(raw.values()))
+        if isinstance(raw, np.ndarray) and np.issubdtype(raw.dtype, np.integer):
+            slope, intercept = linear
+            if np.array_equal(raw.astype(float) * slope + intercept, values, equal_nan=True):
+                codes, scale, offset = raw, slope, intercept
+            else:
+                notes.append(
+                    f"{ch.name!r}: scaled values differ from codes * slope + intercept; codes dropped"
+                )
+    start = props.get("wf_start_time")
+    start_text = ""
+    if isinstance(start, np.datetime64) and start.astype("datetime64[Y]").astype(int) + 1970 > 1904:
+        start_text = str(start.astype("datetime64[us]"))
+    inc = props.get("wf_increment")
+    unit = str(props.get("unit_string", props.get("NI_UnitDescription", "")))
+    channel = Channel(
+        name=str(ch.name),
+        values=values,
+        unit_label=unit,
+        x0=float(props.get("wf_start_offset", 0.0)),
+        delta_x=float(inc) if inc is not None else None,
+        delta_x_text="",
+        start_datetime=start_text,
+        index=index,
+        codes=codes,
+        code_scale=scale,
+        code_offset=offset,
+        header={k: _text(v) for k, v in props.items()},
+    )
+    return channel, notes
+
+
+def read_tdms(path: Path) -> Export:
+    """Read a TDMS file into an :class:`Export`, one segment per group (and time base).
+
+    Raises
+    ------
+    InputFormatError
+        If npTDMS cannot read the file (truncated, not TDMS, unsupported data), naming the file.
+    """
+    from nptdms import TdmsFile  # type: ignore[import-untyped]
+
+    logged = _Collect()
+    logger = logging.getLogger("nptdms")
+    logger.addHandler(logged)
+    try:
+        tdms = TdmsFile.read(path)
+    except Exception as err:  # npTDMS raises ValueError, KeyError, struct.error... on damaged files
+        raise InputFormatError(
+            f"{path}: byte 0: not a readable TDMS file: {type(err).__name__}: {err}"
+        ) from err
+    finally:
+        logger.removeHandler(logged)
+    said = f" (npTDMS: {'; '.join(logged.messages)})" if logged.messages else ""
+    segments: list[Segment] = []
+    notes: list[str] = []
+    index = 0
+    for group in tdms.groups():
+        chans = []
+        for ch in group.channels():
+            try:
+                channel, ch_notes = _channel(ch, index)
+            except InputFormatError as err:
+                raise InputFormatError(f"{path}: group {group.name!r}: {err}") from err
+            except Exception as err:
+                raise InputFormatError(
+                    f"{path}: group {group.name!r}, channel {ch.name!r}: cannot read: {err}"
+                ) from err
+            chans.append(channel)
+            notes += ch_notes
+            index += 1
+        if not chans:
+            continue
+        lengths = {c.values.shape[0] for c in chans}
+        if len(lengths) > 1:
+            n = max(lengths)
+            chans = [
+                c if c.values.shape[0] == n else _pad(c, n) for c in chans
+            ]  # split below by the padded length's true interval
+        seg = Segment(
+            channels=tuple(chans),
+            label=f"group {group.name!r}",
+            header={k: _text(v) for k, v in group.properties.items()},
+            file_header={k: _text(v) for k, v in tdms.properties.items()},
+        )
+        segments.extend(split_by_time_base(seg))
+    if not segments:
+        raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
+    header = {k: _text(v) for k, v in tdms.properties.items()}
+    warnings = tuple(f"npTDMS: {m}" for m in logged.messages)
+    return Export(
+        path=path,
+        format="tdms",
+        segments=tuple(segments),
+        header=header,
+        notes=tuple(notes),
+        warnings=warnings,
+    )
+
+
+class _Collect(logging.Handler):
+    """Keeps npTDMS's log messages (warnings about damaged files) for the error or the record."""
+
+    def __init__(self) -> None:
+        super().__init__(level=logging.WARNING)
+        self.messages: list[str] = []
+
+    def emit(self, record: logging.LogRecord) -> None:
+        """Keep the message."""
+        self.messages.append(record.getMessage())
+
+
+def _pad(ch: Channel, n: int) -> Channel:
+    """A shorter channel of a group, padded with NaN to ``n`` samples (its codes dropped)."""
+    from dataclasses import replace
+
+    values = np.concatenate([ch.values, np.full(n - ch.values.shape[0], np.nan)])
+    header = {**ch.header, "samples_in_file": str(ch.values.shape[0])}
+    return replace(ch, values=values, codes=None, code_scale=None, header=header)

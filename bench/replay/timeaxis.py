@@ -1,0 +1,260 @@
+"""The time axis of an export: which way it runs, how uniform it is, and the sample rate it implies.
+
+A record is equally spaced, so an import needs one sample rate. It is taken, in this order, from
+``--rate``; from the file's time column (X column); from the stated interval (``Delta_X``, ``dt``,
+``Interval``, ``wf_increment``). LabVIEW prints both with 6 digits (1/1024 s is written
+``0.000977``), so the estimate is known only to its print resolution, and it is *snapped* to the
+most plausible rate inside that uncertainty window: first a round decade rate (1, 2, 2.5, 5 x 10^k
+Hz), then an NI family rate (2^k Hz, 51.2 kHz/n as in DSA modules), then the integer with the most
+trailing zeros. If no candidate fits, the estimate is kept as it is. Either way the record's
+metadata says which (``import.rate``). Non-uniform steps and gaps are reported, never resampled.
+"""
+
+from __future__ import annotations
+
+import math
+import re
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.errors import InputFormatError
+
+__all__ = [
+    "RateEstimate",
+    "TimeAxisReport",
+    "check_forward",
+    "print_resolution",
+    "rate_from_step",
+    "snap_rate",
+]
+
+#: the uncertainty window is widened by this factor beyond the strict print-rounding bound
+WINDOW_MARGIN = 1.5
+
+_DECADE_MANTISSAS = (1.0, 2.0, 2.5, 5.0)
+_NUMBER = re.compile(r"^\s*[+-]?(\d*)(?:[.,](\d*))?(?:[eE]([+-]?\d+))?\s*$")
+
+
+def print_resolution(texts: Sequence[str]) -> float:
+    """Half a unit in the last printed digit of number texts [same unit].
+
+    Writers that drop trailing zeros (``0.00293`` for 0.002930) print some values with fewer
+    digits than others, so the finest resolution among texts with a fraction is taken; texts
+    without one (integers) count only when no text has a fraction.
+
+    Examples
+    --------
+    >>> print_resolution(["0", "0.000488", "0.00293"])
+    5e-07
+    >>> print_resolution(["3,906250E-5"])
+    5e-12
+    >>> print_resolution(["12", "13"])
+    0.5
+    """
+    fractional: list[float] = []
+    whole: list[float] = []
+    for text in texts:
+        m = _NUMBER.match(text)
+        if not m or not (m[1] or m[2]):
+            continue
+        digits = len(m[2] or "")
+        res = 0.5 * 10.0 ** (int(m[3] or 0) - digits)
+        (fractional if digits else whole).append(res)
+    if fractional:
+        return min(fractional)
+    return max(whole, default=0.0)
+
+
+def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str = "time") -> None:
+    """Raise if the time column ever decreases, naming the line (NaN cells are skipped)."""
+    ok = ~np.isnan(time)
+    t = time[ok]
+    if t.size < 2:
+        return
+    back = np.flatnonzero(np.diff(t) < 0)
+    if back.size:
+        i = back[0] + 1
+        idx = np.flatnonzero(ok)
+        where = f"line {int(lines[idx[i]])}" if lines is not None else f"sample {int(idx[i])}"
+        raise InputFormatError(
+            f"{path}: {where}: the time axis goes backwards ({what} {t[i]!r} after {t[i - 1]!r})"
+        )
+
+
+def _candidates(lo: float, hi: float) -> list[list[float]]:
+    """Plausible rates in [lo, hi] by class: decade-round, NI families, integers (roundest first)."""
+    decade = []
+    for k in range(-3, 8):
+        for m in _DECADE_MANTISSAS:
+            f = m * 10.0**k
+            if lo <= f <= hi:
+                decade.append(f)
+    family = [2.0**k for k in range(-10, 24) if lo <= 2.0**k <= hi]
+    family += [51200.0 / n for n in range(1, 8193) if lo <= 51200.0 / n <= hi]
+    integers: list[float] = []
+    if hi >= 1 and math.floor(hi) - math.ceil(lo) < 10000:
+        ints = range(max(1, math.ceil(lo)), math.floor(hi) + 1)
+        integers = [float(i) for i in sorted(ints, key=lambda i: -(len(str(i)) - len(str(i).rstrip("0"))))]
+    return [decade, family, integers]
+
+
+def snap_rate(estimate: float, rel_tol: float) -> float | None:
+    """The most plausible sample rate within ``estimate * (1 +- rel_tol)`` [Hz], or None.
+
+    Examples
+    --------
+    >>> snap_rate(1 / 0.000977, 0.5e-6 / 0.000977 * 1.5)
+    1024.0
+    >>> round(snap_rate(1 / 0.000605, 0.5e-6 / 0.000605 * 1.5), 4)
+    1651.6129
+    >>> snap_rate(1234.567, 1e-9) is None
+    True
+    """
+    lo, hi = estimate * (1 - rel_tol), estimate * (1 + rel_tol)
+    for klass, found in enumerate(_candidates(lo, hi)):
+        if found:
+            if klass == 2:
+                zeros = [len(str(int(f))) - len(str(int(f)).rstrip("0")) for f in found]
+                best = max(zeros)
+                found = [f for f, z in zip(found, zeros, strict=True) if z == best]
+            return min(found, key=lambda f: abs(f - estimate))
+    return None
+
+
+@dataclass(frozen=True)
+class RateEstimate:
+    """The sample rate of an import and how it was obtained."""
+
+    #: the rate used [Hz]
+    rate_hz: float
+    #: where it came from: "--rate", "X column", "Delta_X", "dt", "Interval", "wf_increment"
+    source: str
+    #: the raw estimate before snapping [Hz]
+    estimate_hz: float
+    #: relative half-width of the estimate's uncertainty window [1]
+    rel_tol: float
+    #: True when the rate was snapped to a plausible value
+    snapped: bool
+    #: one sentence for people
+    text: str
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe dict (``import.rate`` in the record's metadata)."""
+        return {
+            "rate_hz": self.rate_hz,
+            "derived_from": self.source,
+            "estimate_hz": self.estimate_hz,
+            "relative_uncertainty": self.rel_tol,
+            "snapped": self.snapped,
+            "rule": self.text,
+        }
+
+
+def _decide(estimate: float, rel_tol: float, source: str, how: str) -> RateEstimate:
+    snapped = snap_rate(estimate, rel_tol)
+    if snapped is None:
+        text = f"{estimate:.10g} Hz from {how}; no plausible round rate within +-{rel_tol:.2g}, kept as is"
+        return RateEstimate(estimate, source, estimate, rel_tol, False, text)
+    verb = "snapped" if snapped != estimate else "exact"
+    text = f"{snapped:.10g} Hz: {how} gives {estimate:.10g} Hz +-{rel_tol:.2g}, {verb}"
+    return RateEstimate(snapped, source, estimate, rel_tol, snapped != estimate, text)
+
+
+def rate_from_step(step: float, step_text: str, source: str) -> RateEstimate:
+    """Rate from a stated interval (``Delta_X`` as written), snapped within its print resolution."""
+    res = print_resolution([step_text]) if step_text else 0.0
+    rel_tol = max(WINDOW_MARGIN * res / step, 1e-9)
+    return _decide(1.0 / step, rel_tol, source, f"{source} {step_text or repr(step)}")
+
+
+@dataclass(frozen=True)
+class TimeAxisReport:
+    """How the time column of an import runs (``import.time_axis`` in the metadata)."""
+
+    #: median step [s]
+    nominal_step_s: float
+    #: number of steps (samples - 1, NaN cells skipped)
+    n_steps: int
+    #: steps that differ from the nominal one by more than the print resolution
+    n_irregular: int
+    #: steps longer than 1.5 nominal steps
+    n_gaps: int
+    #: shortest and longest step [s]
+    min_step_s: float
+    max_step_s: float
+    #: file lines where irregular steps end (first 20)
+    irregular_lines: tuple[int, ...]
+    #: rate implied by the column
+    rate: RateEstimate | None
+
+    @property
+    def uniform(self) -> bool:
+        """True when every step is the nominal one within the print resolution."""
+        return self.n_irregular == 0
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe dict."""
+        return {
+            "uniform": self.uniform,
+            "nominal_step_s": self.nominal_step_s,
+            "n_steps": self.n_steps,
+            "n_irregular_steps": self.n_irregular,
+            "n_gaps": self.n_gaps,
+            "min_step_s": self.min_step_s,
+            "max_step_s": self.max_step_s,
+            "irregular_step_lines": list(self.irregular_lines),
+        }
+
+    def warning(self) -> str | None:
+        """The warning kept in the record when the column is not uniform, else None."""
+        if self.uniform:
+            return None
+        where = ", ".join(str(n) for n in self.irregular_lines[:5])
+        gaps = f", {self.n_gaps} gaps" if self.n_gaps else ""
+        return (
+            f"time axis not uniform: {self.n_irregular} of {self.n_steps} steps differ from "
+            f"{self.nominal_step_s:.6g} s (steps {self.min_step_s:.6g} to {self.max_step_s:.6g} s{gaps}; "
+            f"first at lines {where}); samples kept as recorded, not resampled; the record's time "
+            "axis is nominal (start + i/rate)"
+        )
+
+
+def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> TimeAxisReport | None:
+    """Uniformity and implied rate of a time column whose print resolution is ``resolution`` [s]."""
+    ok = ~np.isnan(time)
+    t = time[ok]
+    if t.size < 2:
+        return None
+    steps = np.diff(t)
+    nominal = float(np.median(steps))
+    if not nominal > 0:
+        return None
+    tol = 2 * resolution + 1e-6 * nominal
+    regular = np.abs(steps - nominal) <= tol
+    irregular = np.flatnonzero(~regular)
+    rows = np.flatnonzero(ok)
+    irregular_lines = tuple(
+        int(lines[rows[i + 1]]) if lines is not None else int(rows[i + 1]) for i in irregular[:20]
+    )
+    n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
+    span = float(steps[regular].sum())
+    rate = None
+    if span > 0:
+        estimate = float(np.count_nonzero(regular)) / span
+        rel_tol = max(WINDOW_MARGIN * 2 * resolution * max(n_runs, 1) / span, 1e-9)
+        rate = _decide(estimate, rel_tol, "X column", "the X column")
+    return TimeAxisReport(
+        nominal_step_s=nominal,
+        n_steps=int(steps.size),
+        n_irregular=int(irregular.size),
+        n_gaps=int(np.count_nonzero(steps > 1.5 * nominal)),
+        min_step_s=float(steps.min()),
+        max_step_s=float(steps.max()),
+        irregular_lines=irregular_lines,
+        rate=rate,
+    )

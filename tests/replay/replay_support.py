@@ -1,0 +1,34 @@
+"""Fixtures for the replay tests: the shared real files (skipped when absent) and files in tmp_path.
+
+A plain module, imported by the test modules, not a ``conftest.py``: with ``--doctest-modules`` two
+conftest files of the same name in folders without ``__init__.py`` already clash (tests/cli, tests/model).
+"""
+
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+ROOT = Path(__file__).resolve().parents[2]
+#: real NI exports recorded by other labs, never copied into the project (see its README.md)
+REALDATA = ROOT.parent / "shared" / "realdata"
+
+
+@pytest.fixture
+def realdata() -> Path:
+    """The shared real-data folder, or a clean skip when this checkout has none."""
+    if not REALDATA.is_dir():
+        pytest.skip(f"real NI exports not available: {REALDATA} is absent")
+    return REALDATA
+
+
+@pytest.fixture
+def write(tmp_path: Path) -> Callable[..., Path]:
+    """``write(name, text, newline="\\n", encoding="utf-8")`` makes ``tmp_path/name`` and returns it."""
+
+    def make(name: str, text: str, *, newline: str = "\n", encoding: str = "utf-8") -> Path:
+        path = tmp_path / name
+        path.write_bytes(text.replace("\n", newline).encode(encoding))
+        return path
+
+    return make
