@@ -5,9 +5,10 @@ Run: ``.venv/bin/python benchmarks/record.py [--max-sim SECONDS]``.
 * **bench**: the whole ``bench record --case tuned`` process (interpreter start, imports, harmonic
   balance, chain, HDF5 write), best of 3. Target: under 1.5 s on a 2-core machine.
 * **baseline**: what one would do without the periodic steady state: ``solve_ivp`` RK45 from rest,
-  integrated in 1 s chunks until the orbit radius at B over the last period is within 1e-4 of its final
-  value (the steady value), then 3 s more with dense output at the 1 kHz instants. Tolerances
-  (rtol 1e-8, atol 1e-11) keep the recorded motion as accurate as the bench's (checked at the end).
+  integrated in 1 s chunks until the motion at B over the last period is within 1e-4 (of the orbit
+  radius) of its final, steady value -- the slow backward rocking mode included, which shifts the orbit's
+  centre -- then 3 s more with dense output at the 1 kHz instants. Tolerances (rtol 1e-8, atol 1e-11)
+  keep the recorded motion as accurate as the bench's; the error of the recorded 3 s is printed.
   Target ratio: >= 20x.
 * ``bench --help`` wall time (target < 0.3 s), against ``python -c pass`` as the interpreter's floor.
 """
@@ -50,15 +51,19 @@ def b_radius(params, q: np.ndarray) -> float:
 
 
 def baseline(params, max_sim: float) -> tuple[float, float, float]:
-    """Wall time [s], simulated settling time [s] and final radius error of the naive route."""
+    """Wall time [s], simulated settling time [s] and relative error of the recorded motion at B."""
     ss = periodic_steady_state(params)
-    period = ss.period
-    t_ref = np.linspace(0, period, 64, endpoint=False)
-    target = b_radius(params, ss.evaluate(t_ref).q)
+    rx, ry = output_rows(params)["B"], output_rows_y(params)["B"]
+    t_ref = np.linspace(0, ss.period, 64, endpoint=False)
+    radius = b_radius(params, ss.evaluate(t_ref).q)
     n = params.n_dof
 
     def fun(t, y):
         return state_derivative(params, t, y)
+
+    def error(q: np.ndarray, t: np.ndarray) -> float:
+        ref = ss.evaluate(t).q
+        return float(np.max(np.hypot((q - ref) @ rx, (q - ref) @ ry)) / radius)
 
     t0 = time.perf_counter()
     y = np.zeros(2 * n)
@@ -69,18 +74,17 @@ def baseline(params, max_sim: float) -> tuple[float, float, float]:
             fun, (t, t + 1.0), y, method="RK45", rtol=1e-8, atol=1e-11, dense_output=True
         )
         y, t = sol.y[:, -1], t + 1.0
-        q = sol.sol(t - period + t_ref).T[:, :n]
-        if abs(b_radius(params, q) / target - 1) < 1e-4:
+        last = t - ss.period + t_ref
+        if error(sol.sol(last).T[:, :n], last) < 1e-4:
             settled = t
             break
-    fs = 1000.0
+    instants = t + np.arange(3000) / 1000.0
     sol = scipy.integrate.solve_ivp(
         fun, (t, t + 3.0), y, method="RK45", rtol=1e-8, atol=1e-11, dense_output=True
     )
-    q = sol.sol(t + np.arange(3000) / fs).T[:, :n]
+    q = sol.sol(instants).T[:, :n]
     elapsed = time.perf_counter() - t0
-    err = abs(b_radius(params, q) / target - 1)
-    return elapsed, settled, err
+    return elapsed, settled, error(q, instants)
 
 
 def main() -> None:
@@ -96,8 +100,8 @@ def main() -> None:
     print(f"bench --help: {t_help:.3f} s (target < 0.3 s); bare interpreter {t_python:.3f} s")
     t_base, settled, err = baseline(load_case("tuned"), args.max_sim)
     print(
-        f"baseline RK45 from rest: {t_base:.1f} s wall, settled (B radius within 1e-4) after {settled:g} s "
-        f"simulated, recorded-orbit radius error {err:.1e}"
+        f"baseline RK45 from rest: {t_base:.1f} s wall, B within 1e-4 of steady after {settled:g} s "
+        f"simulated; recorded motion at B within {err:.1e} of the steady orbit"
     )
     print(f"ratio baseline / bench record: {t_base / t_bench:.0f}x (target >= 20x)")
 
