@@ -50,6 +50,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),
+    "orbits": (
+        "bench.cli.orbits",
+        "orbits_command",
+        "Orbits of both planes from acceleration records (Figs. 8/11): 1X ellipse, Smax, whirl mode.",
+    ),
 }
 
 

@@ -1,0 +1,147 @@
+"""The paper's orbit figure (Figs. 8 and 11) from :class:`~bench.signal.orbits.Orbits`.
+
+Both planes side by side in mm with equal aspect: the direct orbit (thin), the 1X ellipse (thick) with an
+arrow giving its precession, and for simulated records the ground truth dashed. matplotlib is imported
+inside the function; the figure is returned, never shown.
+
+References
+----------
+Campos & Nicoletti (2014), Figs. 8 and 11, DOI 10.1007/s40430-014-0161-1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from bench.signal.orbits import Orbits, PlaneOrbit
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["PLANE_TITLES", "plot_orbits"]
+
+#: panel title per plane, in the paper's point names
+PLANE_TITLES = {"bottom": "bottom plane (point A)", "top": "top plane (point B)"}
+#: revolutions of the direct orbit drawn at most (long records would draw a solid blot)
+DEFAULT_REVOLUTIONS = 10
+
+
+def _span(orbits: Orbits, revolutions: float) -> slice:
+    n = orbits.time.shape[0]
+    if orbits.time.size < 2:
+        return slice(0, n)
+    per_rev = 1.0 / (orbits.speed_hz * (orbits.time[1] - orbits.time[0]))
+    return slice(0, min(n, int(np.ceil(revolutions * per_rev)) + 1))
+
+
+def _arrow(ax: Axes, orbit: PlaneOrbit, color: str) -> None:
+    """Arrow along the 1X ellipse in the direction of motion (the precession), at the major axis."""
+    e = orbit.ellipse
+    theta0 = (np.angle(e.backward) - np.angle(e.forward)) / 2.0  # at the end of the major axis
+    z0 = e.forward * np.exp(1j * theta0) + e.backward * np.exp(-1j * theta0)
+    z1 = e.forward * np.exp(1j * (theta0 + 0.35)) + e.backward * np.exp(-1j * (theta0 + 0.35))
+    ax.annotate(
+        "",
+        xy=(1e3 * z1.real, 1e3 * z1.imag),
+        xytext=(1e3 * z0.real, 1e3 * z0.imag),
+        arrowprops={"arrowstyle": "-|>", "color": color, "linewidth": 2.0, "mutation_scale": 16},
+    )
+
+
+def plot_orbits(
+    orbits: Orbits,
+    *,
+    axes: Sequence[Axes] | None = None,
+    revolutions: float = DEFAULT_REVOLUTIONS,
+    title: str | None = None,
+) -> Figure:
+    """Orbits of the bottom and top planes side by side, as the paper's Figs. 8 and 11.
+
+    Parameters
+    ----------
+    orbits : Orbits
+        From :func:`bench.signal.pipeline.record_orbits`.
+    axes : sequence of matplotlib Axes, optional
+        One per plane of ``orbits``; default a new figure with the panels side by side.
+    revolutions : float
+        The direct orbit (and the truth) is drawn over at most this many revolutions from the start of
+        the kept window [-].
+    title : str, optional
+        Figure title; default the speed and whirl mode.
+
+    Returns
+    -------
+    matplotlib.figure.Figure
+
+    Notes
+    -----
+    Direct orbit: thin line; 1X ellipse: thick line, its precession by an arrow; truth (simulated
+    records): dashed. Orbits in mm, equal aspect, the same limits in both panels.
+    """
+    planes = list(orbits.planes)
+    if axes is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(5.0 * len(planes), 5.2), layout="constrained")
+        axes = list(np.atleast_1d(fig.subplots(1, len(planes))))
+    else:
+        axes = list(axes)
+        if len(axes) != len(planes):
+            raise ValueError(f"need {len(planes)} axes, one per plane, got {len(axes)}")
+        root = axes[0].get_figure(root=True)
+        if root is None:
+            raise ValueError("the axes belong to no figure")
+        fig = root
+    span = _span(orbits, revolutions)
+    limit = 0.0
+    for ax, plane in zip(axes, planes, strict=True):
+        orbit = orbits.planes[plane]
+        direct = 1e3 * orbit.direct[span]
+        centre = direct.mean(axis=0)
+        ax.plot(
+            direct[:, 0] - centre[0],
+            direct[:, 1] - centre[1],
+            color="0.55",
+            linewidth=0.8,
+            label="direct orbit",
+        )
+        path = 1e3 * orbit.ellipse.path()
+        ax.plot(
+            path[:, 0],
+            path[:, 1],
+            color="C0",
+            linewidth=2.2,
+            label=f"1X ellipse ({orbit.ellipse.precession})",
+        )
+        _arrow(ax, orbit, "C0")
+        limit = max(limit, float(np.max(np.abs(path))), float(np.max(np.abs(direct - centre))))
+        if orbits.truth is not None and plane in orbits.truth:
+            truth = 1e3 * orbits.truth[plane][span]
+            truth = truth - truth.mean(axis=0)
+            ax.plot(
+                truth[:, 0],
+                truth[:, 1],
+                color="C3",
+                linestyle="--",
+                linewidth=1.2,
+                label="truth (simulation)",
+            )
+            limit = max(limit, float(np.max(np.abs(truth))))
+        ax.plot([0.0], [0.0], marker="+", color="0.2", linestyle="none")
+        size = f"{1e3 * orbit.semi_major:.3f} x {1e3 * orbit.semi_minor:.3f} mm"
+        ax.set_title(f"{PLANE_TITLES.get(plane, plane)}: {size}", fontsize="medium")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.grid(True, alpha=0.4)
+        ax.legend(loc="upper right", fontsize="small")
+    for ax in axes:
+        ax.set_xlim(-1.15 * limit, 1.15 * limit)
+        ax.set_ylim(-1.15 * limit, 1.15 * limit)
+        ax.set_aspect("equal", adjustable="box")
+    mode = f", whirl: {orbits.whirl_mode}" if orbits.whirl_mode else ""
+    fig.suptitle(title if title is not None else f"Orbits at {orbits.speed_hz:.3f} Hz{mode}")
+    return fig

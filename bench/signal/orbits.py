@@ -1,0 +1,366 @@
+"""Orbits from displacement: synchronous harmonics, the 1X ellipse, Smax and the two-plane whirl mode.
+
+Conventions (``docs/orbits.md``): a harmonic of one axis is the complex amplitude ``C`` with
+``x(t) = Re(C exp(j h omega t))``, ``t`` the record's time. The spin turns from x to y. Per plane the 1X
+orbit ``z = x + j y = R_f exp(j omega t) + R_b exp(-j omega t)`` splits into the forward and backward
+components ``R_f = (C_x + j C_y) / 2`` and ``R_b = conj(C_x - j C_y) / 2``; the ellipse has semi-axes
+``|R_f| + |R_b|`` and ``||R_f| - |R_b||``, its major axis at ``arg(R_f R_b) / 2`` and it precesses forward
+when ``|R_f| > |R_b|`` (Bently full spectrum; ROSS's signed ellipticity). The direct-orbit size is
+``Smax(pk)``, ISO 7919-1 Annex B method C: the largest distance from the time-averaged centre.
+
+References
+----------
+ISO 7919-1:1996 Annex B (ISO 20816-1:2016). Goldman, P. & Muszynska, A., "Application of full spectrum to
+rotating machinery diagnostics", Orbit (Bently Nevada). Campos & Nicoletti (2014), section 8 (whirl modes
+"inverse cone", "upside cone", "bi-conical"), DOI 10.1007/s40430-014-0161-1.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Mapping
+from dataclasses import dataclass, field
+from typing import Any, Literal
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.errors import ParameterError
+
+__all__ = [
+    "DEFAULT_HARMONICS",
+    "Ellipse",
+    "Orbits",
+    "PlaneOrbit",
+    "WhirlMode",
+    "WhirlThresholds",
+    "ellipse",
+    "fit_harmonics",
+    "node_height",
+    "peak_to_peak",
+    "smax_pk",
+    "whirl_mode",
+]
+
+#: harmonics fitted: 1X, 2X, 3X
+DEFAULT_HARMONICS = 3
+#: fitting chunk [samples] (bounded memory on long records)
+_CHUNK = 2**16
+
+WhirlMode = Literal["cylindrical", "inverse-cone", "upside-cone", "bi-conical"]
+
+
+def fit_harmonics(
+    x: NDArray, sample_rate: float, speed_hz: float, *, start_time: float = 0.0, harmonics: int = 3
+) -> NDArray:
+    """Least-squares complex amplitudes of the synchronous harmonics of each column.
+
+    Parameters
+    ----------
+    x : numpy.ndarray, shape (n_samples, n_channels)
+        Samples (displacement [m] in the pipeline).
+    sample_rate : float
+        [Hz].
+    speed_hz : float
+        1X frequency [Hz].
+    start_time : float
+        Time of the first sample [s]; the phases refer to ``t = 0``.
+    harmonics : int
+        Number of harmonics ``h = 1 ... harmonics``.
+
+    Returns
+    -------
+    numpy.ndarray, complex, shape (harmonics, n_channels)
+        ``C[h - 1, c]`` with ``x_c(t) ~ mean + Re(sum_h C[h-1, c] exp(j 2 pi h f t))`` [unit of x].
+
+    Notes
+    -----
+    The model also holds a constant and a linear trend. The normal equations are accumulated in chunks
+    (bounded memory for an hour of data); the columns are evaluated at the chunk's instants from one
+    complex exponential per harmonic.
+    """
+    n, n_ch = x.shape
+    p = 2 + 2 * harmonics
+    ata = np.zeros((p, p))
+    aty = np.zeros((p, n_ch))
+    w = 2.0 * np.pi * speed_hz
+    mid = (n - 1) / 2.0
+    chunk = min(n, _CHUNK)
+    within = np.exp(1j * w * np.arange(chunk) / sample_rate)  # one table, rotated per chunk
+    for lo in range(0, n, chunk):
+        hi = min(n, lo + chunk)
+        e1 = within[: hi - lo] * np.exp(1j * w * (start_time + lo / sample_rate))
+        cols = [np.ones(hi - lo), (np.arange(lo, hi) - mid) / max(n, 1)]
+        e = e1
+        for _ in range(harmonics):
+            cols += [e.real, e.imag]
+            e = e * e1
+        a = np.stack(cols, axis=1)
+        ata += a.T @ a
+        aty += a.T @ x[lo:hi]
+    beta = np.linalg.solve(ata, aty)
+    cos, sin = beta[2::2], beta[3::2]  # x = a cos + b sin = Re((a - j b) e^{jwt})
+    return np.asarray(cos - 1j * sin)
+
+
+@dataclass(frozen=True)
+class Ellipse:
+    """The 1X orbit of one plane as an ellipse (SI units)."""
+
+    #: forward component R_f [m], complex
+    forward: complex
+    #: backward component R_b [m], complex
+    backward: complex
+
+    @property
+    def semi_major(self) -> float:
+        """``|R_f| + |R_b|`` [m] (= Smax(pk) of the 1X orbit)."""
+        return abs(self.forward) + abs(self.backward)
+
+    @property
+    def semi_minor(self) -> float:
+        """``||R_f| - |R_b||`` [m]."""
+        return abs(abs(self.forward) - abs(self.backward))
+
+    @property
+    def ellipticity(self) -> float:
+        """``semi_minor / semi_major`` [-] (0: a line, 1: a circle)."""
+        a = self.semi_major
+        return self.semi_minor / a if a > 0 else float("nan")
+
+    @property
+    def angle_deg(self) -> float:
+        """Major-axis angle from x towards y [deg], in [0, 180)."""
+        return float(np.degrees(np.angle(self.forward * self.backward)) / 2.0) % 180.0
+
+    @property
+    def precession(self) -> str:
+        """``"forward"`` (with the spin, x -> y) when ``|R_f| > |R_b|``, else ``"reverse"``."""
+        return "forward" if abs(self.forward) > abs(self.backward) else "reverse"
+
+    def path(self, n: int = 361) -> NDArray:
+        """Points around the ellipse over one revolution [m], shape (n, 2) (x, y)."""
+        theta = np.linspace(0.0, 2.0 * np.pi, n)
+        z = self.forward * np.exp(1j * theta) + self.backward * np.exp(-1j * theta)
+        return np.stack([z.real, z.imag], axis=1)
+
+
+def ellipse(cx: complex, cy: complex) -> Ellipse:
+    """The ellipse of the 1X orbit from the complex amplitudes of x and y [m].
+
+    Examples
+    --------
+    >>> e = ellipse(1.0, -1j)  # x = cos wt, y = sin wt: a forward circle
+    >>> round(e.semi_major, 12), round(e.semi_minor, 12), e.precession
+    (1.0, 1.0, 'forward')
+    >>> ellipse(2.0, 0.0).angle_deg, ellipse(2.0, 0.0).semi_minor  # a line along x
+    (0.0, 0.0)
+    """
+    rf = (cx + 1j * cy) / 2.0
+    rb = np.conj(cx - 1j * cy) / 2.0
+    return Ellipse(forward=complex(rf), backward=complex(rb))
+
+
+def smax_pk(x: NDArray, y: NDArray) -> float:
+    """Smax(pk): largest distance of the orbit from its time-averaged centre [m] (ISO 7919-1 B, method C)."""
+    dx, dy = x - x.mean(), y - y.mean()
+    return float(np.sqrt(np.max(dx * dx + dy * dy)))
+
+
+def peak_to_peak(x: NDArray) -> float:
+    """Peak-to-peak of one axis [m]."""
+    return float(np.max(x) - np.min(x))
+
+
+def _wrap(angle_deg: float) -> float:
+    """Wrap to (-180, 180] [deg]."""
+    w = (angle_deg + 180.0) % 360.0 - 180.0
+    return 180.0 if w == -180.0 else float(w)
+
+
+@dataclass(frozen=True)
+class WhirlThresholds:
+    """Where the whirl-mode words change (``docs/orbits.md``)."""
+
+    #: top/bottom forward phases further apart than this [deg] are ``bi-conical`` (opposite phase)
+    opposite_phase_deg: float = 90.0
+    #: sizes within this fraction of the larger are ``cylindrical`` [-] (``bench.summary`` uses 5 %)
+    cylindrical_tolerance: float = 0.05
+
+    def __post_init__(self) -> None:
+        if not 0.0 < self.opposite_phase_deg <= 180.0:
+            raise ParameterError(f"opposite_phase_deg must be in (0, 180], got {self.opposite_phase_deg!r}")
+        if not 0.0 <= self.cylindrical_tolerance < 1.0:
+            raise ParameterError(
+                f"cylindrical_tolerance must be in [0, 1), got {self.cylindrical_tolerance!r}"
+            )
+
+    def to_dict(self) -> dict[str, float]:
+        """JSON-safe dict."""
+        return {
+            "opposite_phase_deg": self.opposite_phase_deg,
+            "cylindrical_tolerance": self.cylindrical_tolerance,
+        }
+
+
+def whirl_mode(bottom: complex, top: complex, thresholds: WhirlThresholds | None = None) -> WhirlMode:
+    """The basket's whirl mode from the forward 1X components of the bottom and top planes.
+
+    Returns
+    -------
+    str
+        ``"bi-conical"`` if the planes whirl in opposite phase (phase difference beyond
+        ``opposite_phase_deg``); else ``"cylindrical"`` if the sizes agree within
+        ``cylindrical_tolerance`` of the larger; else ``"inverse-cone"`` (top larger, the mistuned case)
+        or ``"upside-cone"`` (bottom larger, the 95 mm absorber).
+
+    References
+    ----------
+    Campos & Nicoletti (2014), section 8, DOI 10.1007/s40430-014-0161-1.
+
+    Examples
+    --------
+    >>> whirl_mode(1.0, 2.0), whirl_mode(2.0, 1.0), whirl_mode(1.0, 1.02), whirl_mode(1.0, -1.0)
+    ('inverse-cone', 'upside-cone', 'cylindrical', 'bi-conical')
+    """
+    th = WhirlThresholds() if thresholds is None else thresholds
+    if bottom == 0 or top == 0:
+        return "inverse-cone" if abs(top) > abs(bottom) else "upside-cone"
+    if abs(_wrap(float(np.degrees(np.angle(top / bottom))))) > th.opposite_phase_deg:
+        return "bi-conical"
+    small, large = sorted((abs(bottom), abs(top)))
+    if large - small <= th.cylindrical_tolerance * large:
+        return "cylindrical"
+    return "inverse-cone" if abs(top) > abs(bottom) else "upside-cone"
+
+
+def node_height(bottom: complex, top: complex, z_bottom: float, z_top: float) -> float | None:
+    """Height of least forward whirl on the rigid line through both planes [m], None if parallel.
+
+    The forward 1X whirl at height ``z`` of a rigid basket is ``R_b + (R_t - R_b) s`` with
+    ``s = (z - z_b) / L``; its magnitude is least at ``s = Re(R_b / (R_b - R_t))``: the node (pivot) of a
+    conical whirl, ``z_b + L R_b / (R_b - R_t)`` when the ratio is real.
+
+    Examples
+    --------
+    >>> node_height(1.0, 2.0, 0.0, 0.46)  # top twice the bottom, in phase: node 0.46 m below the bottom
+    -0.46
+    """
+    diff = bottom - top
+    if abs(diff) <= 1e-12 * max(abs(bottom), abs(top)):
+        return None
+    return float(z_bottom + (z_top - z_bottom) * (bottom / diff).real)
+
+
+@dataclass(frozen=True)
+class PlaneOrbit:
+    """The orbit of one measurement plane (SI units; ``to_dict`` gives mm and deg)."""
+
+    #: ``"bottom"`` (point A) or ``"top"`` (point B)
+    plane: str
+    #: complex amplitudes of x [m], shape (harmonics,), harmonic h at index h - 1
+    cx: NDArray
+    #: complex amplitudes of y [m], shape (harmonics,)
+    cy: NDArray
+    #: the 1X ellipse
+    ellipse: Ellipse
+    #: Smax(pk) of the direct orbit on the kept window [m]
+    smax: float
+    #: peak-to-peak of x and y on the kept window [m]
+    pp_x: float
+    pp_y: float
+    #: phase of the forward 1X component relative to the bottom-x 1X component [deg], (-180, 180]
+    phase_deg: float
+    #: direct orbit on the kept window [m], shape (n_kept, 2) (x, y)
+    direct: NDArray = field(repr=False)
+    #: height of the plane [m], None if not known
+    z: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.cx.shape != self.cy.shape or self.cx.ndim != 1:
+            raise ValueError("cx and cy must have the same shape (harmonics,)")
+        if self.direct.ndim != 2 or self.direct.shape[1] != 2:
+            raise ValueError("direct must have shape (n_kept, 2)")
+
+    @property
+    def semi_major(self) -> float:
+        """1X semi-major axis [m]."""
+        return self.ellipse.semi_major
+
+    @property
+    def semi_minor(self) -> float:
+        """1X semi-minor axis [m]."""
+        return self.ellipse.semi_minor
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe dict in mm and degrees (the ``bench orbits --json`` plane entry)."""
+        e = self.ellipse
+        return {
+            "semi_major_mm": 1e3 * e.semi_major,
+            "semi_minor_mm": 1e3 * e.semi_minor,
+            "precession": e.precession,
+            "smax_mm": 1e3 * self.smax,
+            "phase_deg": self.phase_deg,
+            "ellipticity": e.ellipticity,
+            "major_axis_angle_deg": e.angle_deg,
+            "forward_mm": 1e3 * abs(e.forward),
+            "backward_mm": 1e3 * abs(e.backward),
+            "pp_x_mm": 1e3 * self.pp_x,
+            "pp_y_mm": 1e3 * self.pp_y,
+            "z_m": self.z,
+            "harmonics": [
+                {
+                    "order": h + 1,
+                    "x_mm": 1e3 * abs(self.cx[h]),
+                    "x_phase_deg": float(np.degrees(np.angle(self.cx[h]))),
+                    "y_mm": 1e3 * abs(self.cy[h]),
+                    "y_phase_deg": float(np.degrees(np.angle(self.cy[h]))),
+                }
+                for h in range(len(self.cx))
+            ],
+        }
+
+
+@dataclass(frozen=True)
+class Orbits:
+    """Orbits of a record at both planes, the two-plane comparison and every processing choice."""
+
+    #: 1X frequency used [Hz]
+    speed_hz: float
+    #: plane name -> orbit (``"bottom"``, ``"top"``; those with both sensors)
+    planes: Mapping[str, PlaneOrbit]
+    #: whirl mode, None with fewer than two planes
+    whirl_mode: WhirlMode | None
+    #: ``|R_f top| / |R_f bottom|`` [-], None with fewer than two planes
+    ratio: float | None
+    #: phase of the top forward component minus the bottom one [deg], None with fewer than two planes
+    phase_difference_deg: float | None
+    #: node height of the forward whirl [m], see :func:`node_height`; None if unknown
+    node_height: float | None
+    #: instants of the kept window [s], shape (n_kept,)
+    time: NDArray = field(repr=False)
+    #: processing choices and the speed estimate (JSON-safe)
+    settings: Mapping[str, Any] = field(default_factory=dict)
+    #: ground truth of simulated records: plane name -> displacement on the kept window [m], (n_kept, 2)
+    truth: Mapping[str, NDArray] | None = field(default=None, repr=False)
+
+    def __post_init__(self) -> None:
+        for name, orbit in self.planes.items():
+            if orbit.direct.shape[0] != self.time.shape[0]:
+                raise ValueError(f"plane {name}: direct orbit and time differ in length")
+        if self.truth is not None:
+            for name, arr in self.truth.items():
+                if arr.shape != (self.time.shape[0], 2):
+                    raise ValueError(f"truth {name} must have shape ({self.time.shape[0]}, 2)")
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``bench orbits --json`` document (mm, deg, Hz)."""
+        return {
+            "speed_hz": self.speed_hz,
+            "planes": {name: orbit.to_dict() for name, orbit in self.planes.items()},
+            "whirl_mode": self.whirl_mode,
+            "ratio": self.ratio,
+            "phase_difference_deg": self.phase_difference_deg,
+            "node_height_m": self.node_height,
+            "kept_window_s": [float(self.time[0]), float(self.time[-1])] if self.time.size else None,
+            "settings": dict(self.settings),
+        }
