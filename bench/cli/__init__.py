@@ -50,6 +50,16 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),
+    "compare": (
+        "bench.cli.compare",
+        "compare_command",
+        "Score a run against a baseline: percent reduction per plane, whirl mode of each.",
+    ),
+    "reproduce": (
+        "bench.cli.reproduce",
+        "reproduce_command",
+        "The paper from scratch: records, orbits, comparison, figures, summary (make demo).",
+    ),
     "orbits": (
         "bench.cli.orbits",
         "orbits_command",

@@ -16,7 +16,9 @@ from __future__ import annotations
 
 import math
 from dataclasses import dataclass
-from typing import Any
+from typing import Any, TypeVar
+
+from numpy.typing import NDArray
 
 from bench.cases import Params
 from bench.errors import ParameterError
@@ -75,8 +77,13 @@ def absorber_frequency_hz(k_a: float, m_a: float) -> float:
     return math.sqrt(k_a / m_a) / (2.0 * math.pi)
 
 
-def rod_bending_stress(E: float, diameter: float, length: float, deflection: float) -> float:
+_Deflection = TypeVar("_Deflection", float, NDArray)
+
+
+def rod_bending_stress(E: float, diameter: float, length: float, deflection: _Deflection) -> _Deflection:
     """Peak bending stress of a guided rod with tip deflection ``deflection`` [m]: ``3 E d delta / l^2``.
+
+    ``deflection`` may be an array (one stress per element).
 
     Returns
     -------

@@ -1,0 +1,92 @@
+"""Two runs' orbits overlaid per plane (the paper's Fig. 8 against Fig. 11), in mm with equal aspect.
+
+matplotlib is imported inside the function; the figure is returned, never shown.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+from bench.plots.orbits import PLANE_TITLES
+from bench.signal.orbits import Orbits
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["plot_comparison"]
+
+
+def plot_comparison(
+    baseline: Orbits,
+    candidate: Orbits,
+    *,
+    labels: tuple[str, str] = ("baseline", "candidate"),
+    axes: Sequence[Axes] | None = None,
+    revolutions: float = 3.0,
+    title: str | None = None,
+) -> Figure:
+    """Per plane, the baseline and candidate orbits overlaid: 1X ellipses thick, direct orbits thin.
+
+    Parameters
+    ----------
+    baseline, candidate : Orbits
+        From :func:`bench.signal.pipeline.record_orbits`.
+    labels : (str, str)
+        Legend names of the two runs.
+    axes : sequence of Axes, optional
+        One per shared plane; default a new figure with the planes side by side.
+    revolutions : float
+        Revolutions of each direct orbit drawn [-].
+    title : str, optional
+        Figure title.
+    """
+    planes = [p for p in ("bottom", "top") if p in baseline.planes and p in candidate.planes]
+    if axes is None:
+        from matplotlib.figure import Figure
+
+        fig = Figure(figsize=(5.0 * len(planes), 5.2), layout="constrained")
+        axes = list(np.atleast_1d(fig.subplots(1, len(planes))))
+    else:
+        axes = list(axes)
+        if len(axes) != len(planes):
+            raise ValueError(f"need {len(planes)} axes, one per shared plane, got {len(axes)}")
+        root = axes[0].get_figure(root=True)
+        if root is None:
+            raise ValueError("the axes belong to no figure")
+        fig = root
+    limit = 0.0
+    for ax, plane in zip(axes, planes, strict=True):
+        for orbits, label, color in ((baseline, labels[0], "C3"), (candidate, labels[1], "C0")):
+            orbit = orbits.planes[plane]
+            n = min(len(orbits.time), int(revolutions * len(orbits.time) / max(1e-9, _revs(orbits))))
+            direct = 1e3 * orbit.direct[: max(n, 2)]
+            direct = direct - direct.mean(axis=0)
+            path = 1e3 * orbit.ellipse.path()
+            ax.plot(direct[:, 0], direct[:, 1], color=color, linewidth=0.6, alpha=0.5)
+            ax.plot(path[:, 0], path[:, 1], color=color, linewidth=2.0,
+                    label=f"{label}: {1e3 * orbit.semi_major:.2f} mm")  # fmt: skip
+            limit = max(limit, float(np.max(np.abs(path))), float(np.max(np.abs(direct))))
+        red = 100.0 * (1.0 - candidate.planes[plane].semi_major / baseline.planes[plane].semi_major)
+        ax.set_title(f"{PLANE_TITLES.get(plane, plane)}: reduction {red:.0f} %", fontsize="medium")
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.grid(True, alpha=0.4)
+        ax.legend(loc="upper right", fontsize="small")
+    for ax in axes:
+        ax.set_xlim(-1.15 * limit, 1.15 * limit)
+        ax.set_ylim(-1.15 * limit, 1.15 * limit)
+        ax.set_aspect("equal", adjustable="box")
+    if title is not None:
+        fig.suptitle(title)
+    return fig
+
+
+def _revs(orbits: Orbits) -> float:
+    """Revolutions in the kept window [-]."""
+    if orbits.time.size < 2:
+        return 1.0
+    return float((orbits.time[-1] - orbits.time[0]) * orbits.speed_hz)

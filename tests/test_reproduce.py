@@ -1,0 +1,61 @@
+"""The reproduction end to end (reduced: 1 s records), its files and its summary."""
+
+import json
+
+import pytest
+
+from bench.errors import OutputExistsError
+from bench.reproduce import FIGURES, load_paper_values, planned_files, reproduce
+from bench.simulate import DaqConfig
+
+
+@pytest.fixture(scope="module")
+def result(tmp_path_factory):
+    out = tmp_path_factory.mktemp("repro")
+    steps = []
+    res = reproduce(out, config=DaqConfig(duration=1.0), progress=steps.append)
+    return res, steps
+
+
+def test_every_listed_file_is_written(result):
+    res, steps = result
+    assert sorted(res.files) == sorted(planned_files(res.directory))
+    for f in res.files:
+        assert f.is_file(), f
+        assert f.stat().st_size > 0, f
+    assert {f.name for f in res.files} >= set(FIGURES.values()) | {"summary.md", "summary.json"}
+    assert len(steps) == 12
+
+
+def test_summary_holds_every_paper_number(result):
+    res, _ = result
+    values = load_paper_values()
+    doc = json.loads((res.directory / "summary.json").read_text())
+    keys = {row["key"] for row in doc["rows"]}
+    assert keys == set(values)
+    for row in doc["rows"]:
+        assert row["paper"] == values[row["key"]]["value"]
+        assert isinstance(row["bench"], float)
+    md = (res.directory / "summary.md").read_text()
+    assert md.count("\n| ") >= len(values)
+    assert "item 20" in md
+
+
+def test_summary_values_are_computed(result):
+    res, _ = result
+    rows = {r["key"]: r for r in res.summary["rows"]}
+    lin = res.summary["reductions_linear_model_pct"]
+    assert rows["reduction_top_250g"]["bench"] == pytest.approx(lin["top"], abs=1.0)
+    assert rows["reduction_bottom_500g"]["bench"] == pytest.approx(lin["bottom"], abs=1.0)
+    assert rows["antiresonance_A_ratio"]["bench"] == pytest.approx(1.12, abs=0.01)
+    assert rows["k_a_tuned_13hz"]["bench"] == pytest.approx(33359.3, abs=0.1)
+    stress = res.summary["rod_stress"]["cases"]
+    assert stress["105 mm 500 g"]["yields"]
+    assert not stress["95 mm 500 g"]["yields"]
+    assert res.summary["whirl_mode"]["bench"]["mistuned 250 g"] == "inverse-cone"
+
+
+def test_existing_reproduction_is_not_overwritten(result):
+    res, _ = result
+    with pytest.raises(OutputExistsError, match="pass --overwrite"):
+        reproduce(res.directory, config=DaqConfig(duration=1.0))
