@@ -20,13 +20,9 @@ test: $(STAMP)
 	$(BIN)/pytest
 
 demo: $(STAMP)
-	mkdir -p demo
-	$(BIN)/bench response --case mistuned --plot demo/fig9_mistuned.png --overwrite
-	$(BIN)/bench response --case tuned --plot demo/fig12_tuned.png --overwrite
-	$(BIN)/bench record --case mistuned -o demo/mistuned-250g.h5 --overwrite
-	$(BIN)/bench record --case tuned -o demo/tuned-250g.h5 --overwrite
+	$(BIN)/bench reproduce -o reproduction --overwrite
 	$(BIN)/bench cases
 
 clean:
-	rm -rf $(VENV) build dist *.egg-info .mypy_cache .ruff_cache .pytest_cache demo
+	rm -rf $(VENV) build dist *.egg-info .mypy_cache .ruff_cache .pytest_cache demo reproduction
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
