@@ -24,18 +24,15 @@ from bench.model.eom import Formulation
 from bench.model.linear import output_rows, output_rows_y
 from bench.model.response import unbalance_response
 from bench.model.steady import SteadyState, periodic_steady_state
+from bench.signal.orbits import ellipse, whirl_mode
 
 __all__ = [
     "NonlinearCheck",
     "OperatingPoint",
     "PointOrbit",
-    "cone_mode",
     "nonlinear_check",
     "operating_point",
 ]
-
-#: relative size difference of the A and B orbits below which the whirl is called nearly cylindrical
-CYLINDRICAL_TOLERANCE = 0.05
 
 
 @dataclass(frozen=True)
@@ -69,44 +66,6 @@ def _wrap_deg(angle: float) -> float:
     return 180.0 if wrapped == -180.0 else wrapped
 
 
-def cone_mode(bottom: float, top: float, phase_difference_deg: float = 0.0) -> str:
-    """Name the basket's whirl mode from the orbit sizes at the bottom (A) and top (B) planes.
-
-    Parameters
-    ----------
-    bottom, top : float
-        Orbit radii at A and B [m] (any common unit).
-    phase_difference_deg : float
-        Phase of B minus phase of A [deg].
-
-    Returns
-    -------
-    str
-        ``"bi-conical"`` when A and B whirl in opposition of phase (more than 90 deg apart, Fig. 12b);
-        else ``"inverse cone"`` when the top orbit is larger and ``"upside cone"`` when the bottom one
-        is; ``" (nearly cylindrical)"`` is appended when the sizes differ by less than 5 %.
-
-    References
-    ----------
-    Campos & Nicoletti (2014), section 8, DOI 10.1007/s40430-014-0161-1.
-
-    Examples
-    --------
-    >>> cone_mode(1.0, 2.0)
-    'inverse cone'
-    >>> cone_mode(2.0, 1.98)
-    'upside cone (nearly cylindrical)'
-    >>> cone_mode(1.0, 1.0, 170.0)
-    'bi-conical'
-    """
-    if abs(_wrap_deg(phase_difference_deg)) > 90.0:
-        return "bi-conical"
-    word = "inverse cone" if top > bottom else "upside cone"
-    if abs(top - bottom) < CYLINDRICAL_TOLERANCE * max(top, bottom):
-        word += " (nearly cylindrical)"
-    return word
-
-
 @dataclass(frozen=True)
 class OperatingPoint:
     """Linear response of a case at its spin ``params.spin_hz``."""
@@ -115,7 +74,7 @@ class OperatingPoint:
     formulation: Formulation
     #: orbits by point ("A", "B", and "absorber" with a free absorber)
     orbits: dict[str, PointOrbit]
-    #: whirl mode of the basket, see :func:`cone_mode`
+    #: whirl mode of the basket, see :func:`bench.signal.orbits.whirl_mode`
     mode: str
     #: ``phi' / omega_a`` [-] with a free absorber, else None
     frequency_ratio: float | None
@@ -160,7 +119,7 @@ def operating_point(
     --------
     >>> from bench.cases import load_case
     >>> operating_point(load_case("mistuned")).mode
-    'inverse cone'
+    'inverse-cone'
     """
     response = unbalance_response(params, [params.spin_hz], formulation=formulation)
     unbalance = params.m_D * params.e_D
@@ -174,8 +133,8 @@ def operating_point(
         )
         for name in response.points
     }
-    a, b = orbits["A"], orbits["B"]
-    mode = cone_mode(a.radius, b.radius, b.phase_deg - a.phase_deg)
+    forward = {p: complex(ellipse(response.x[p][0], response.y[p][0]).forward) for p in ("A", "B")}
+    mode = whirl_mode(forward["A"], forward["B"])  # the orbit pipeline's words and thresholds
     ratio = response.frequency_ratio
     stress = None
     if "absorber" in orbits:
@@ -188,11 +147,6 @@ def operating_point(
         frequency_ratio=None if ratio is None else float(ratio[0]),
         rod_stress=stress,
     )
-
-
-def _radius(x: complex, y: complex) -> float:
-    """Semi-major axis of the ellipse ``(Re(x e^{jwt}), Re(y e^{jwt}))``: ``(|x + jy| + |x - jy|) / 2``."""
-    return float((abs(x + 1j * y) + abs(x - 1j * y)) / 2.0)
 
 
 @dataclass(frozen=True)
@@ -263,7 +217,9 @@ def nonlinear_check(
     steady = periodic_steady_state(params, formulation=formulation)
     first = steady.harmonics(1)[1]  # 1X complex amplitudes of q
     rx, ry = output_rows(params), output_rows_y(params)
-    nonlinear = {p: _radius(complex(np.dot(first, rx[p])), complex(np.dot(first, ry[p]))) for p in rx}
+    nonlinear = {
+        p: ellipse(complex(np.dot(first, rx[p])), complex(np.dot(first, ry[p]))).semi_major for p in rx
+    }
     stress = None
     if "absorber" in nonlinear:
         stress = rod_stress(params, nonlinear["absorber"], yield_strength=yield_strength)

@@ -78,7 +78,7 @@ def test_text_output_mistuned(bench) -> None:
     result = bench("response", "--case", "mistuned", "--sweep", SMALL_SWEEP)
     assert result.exit_code == 0
     out = result.stdout
-    assert "inverse cone" in out  # section 8: the mistuned machine whirls as an inverse cone
+    assert "inverse-cone" in out  # section 8: the mistuned machine whirls as an inverse cone
     assert "resonance" in out
     assert "rod stress" not in out
 
