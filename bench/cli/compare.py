@@ -5,20 +5,13 @@ from __future__ import annotations
 import click
 
 from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, save_figure
-from bench.cli.options import json_option, overwrite_option, plot_option, verbosity_option
+from bench.cli.options import channels_option, json_option, overwrite_option, plot_option, verbosity_option
 
 
 @click.command("compare")
 @click.argument("baseline_path", metavar="BASELINE")
 @click.argument("candidate_path", metavar="CANDIDATE")
-@click.option(
-    "--channels",
-    "channel_map",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="MAP",
-    help="Channel map (TOML) for inputs that are lab exports.",
-)
+@channels_option
 @click.option("--force", is_flag=True, help="Score runs whose speeds differ by more than 2 %.")
 @json_option
 @plot_option

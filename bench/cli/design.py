@@ -15,6 +15,7 @@ from bench.cli.options import (
     plot_option,
     set_option,
     verbosity_option,
+    yield_option,
 )
 from bench.design import (
     DEFAULT_SAFETY_FACTOR,
@@ -27,7 +28,7 @@ from bench.design import (
     tuning_rod_length,
 )
 from bench.errors import BenchError
-from bench.model.absorber import DEFAULT_YIELD, tuning_stiffness
+from bench.model.absorber import tuning_stiffness
 from bench.model.eom import Formulation, absorber_values
 from bench.units import Kind
 
@@ -80,14 +81,7 @@ class Values(click.ParamType):
     show_default=True,
     help="Worst unbalance: the stress is checked and the orbits reported there.",
 )
-@click.option(
-    "--yield",
-    "yield_strength",
-    type=Quantity("stress", positive=True),
-    default=f"{DEFAULT_YIELD / 1e9:g}GPa",
-    show_default=True,
-    help="Yield strength of the rods (assumed spring-steel wire, docs/model.md).",
-)
+@yield_option("Yield strength of the rods (assumed spring-steel wire, docs/model.md).")
 @click.option(
     "--safety-factor",
     type=click.FloatRange(min=1.0),

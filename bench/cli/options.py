@@ -16,6 +16,7 @@ __all__ = [
     "Quantity",
     "Range",
     "case_option",
+    "channels_option",
     "formulation_option",
     "json_option",
     "overwrite_option",
@@ -24,6 +25,7 @@ __all__ = [
     "unbalance_option",
     "verbosity",
     "verbosity_option",
+    "yield_option",
 ]
 
 F = TypeVar("F", bound=Callable[..., Any])
@@ -105,6 +107,30 @@ formulation_option = click.option(
     show_default=True,
     help="Equations of motion: as published, or Lagrange-consistent absorber coupling.",
 )
+channels_option = click.option(
+    "--channels",
+    "channel_map",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="MAP",
+    help="Channel map (TOML) naming the columns of a lab export (docs/channel-map.md).",
+)
+
+
+def yield_option(help_text: str) -> Callable[[F], F]:
+    """``--yield``: the rods' yield strength [Pa], default :data:`bench.model.absorber.DEFAULT_YIELD`."""
+    from bench.model.absorber import DEFAULT_YIELD
+
+    return click.option(
+        "--yield",
+        "yield_strength",
+        type=Quantity("stress", positive=True),
+        default=f"{DEFAULT_YIELD / 1e9:g}GPa",
+        show_default=True,
+        help=help_text,
+    )
+
+
 plot_option = click.option(
     "--plot",
     "plot_path",

@@ -8,7 +8,14 @@ from typing import Any
 import click
 
 from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, save_figure
-from bench.cli.options import Quantity, json_option, overwrite_option, plot_option, verbosity_option
+from bench.cli.options import (
+    Quantity,
+    channels_option,
+    json_option,
+    overwrite_option,
+    plot_option,
+    verbosity_option,
+)
 from bench.outputs import check_output, write_atomic
 
 CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
@@ -35,14 +42,7 @@ CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
     default=None,
     help="Running speed, e.g. 13Hz or 780rpm [default: estimated from the data].",
 )
-@click.option(
-    "--channels",
-    "channel_map",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="MAP",
-    help="Channel map (TOML) naming the columns of a lab export.",
-)
+@channels_option
 @click.option("--format", "fmt", default=None, metavar="FMT", help="Export format, instead of detecting it.")
 @click.option(
     "--csv",

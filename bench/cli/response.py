@@ -18,8 +18,9 @@ from bench.cli.options import (
     set_option,
     unbalance_option,
     verbosity_option,
+    yield_option,
 )
-from bench.model.absorber import DEFAULT_YIELD, absorber_frequency_hz
+from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import Formulation, absorber_values
 from bench.model.linear import check_stability
 from bench.model.response import DEFAULT_SWEEP, Landmarks, campbell, landmarks, unbalance_response
@@ -50,14 +51,7 @@ _POINT_NAMES = {"A": "A (basket bottom)", "B": "B (basket top)", "absorber": "ab
     f"{DEFAULT_SWEEP[1]:g}Hz:{DEFAULT_SWEEP[2]}].",
 )
 @formulation_option
-@click.option(
-    "--yield",
-    "yield_strength",
-    type=Quantity("stress", positive=True),
-    default=f"{DEFAULT_YIELD / 1e9:g}GPa",
-    show_default=True,
-    help="Yield strength of the absorber rods, e.g. 1.5GPa.",
-)
+@yield_option("Yield strength of the absorber rods, e.g. 1.5GPa.")
 @click.option("--nonlinear", is_flag=True, help="Also solve the nonlinear periodic steady state.")
 @json_option
 @plot_option

@@ -19,8 +19,8 @@ from bench.cli.options import (
     set_option,
     verbosity,
     verbosity_option,
+    yield_option,
 )
-from bench.model.absorber import DEFAULT_YIELD
 from bench.model.eom import Formulation
 from bench.sweep import DEFAULT_CHUNK, OUTPUT_SUFFIXES, SweepSpec, best_rows, parse_vary, run_sweep
 
@@ -73,14 +73,7 @@ BEST_ROWS = 3
     help=f"Points per task [default: {DEFAULT_CHUNK['linear']} linear, "
     f"{DEFAULT_CHUNK['nonlinear']} nonlinear].",
 )
-@click.option(
-    "--yield",
-    "yield_strength",
-    type=Quantity("stress", positive=True),
-    default=f"{DEFAULT_YIELD / 1e9:g}GPa",
-    show_default=True,
-    help="Yield strength of the rods, for the safety-factor column.",
-)
+@yield_option("Yield strength of the rods, for the safety-factor column.")
 @click.option(
     "--reference",
     default="mistuned",

@@ -10,6 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bench.plots.canvas import panels
 from bench.plots.orbits import PLANE_TITLES
 from bench.signal.orbits import Orbits
 
@@ -45,19 +46,7 @@ def plot_comparison(
         Figure title.
     """
     planes = [p for p in ("bottom", "top") if p in baseline.planes and p in candidate.planes]
-    if axes is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(5.0 * len(planes), 5.2), layout="constrained")
-        axes = list(np.atleast_1d(fig.subplots(1, len(planes))))
-    else:
-        axes = list(axes)
-        if len(axes) != len(planes):
-            raise ValueError(f"need {len(planes)} axes, one per shared plane, got {len(axes)}")
-        root = axes[0].get_figure(root=True)
-        if root is None:
-            raise ValueError("the axes belong to no figure")
-        fig = root
+    fig, axes = panels(axes, len(planes), (5.0 * len(planes), 5.2))
     limit = 0.0
     for ax, plane in zip(axes, planes, strict=True):
         for orbits, label, color in ((baseline, labels[0], "C3"), (candidate, labels[1], "C0")):

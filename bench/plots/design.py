@@ -14,11 +14,12 @@ Campos & Nicoletti (2014), sections 8-9, Eqs. (25)-(26), Fig. 10, DOI 10.1007/s4
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
 from bench.design import Design
+from bench.plots.canvas import panels
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -28,7 +29,7 @@ __all__ = ["PAPER_RODS_MM", "plot_design"]
 
 #: the paper's rod lengths [mm] and what happened to them (section 8)
 PAPER_RODS_MM = {95.0: "paper: 95 mm (worked)", 105.0: "paper: 105 mm (collapsed, Fig. 10)"}
-_FEASIBLE = {"color": "C2", "alpha": 0.12}
+_FEASIBLE: dict[str, Any] = {"color": "C2", "alpha": 0.12}
 
 
 def _runs(mask: np.ndarray) -> list[tuple[int, int]]:
@@ -69,17 +70,7 @@ def plot_design(design: Design, *, axes: Sequence[Axes] | None = None) -> Figure
     ----------
     Campos & Nicoletti (2014), sections 8-9, DOI 10.1007/s40430-014-0161-1.
     """
-    if axes is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(7.5, 7.0), layout="constrained")
-        ax_red, ax_stress = fig.subplots(2, 1, sharex=True)
-    else:
-        ax_red, ax_stress = axes
-        root = ax_red.get_figure(root=True)
-        if root is None:
-            raise ValueError("the axes belong to no figure")
-        fig = root
+    fig, (ax_red, ax_stress) = panels(axes, 2, (7.5, 7.0), rows=2, sharex=True)
     c = design.curve
     length_mm = 1e3 * c.rod_length
     chosen_mm = 1e3 * design.params.rod_length
@@ -141,13 +132,14 @@ def plot_design(design: Design, *, axes: Sequence[Axes] | None = None) -> Figure
     spin = design.params.spin_hz
     ratio = spin / c.omega_a_hz  # phi'/omega_a grows as l^1.5 (Eq. 26)
     if np.all(np.diff(ratio) > 0):
-        top = ax_red.secondary_xaxis(
-            "top",
-            functions=(
-                lambda mm: np.interp(mm, length_mm, ratio),
-                lambda r: np.interp(r, ratio, length_mm),
-            ),
-        )
+
+        def to_ratio(mm: Any) -> Any:
+            return np.interp(mm, length_mm, ratio)
+
+        def to_length(r: Any) -> Any:
+            return np.interp(r, ratio, length_mm)
+
+        top = ax_red.secondary_xaxis("top", functions=(to_ratio, to_length))
         top.set_xlabel("frequency ratio φ'/ω_a [-]")
     p = design.params
     fig.suptitle(

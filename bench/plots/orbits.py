@@ -16,6 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
+from bench.plots.canvas import panels
 from bench.signal.orbits import Orbits, PlaneOrbit
 
 if TYPE_CHECKING:
@@ -83,19 +84,7 @@ def plot_orbits(
     records): dashed. Orbits in mm, equal aspect, the same limits in both panels.
     """
     planes = list(orbits.planes)
-    if axes is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(5.0 * len(planes), 5.2), layout="constrained")
-        axes = list(np.atleast_1d(fig.subplots(1, len(planes))))
-    else:
-        axes = list(axes)
-        if len(axes) != len(planes):
-            raise ValueError(f"need {len(planes)} axes, one per plane, got {len(axes)}")
-        root = axes[0].get_figure(root=True)
-        if root is None:
-            raise ValueError("the axes belong to no figure")
-        fig = root
+    fig, axes = panels(axes, len(planes), (5.0 * len(planes), 5.2))
     span = _span(orbits, revolutions)
     limit = 0.0
     for ax, plane in zip(axes, planes, strict=True):

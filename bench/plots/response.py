@@ -20,6 +20,7 @@ import numpy as np
 from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import absorber_values
 from bench.model.response import Campbell, UnbalanceResponse
+from bench.plots.canvas import figure_of, new_figure
 
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
@@ -32,20 +33,6 @@ LINESTYLES = {"A": "-", "B": "--", "absorber": "-."}
 #: legend label per point
 POINT_LABELS = {"A": "point A (basket bottom)", "B": "point B (basket top)", "absorber": "CGa (relative)"}
 _COLORS = {"A": "C0", "B": "C3", "absorber": "C2"}
-
-
-def _new_figure(size: tuple[float, float]) -> Figure:
-    """A figure outside pyplot: no GUI backend, nothing to close; ``savefig`` uses Agg."""
-    from matplotlib.figure import Figure
-
-    return Figure(figsize=size, layout="constrained")
-
-
-def _figure_of(ax: Axes) -> Figure:
-    fig = ax.get_figure(root=True)
-    if fig is None:
-        raise ValueError("the axes belong to no figure")
-    return fig
 
 
 def plot_unbalance_response(
@@ -76,11 +63,11 @@ def plot_unbalance_response(
     Campos & Nicoletti (2014), Figs. 9 and 12, DOI 10.1007/s40430-014-0161-1.
     """
     if axes is None:
-        fig = _new_figure((7.5, 7.0))
+        fig = new_figure((7.5, 7.0))
         ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
     else:
         ax_amp, ax_phase = axes
-        fig = _figure_of(ax_amp)
+        fig = figure_of(ax_amp)
     params = response.params
     spin = params.spin_hz if spin_hz is None else float(spin_hz)
     ratio = response.frequency_ratio
@@ -142,10 +129,10 @@ def plot_campbell(campbell: Campbell, *, ax: Axes | None = None, title: str | No
     the 1X line) are marked with circles.
     """
     if ax is None:
-        fig = _new_figure((7.5, 5.5))
+        fig = new_figure((7.5, 5.5))
         ax = fig.subplots()
     else:
-        fig = _figure_of(ax)
+        fig = figure_of(ax)
     s = campbell.spin_hz
     freq = campbell.frequency_hz
     for k in range(freq.shape[1]):

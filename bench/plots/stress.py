@@ -11,6 +11,8 @@ from typing import TYPE_CHECKING
 import numpy as np
 from numpy.typing import NDArray
 
+from bench.plots.canvas import panels
+
 if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
@@ -39,16 +41,7 @@ def plot_rod_stress(
     ax : Axes, optional
     title : str, optional
     """
-    if ax is None:
-        from matplotlib.figure import Figure
-
-        fig = Figure(figsize=(7.5, 4.8), layout="constrained")
-        ax = fig.subplots()
-    else:
-        root = ax.get_figure(root=True)
-        if root is None:
-            raise ValueError("the axes belong to no figure")
-        fig = root
+    fig, (ax,) = panels(None if ax is None else [ax], 1, (7.5, 4.8))
     styles = ["-", "--", "-.", ":"]
     for i, (label, (f, s)) in enumerate(curves.items()):
         ax.plot(f, np.asarray(s) * 1e-6, linestyle=styles[i % len(styles)], color=f"C{i // 2}", label=label)

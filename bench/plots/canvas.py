@@ -1,0 +1,42 @@
+"""Figures outside pyplot (no GUI backend, nothing to close; ``savefig`` uses Agg), shared by the plots."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from typing import TYPE_CHECKING
+
+import numpy as np
+
+if TYPE_CHECKING:
+    from matplotlib.axes import Axes
+    from matplotlib.figure import Figure
+
+__all__ = ["figure_of", "new_figure", "panels"]
+
+
+def new_figure(size: tuple[float, float]) -> Figure:
+    """A new constrained-layout figure of ``size`` inches."""
+    from matplotlib.figure import Figure
+
+    return Figure(figsize=size, layout="constrained")
+
+
+def figure_of(ax: Axes) -> Figure:
+    """The root figure the axes belong to."""
+    fig = ax.get_figure(root=True)
+    if fig is None:
+        raise ValueError("the axes belong to no figure")
+    return fig
+
+
+def panels(
+    axes: Sequence[Axes] | None, n: int, size: tuple[float, float], *, rows: int = 1, sharex: bool = False
+) -> tuple[Figure, list[Axes]]:
+    """The caller's ``n`` axes and their figure, or a new figure with ``n`` panels in ``rows`` rows."""
+    if axes is None:
+        fig = new_figure(size)
+        return fig, list(np.atleast_1d(fig.subplots(rows, n // rows, sharex=sharex)).ravel())
+    axes = list(axes)
+    if len(axes) != n:
+        raise ValueError(f"need {n} axes, got {len(axes)}")
+    return figure_of(axes[0]), axes
