@@ -75,6 +75,8 @@ class SteadyState:
     iterations: int
     #: final error: largest residual of the equations over the period, relative to the unbalance force
     residual: float
+    #: convergence tolerance asked for (relative residual, or periodicity error for shooting)
+    tol: float
     #: what the solver said
     message: str
 
@@ -108,6 +110,7 @@ class SteadyState:
             "atol": self.atol,
             "iterations": self.iterations,
             "residual": self.residual,
+            "tol": self.tol,
             "message": self.message,
         }
 
@@ -326,6 +329,7 @@ def periodic_steady_state(
         coefficients=coeff,
         method=method,
         n_points=n_points,
+        tol=tol,
         rtol=used_rtol,
         atol=used_atol,
         iterations=iterations,
