@@ -7,7 +7,6 @@ import numpy as np
 import pytest
 from numpy.testing import assert_allclose
 
-from bench import design as design_module
 from bench.cases import load_case, with_unbalance
 from bench.design import (
     DesignSpace,
@@ -18,6 +17,7 @@ from bench.design import (
     rod_set_frequency_hz,
     tuning_rod_length,
 )
+from bench.design import evaluation as evaluation_module
 from bench.errors import ParameterError, SimulationError, UnitError
 from bench.model.absorber import DEFAULT_YIELD, rod_stiffness, tuning_stiffness
 from bench.plots.design import plot_design
@@ -127,7 +127,7 @@ def test_a_nonlinear_failure_is_a_status(monkeypatch: pytest.MonkeyPatch) -> Non
         calls.append(params)
         raise SimulationError("harmonic balance did not converge")
 
-    monkeypatch.setattr(design_module, "periodic_steady_state", fail)
+    monkeypatch.setattr(evaluation_module, "periodic_steady_state", fail)
     failed = evaluate([tuned.with_overrides(d_a=11.0)], nonlinear=True)
     assert list(failed.status) == ["not converged"]
     assert math.isnan(failed.radius_A[0])

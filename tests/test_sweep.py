@@ -7,12 +7,12 @@ import pandas as pd
 import pytest
 from numpy.testing import assert_allclose, assert_array_equal
 
-from bench import sweep as sweep_module
 from bench.cases import load_case
 from bench.design import evaluate
 from bench.errors import BenchError, InputFormatError, OutputExistsError, ParameterError
 from bench.model.absorber import rod_length
 from bench.sweep import COLUMNS, SweepSpec, default_spec, parse_vary, read_sweep, run_sweep
+from bench.sweep import run as sweep_run
 
 SMALL = {"k_a": [35000.0, 40000.0, 45000.0, 50000.0], "d_a": [5.0, 10.0, 20.0]}
 
@@ -109,17 +109,17 @@ def test_resume_after_an_interruption_loses_and_repeats_nothing(tmp_path: Path) 
     with pytest.raises(ParameterError, match="belongs to a different sweep"):
         run_sweep(spec, output=out, chunk_size=4, resume=True)
     calls = []
-    real = sweep_module.evaluate_chunk
+    real = sweep_run.evaluate_chunk
 
     def counting(spec_, start, stop):
         calls.append((start, stop))
         return real(spec_, start, stop)
 
-    sweep_module.evaluate_chunk = counting  # type: ignore[assignment]
+    sweep_run.evaluate_chunk = counting  # type: ignore[assignment]
     try:
         resumed = run_sweep(spec, output=out, chunk_size=3, resume=True)
     finally:
-        sweep_module.evaluate_chunk = real
+        sweep_run.evaluate_chunk = real
     assert calls == [(6, 9), (9, 12)]
     assert (resumed.resumed, resumed.computed) == (6, 6)
     assert not parts.exists()
@@ -177,11 +177,11 @@ def test_nonlinear_sweep_agrees_with_linear() -> None:
 
 def test_backend_choice(monkeypatch: pytest.MonkeyPatch) -> None:
     spec = _spec()
-    monkeypatch.setattr(sweep_module, "dask_available", lambda: False)
+    monkeypatch.setattr(sweep_run, "dask_available", lambda: False)
     result = run_sweep(spec, workers=None, chunk_size=3)
     assert result.backend == "in-process"
     assert "dask is not installed" in result.note
     with pytest.raises(BenchError, match=r"pip install '\.\[cluster\]'"):
         run_sweep(spec, workers=2)
-    monkeypatch.setattr(sweep_module, "dask_available", lambda: True)
+    monkeypatch.setattr(sweep_run, "dask_available", lambda: True)
     assert "one chunk" in run_sweep(spec, workers=None).note

@@ -4,9 +4,9 @@ from pathlib import Path
 
 import pytest
 
-from bench import sweep as sweep_module
 from bench.cases import load_case
 from bench.sweep import SweepSpec, default_spec, read_sweep, run_sweep
+from bench.sweep import run as sweep_run
 
 GRID = ("--case", "tuned", "--vary", "k_a=35000:50000:4", "--vary", "d_a=5,10,20")
 
@@ -60,7 +60,7 @@ def test_resume_through_the_cli(bench, tmp_path: Path) -> None:
 
 
 def test_in_process_note_without_dask(bench, monkeypatch: pytest.MonkeyPatch) -> None:
-    monkeypatch.setattr(sweep_module, "dask_available", lambda: False)
+    monkeypatch.setattr(sweep_run, "dask_available", lambda: False)
     result = bench("sweep", *GRID, "--chunk-size", "4")
     assert result.exit_code == 0, result.stderr
     assert "dask is not installed" in result.stdout

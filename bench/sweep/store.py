@@ -1,0 +1,168 @@
+"""Where a sweep's rows go: chunk parts and their manifest (resume), the result table, writers, reader.
+
+With an output file every finished chunk is written at once, atomically, to
+``<output>.parts/chunk-NNNNNN.npz`` beside a ``manifest.json`` of the sweep (:func:`_prepare_parts` checks
+it when a run is resumed and lists the chunks already done); when all are done they are combined into
+one table (:func:`_table`, the spec as JSON in ``attrs``) and written to the output (Parquet, HDF5 or
+CSV, by suffix, :data:`OUTPUT_SUFFIXES`) atomically. :func:`read_sweep` reads any of the three back;
+:func:`best_rows` picks the best rows of a table.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import json
+import os
+import re
+import shutil
+from collections.abc import Mapping, Sequence
+from pathlib import Path
+from typing import TYPE_CHECKING, Any, Final
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.design import STATUS_OK
+from bench.errors import BenchError, ParameterError
+from bench.outputs import write_atomic, write_text_atomic
+from bench.sweep.grid import COLUMNS, SweepSpec
+
+if TYPE_CHECKING:
+    import pandas as pd
+
+__all__ = ["OUTPUT_SUFFIXES", "best_rows", "read_sweep"]
+
+#: output formats by file suffix
+OUTPUT_SUFFIXES: Final = {".parquet": "parquet", ".h5": "hdf5", ".hdf5": "hdf5", ".csv": "csv"}
+_PART = re.compile(r"chunk-(\d{6})\.npz")
+_MANIFEST = "manifest.json"
+_META_KEY = "bench.sweep"
+
+
+def _parts_dir(output: Path) -> Path:
+    return output.with_name(output.name + ".parts")
+
+
+def _write_part(parts: Path, index: int, columns: Mapping[str, NDArray]) -> None:
+    def write(tmp: Path) -> None:
+        with tmp.open("wb") as fh:
+            np.savez(fh, **dict(columns))  # type: ignore[arg-type]
+
+    write_atomic(parts / f"chunk-{index:06d}.npz", write, overwrite=True)
+
+
+def _read_part(path: Path) -> dict[str, NDArray]:
+    with np.load(path, allow_pickle=False) as data:
+        return {name: data[name] for name in data.files}
+
+
+def _prepare_parts(
+    output: Path, manifest: dict[str, Any], *, resume: bool, overwrite: bool
+) -> dict[int, Path]:
+    """Create or check ``<output>.parts``; return the finished chunks found there (resume)."""
+    parts = _parts_dir(output)
+    if parts.exists() and not resume:
+        if not overwrite:
+            raise ParameterError(
+                f"{parts} holds the parts of an unfinished sweep; pass --resume to continue it "
+                "or --overwrite to start again"
+            )
+        shutil.rmtree(parts)
+    if not parts.exists():
+        parts.mkdir(parents=True)
+        write_text_atomic(parts / _MANIFEST, json.dumps(manifest, indent=1), overwrite=True)
+        return {}
+    try:
+        found = json.loads((parts / _MANIFEST).read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as err:
+        raise ParameterError(f"{parts}: cannot read {_MANIFEST} ({err}); remove the directory") from err
+    if found != manifest:
+        differ = sorted(k for k in set(found) | set(manifest) if found.get(k) != manifest.get(k))
+        raise ParameterError(
+            f"{parts} belongs to a different sweep (differs in {', '.join(differ)}); "
+            "rerun with the same options, or pass --overwrite without --resume to start again"
+        )
+    return {int(m.group(1)): p for p in parts.iterdir() if (m := _PART.fullmatch(p.name))}
+
+
+def _table(spec: SweepSpec, columns: Sequence[Mapping[str, NDArray]]) -> pd.DataFrame:
+    import pandas as pd
+
+    names = ["point", *spec.keys, *COLUMNS]
+    data = {name: np.concatenate([c[name] for c in columns]) for name in names}
+    data["status"] = data["status"].astype(str)
+    table = pd.DataFrame(data).sort_values("point", kind="stable").reset_index(drop=True)
+    table.attrs[_META_KEY] = json.dumps(spec.to_dict())
+    return table
+
+
+def _write_table(table: pd.DataFrame, path: Path, *, overwrite: bool) -> None:
+    fmt = OUTPUT_SUFFIXES[path.suffix.lower()]
+    meta = table.attrs[_META_KEY]
+    if fmt == "parquet":
+        if importlib.util.find_spec("pyarrow") is None:
+            raise BenchError(
+                f"{path}: writing Parquet needs pyarrow (pip install '.[cluster]'); or use .h5 or .csv"
+            )
+        write_atomic(
+            path, lambda tmp: table.to_parquet(tmp, engine="pyarrow", index=False), overwrite=overwrite
+        )
+    elif fmt == "hdf5":
+        import h5py
+
+        def write(tmp: Path) -> None:
+            with h5py.File(tmp, "w") as f:
+                group = f.create_group("sweep")
+                group.attrs["spec"] = meta
+                group.attrs["columns"] = json.dumps(list(table.columns))
+                for name in table.columns:
+                    values = table[name].to_numpy()
+                    group.create_dataset(name, data=values.astype("S") if name == "status" else values)
+
+        write_atomic(path, write, overwrite=overwrite)
+    else:
+        write_atomic(path, lambda tmp: table.to_csv(tmp, index=False), overwrite=overwrite)
+
+
+def read_sweep(path: str | os.PathLike[str]) -> pd.DataFrame:
+    """Read a sweep written by :func:`run_sweep` (Parquet, HDF5 or CSV); the spec is in ``attrs``.
+
+    Raises
+    ------
+    InputFormatError
+        If the suffix is not a sweep format, or an HDF5 file has no ``sweep`` group.
+    """
+    import pandas as pd
+
+    from bench.errors import InputFormatError
+
+    path = Path(path)
+    fmt = OUTPUT_SUFFIXES.get(path.suffix.lower())
+    if fmt is None:
+        raise InputFormatError(f"{path}: not a sweep file; expected one of {', '.join(OUTPUT_SUFFIXES)}")
+    if fmt == "parquet":
+        return pd.read_parquet(path, engine="pyarrow")
+    if fmt == "csv":
+        return pd.read_csv(path)
+    import h5py
+
+    with h5py.File(path, "r") as f:
+        if "sweep" not in f:
+            raise InputFormatError(f"{path}: no 'sweep' group; not written by bench sweep")
+        group = f["sweep"]
+        names = json.loads(group.attrs["columns"])
+        data = {name: group[name][()] for name in names}
+        data["status"] = data["status"].astype(str)
+        table = pd.DataFrame(data)
+        table.attrs[_META_KEY] = group.attrs["spec"]
+    return table
+
+
+def best_rows(table: pd.DataFrame, n: int = 5) -> dict[str, pd.DataFrame]:
+    """The ``n`` best rows for the top plane and for both planes (status ok)."""
+    ok = table[table["status"] == STATUS_OK]
+    both = np.minimum(ok["reduction_A"], ok["reduction_B"])
+    return {
+        "top": ok.sort_values("reduction_B", ascending=False).head(n),
+        "both": ok.loc[both.sort_values(ascending=False).index].head(n),
+    }
