@@ -50,6 +50,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),
+    "export": ("bench.cli.export", "export_command", "Write a record as plain CSV or LabVIEW .lvm."),
     "compare": (
         "bench.cli.compare",
         "compare_command",

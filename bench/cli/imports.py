@@ -2,14 +2,18 @@
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 from typing import Any
 
 import click
 
 from bench.cli.helpers import echo, echo_json, format_table
-from bench.cli.options import Quantity, json_option, overwrite_option, verbosity_option
+from bench.cli.options import Quantity, json_option, overwrite_option, verbosity, verbosity_option
 from bench.outputs import check_output
+
+#: files this large get a progress bar (they are read in chunks: bench.replay.text.STREAM_BYTES)
+PROGRESS_BYTES = 8 * 1024 * 1024
 
 #: format names for --format (kept here so that `bench import --help` does not import the readers)
 FORMAT_NAMES = (
@@ -73,7 +77,18 @@ def import_command(
     if target.resolve() == source.resolve():
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE.h5", param_hint="-o")
     check_output(target, overwrite=overwrite)
-    record = import_file(source, channel_map=channel_map, fmt=fmt, rate=rate, segment=segment)
+    size = source.stat().st_size if source.is_file() else 0
+    if size >= PROGRESS_BYTES and not as_json and verbosity() >= 0 and sys.stderr.isatty():
+        with click.progressbar(length=size, label=f"reading {source.name}", file=sys.stderr) as bar:
+
+            def progress(done: int, total: int) -> None:
+                bar.update(done - bar.pos)
+
+            record = import_file(
+                source, channel_map=channel_map, fmt=fmt, rate=rate, segment=segment, progress=progress
+            )
+    else:
+        record = import_file(source, channel_map=channel_map, fmt=fmt, rate=rate, segment=segment)
     write_record(record, target, overwrite=overwrite)
     meta = record.metadata["import"]
     channels = [

@@ -1,6 +1,8 @@
-"""``bench info``: what a record holds."""
+"""``bench info``: what a record holds, or what a lab export holds once imported."""
 
 from __future__ import annotations
+
+from typing import Any
 
 import click
 
@@ -13,7 +15,7 @@ from bench.cli.options import json_option, verbosity_option
 @json_option
 @verbosity_option
 def info_command(path: str, as_json: bool) -> None:
-    """Summarize a record: channels, rate, samples, duration, case, source, clipping."""
+    """Summarize a record or an export: channels, rate, samples, duration, case, source, clipping."""
     from bench.inputs import open_input
 
     rec = open_input(path)
@@ -31,12 +33,38 @@ def info_command(path: str, as_json: bool) -> None:
              f"spin {case.get('spin_hz')} Hz, {case.get('formulation', '')} formulation")  # fmt: skip
     if "seed" in meta:
         echo(f"seed {meta['seed']}; truth {'stored' if rec.truth is not None else 'absent'}")
+    imported = meta.get("import")
+    if isinstance(imported, dict):
+        _import_lines(rec, imported)
     rows = [
-        [ch.name, ch.unit, "-" if ch.range_v is None else f"+-{ch.range_v:g} V",
+        [ch.name, ch.unit or "?", "-" if ch.range_v is None else f"+-{ch.range_v:g} V",
          "-" if ch.sensitivity is None else f"{ch.sensitivity * 1e3 * 9.80665:.1f} mV/g", str(ch.clipped)]
         for ch in rec.channels
     ]  # fmt: skip
     for line in format_table(["channel", "unit", "range", "sensitivity", "clipped"], rows):
         echo(line)
-    for warning in meta.get("warnings", []) or []:
+    warnings = list(meta.get("warnings", []) or [])
+    if isinstance(imported, dict):
+        warnings += list(imported.get("warnings", []) or [])
+    for warning in warnings:
         echo(f"warning: {warning}")
+
+
+def _import_lines(rec: Any, imported: dict[str, Any]) -> None:
+    """The facts of an import: file, format, segments, rate derivation, start, notes (-v)."""
+    rate = imported.get("rate", {}) if isinstance(imported.get("rate"), dict) else {}
+    echo(f"file      {imported.get('file', '')} ({imported.get('size_bytes', 0)} bytes)")
+    echo(f"format    {imported.get('format', '')}: {imported.get('format_description', '')}")
+    echo(
+        f"segment   {imported.get('segment', '')} ({imported.get('segments_in_file', 1)} in the file, "
+        f"{imported.get('rows', rec.n_samples)} rows from line {imported.get('first_line', 0)})"
+    )
+    echo(f"rate      {rec.sample_rate:.10g} Hz from {rate.get('derived_from', '?')}: {rate.get('rule', '')}")
+    start = f"start     t = {rec.start_time:.10g} s"
+    if rec.start_datetime:
+        start += f", {rec.start_datetime} (local time as written)"
+    echo(start)
+    units = ", ".join(f"{ch.name} [{ch.unit or '?'}]" for ch in rec.channels)
+    echo(f"units     {units}")
+    for note in imported.get("notes", []) or []:
+        echo(f"note: {note}", level=1)

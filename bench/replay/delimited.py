@@ -20,6 +20,7 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
+from bench.replay.table import scan_rows
 from bench.replay.text import NAN, TextFile, canonical_unit
 from bench.replay.timeaxis import check_forward, print_resolution
 
@@ -81,33 +82,35 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         Naming file, line and cause: no delimiter found, ragged rows, text in a numeric cell, a time
         column that goes backwards, no data rows.
     """
-    path, lines = tf.path, list(tf.lines)
+    path, lines = tf.path, tf.lines
     notes = list(tf.notes)
     offset = 0
     if lines and lines[0].lower().startswith("sep=") and len(lines[0].strip()) == 5:
         delimiter = lines[0].strip()[4]
         notes.append(f"Excel 'sep={delimiter}' line")
-        lines, offset = lines[1:], 1
-    delimiter = delimiter or sniff_delimiter(lines)
+        offset = 1
+    head = list(lines[offset : offset + 200])
+    delimiter = delimiter or sniff_delimiter(head)
     if delimiter is None:
         raise InputFormatError(
             f"{path}: line {offset + 1}: unknown layout: no tab, ';' or ',' splits the lines into columns "
             "(give --format)"
         )
-    quoted = any('"' in line for line in lines[:50])
+    quoted = any('"' in line for line in head[:50])
 
     def split(line: str) -> list[str]:
         return next(csv.reader([line], delimiter=delimiter)) if quoted else line.split(delimiter)
 
-    first = [i for i, line in enumerate(lines) if line.strip()]
-    body_cells = [c for i in first[:60] for c in split(lines[i])]
+    first = [offset + k for k, line in enumerate(head) if line.strip()][:60]
+    body_cells = [c for i in first for c in split(lines[i])]
     comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for c in body_cells)
     decimal = "," if comma else "."
     names: list[str] | None = None
     units: list[str] | None = None
-    start = first[0] if first else 0
+    n_lines = len(lines)
+    start = first[0] if first else n_lines
     for _ in range(2):
-        if start >= len(lines):
+        if start >= n_lines:
             break
         cells = split(lines[start])
         if _is_numeric_row(cells, decimal):
@@ -117,41 +120,50 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         else:
             units = [c.strip() for c in cells]
         start += 1
-        while start < len(lines) and not lines[start].strip():
+        while start < n_lines and not lines[start].strip():
             start += 1
-    rows: list[list[float]] = []
-    row_lines: list[int] = []
     texts: list[str] = []
     width = None if names is None else len(names)
-    for j in range(start, len(lines)):
-        line = lines[j]
-        if not line.strip():
-            continue
-        cells = split(line)
-        if width is None:
-            width = len(cells)
-        while len(cells) > width and not cells[-1].strip():
-            cells.pop()
-        if len(cells) != width:
-            raise InputFormatError(
-                f"{path}: line {j + 1 + offset}: ragged row: {len(cells)} cells, expected {width}"
-            )
-        try:
-            rows.append([_number(c, decimal) for c in cells])
-        except ValueError:
-            bad = next(c for c in cells if not _is_numeric_row([c], decimal) and c.strip())
-            col = cells.index(bad)
-            label = names[col] if names and col < len(names) else f"#{col}"
-            raise InputFormatError(
-                f"{path}: line {j + 1 + offset}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
-            ) from None
-        if len(texts) < 100:
-            texts.append(cells[0].strip())
-        row_lines.append(j + 1 + offset)
-    if not rows or width is None:
-        raise InputFormatError(f"{path}: line {len(lines) + offset}: no data rows")
-    table = np.asarray(rows, dtype=float)
-    lines_arr = np.asarray(row_lines, dtype=np.int64)
+    if width is None and start < n_lines:
+        width = len(split(lines[start]))
+
+    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
+        assert width is not None
+        rows: list[list[float]] = []
+        row_lines: list[int] = []
+        for k, line in enumerate(chunk):
+            if not line.strip():
+                continue
+            number = base + k + 1  # 1-based line in the file
+            cells = split(line)
+            while len(cells) > width and not cells[-1].strip():
+                cells.pop()
+            if len(cells) != width:
+                raise InputFormatError(
+                    f"{path}: line {number}: ragged row: {len(cells)} cells, expected {width}"
+                )
+            try:
+                rows.append([_number(c, decimal) for c in cells])
+            except ValueError:
+                bad = next(c for c in cells if not _is_numeric_row([c], decimal) and c.strip())
+                col = cells.index(bad)
+                label = names[col] if names and col < len(names) else f"#{col}"
+                raise InputFormatError(
+                    f"{path}: line {number}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
+                ) from None
+            row_lines.append(number)
+        return np.asarray(rows, dtype=float).reshape(-1, width), np.asarray(row_lines, dtype=np.int64), None
+
+    rows = None
+    if width is not None:
+        rows = scan_rows(lines, start, sep=delimiter, width=width, decimal=decimal, slow=slow)
+    if rows is None or not rows.values.shape[0] or width is None:
+        raise InputFormatError(f"{path}: line {n_lines}: no data rows")
+    for i in rows.lines[:100]:
+        texts.append(split(lines[int(i) - 1])[0].strip())
+    row_lines = rows.lines
+    table = rows.values
+    lines_arr = row_lines
     had_names = names is not None
     units = units or [""] * width
     labels = [u or _unit_in_name(n) for u, n in zip(units, names or [""] * width, strict=False)]
@@ -160,7 +172,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         names = ["time"] * time_col + [f"#{k}" for k in range(width - time_col)]
     else:  # "bottom-x (V)" is channel "bottom-x" in V
         names = [_NAME_UNIT.sub(r"\1", n) if _unit_in_name(n) else n for n in names]
-    seg_notes = [f"delimiter {delimiter!r}, decimal {decimal!r}, data from line {row_lines[0]}"]
+    seg_notes = [f"delimiter {delimiter!r}, decimal {decimal!r}, data from line {int(row_lines[0])}"]
     time = None
     if time_col:
         time = table[:, 0].copy()
@@ -175,11 +187,11 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
                 values=table[:, c].copy(),
                 unit_label=labels[c] if c < len(labels) else "",
                 index=c - (1 if time_col else 0),
-                line=first[0] + 1 + offset if had_names else 0,
+                line=first[0] + 1 if had_names else 0,
             )
         )
     if not channels:
-        raise InputFormatError(f"{path}: line {row_lines[0]}: only a time column, no channel")
+        raise InputFormatError(f"{path}: line {int(row_lines[0])}: only a time column, no channel")
     seg = Segment(
         channels=tuple(channels),
         time=time,

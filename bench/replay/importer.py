@@ -26,7 +26,7 @@ from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
 from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.segments import choose_segment
-from bench.replay.text import canonical_unit, parse_stamp
+from bench.replay.text import Progress, canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
 
 __all__ = ["import_file", "read_export", "to_record"]
@@ -40,8 +40,12 @@ MAX_COMMENTS = 200
 _ACCEL_UNITS = ("g", "m/s^2")
 
 
-def read_export(path: str | os.PathLike[str], *, fmt: str | None = None) -> Export:
+def read_export(
+    path: str | os.PathLike[str], *, fmt: str | None = None, progress: Progress | None = None
+) -> Export:
     """Read a lab export with the reader of its (detected or given) format.
+
+    ``progress(done_bytes, total_bytes)`` is called while a large text file is read in chunks.
 
     Raises
     ------
@@ -63,7 +67,7 @@ def read_export(path: str | os.PathLike[str], *, fmt: str | None = None) -> Expo
     name = fmt or detect_format(path)
     if name == "tdms":
         return read_tdms(path)
-    tf = read_text(path)
+    tf = read_text(path, progress=progress)
     if not tf.lines:
         raise InputFormatError(f"{path}: line 1: empty file")
     if name in ("lvm", "lvm-noheader"):
@@ -84,6 +88,7 @@ def import_file(
     fmt: str | None = None,
     rate: float | None = None,
     segment: int | None = None,
+    progress: Progress | None = None,
 ) -> Record:
     """Read a LabVIEW/SignalExpress/NI CSV/TDMS/delimited export into a record (``source="import"``).
 
@@ -100,6 +105,8 @@ def import_file(
     segment : int, optional
         1-based segment to import; by default the first segment (with the compatible segments that
         follow it joined), or the one holding the mapped columns.
+    progress : callable, optional
+        ``progress(done_bytes, total_bytes)``, called as a large file is read (the CLI's progress bar).
 
     Returns
     -------
@@ -111,7 +118,7 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    export = read_export(path, fmt=fmt)
+    export = read_export(path, fmt=fmt, progress=progress)
     cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
     return to_record(export, channel_map=cmap, rate=rate, segment=segment)
 

@@ -14,6 +14,7 @@ blocks, empty cells (NaN), and ``X0`` written as an absolute time string (Signal
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
 
@@ -21,6 +22,7 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
+from bench.replay.table import scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
 from bench.replay.timeaxis import check_forward, print_resolution
 
@@ -64,7 +66,7 @@ def _blank(line: str, sep: str) -> bool:
     return not line.replace(sep, "").strip()
 
 
-def _sniff_separator(lines: list[str]) -> str:
+def _sniff_separator(lines: Sequence[str]) -> str:
     first = lines[0] if lines else ""
     if first.startswith(MAGIC) and len(first) > len(MAGIC):
         return first[len(MAGIC)]  # the magic line ends with the separator
@@ -163,49 +165,34 @@ def _segment(st: _State, i: int) -> int:
     return _rows(st, i + 1, layout, appended=False)
 
 
+def _is_stop(line: str, sep: str) -> bool:
+    """A line that ends a block of rows: blank, a header tag, a column line, a special block."""
+    if _blank(line, sep):
+        return True
+    head = line.split(sep, 1)[0]
+    return head in (MAGIC, END, "***Start_Special***", "X_Value") or head in SEGMENT_TAGS
+
+
 def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     """Read the data rows of a segment from line index ``i``; return the index after them."""
     lines = st.tf.lines
     n = len(lines)
     width = layout.width
     first = i
-    table: list[list[str]] = []
-    row_lines: list[int] = []
-    comments: list[str] = []
-    while i < n:
-        line = lines[i]
-        if _blank(line, st.sep):
+    # the first rows, as text: the decimal separator and the X print resolution are read from them
+    sample_rows: list[list[str]] = []
+    k = i
+    while k < n and len(sample_rows) < 200:
+        line = lines[k]
+        if _is_stop(line, st.sep):
             break
-        cells = _cells(line, st.sep)
-        head = cells[0]
-        if head in (MAGIC, END, "***Start_Special***", "X_Value") or head in SEGMENT_TAGS:
-            break
-        if len(cells) < width:
-            raise InputFormatError(
-                f"{st.path}: line {i + 1}: ragged row: {len(cells)} cells where the column line "
-                f"(line {layout.column_line}) has {width}"
-            )
-        extra = cells[width:]
-        if layout.comment_col is not None and extra and extra[0]:
-            text = extra[0]
-            for k, v in _UNESCAPES.items():
-                text = text.replace(k, v)
-            comments.append(f"line {i + 1}: {text}")
-            extra = extra[1:]
-        if any(c.strip() for c in extra):
-            raise InputFormatError(
-                f"{st.path}: line {i + 1}: ragged row: {len(cells)} cells where the column line "
-                f"(line {layout.column_line}) has {width}"
-                f"{' + Comment' if layout.comment_col is not None else ''}"
-            )
-        table.append(cells[:width])
-        row_lines.append(i + 1)
-        i += 1
-    if not table:
+        sample_rows.append(_cells(line, st.sep)[:width])
+        k += 1
+    if not sample_rows:
         raise InputFormatError(f"{st.path}: line {layout.column_line}: column line with no data rows")
     notes: list[str] = []
     cols = layout.chan_cols + layout.x_cols
-    sample = [c for row in table[:200] for c in (row[k] for k in cols) if c]
+    sample = [c for row in sample_rows for c in (row[k] for k in cols if k < len(row)) if c]
     decimal = "." if st.sep == "," else sniff_decimal(sample, st.decimal)
     if st.decimal is not None and decimal != st.decimal:
         notes.append(
@@ -213,13 +200,50 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
         )
     elif st.decimal is None:
         notes.append(f"no Decimal_Separator line; data decimal sniffed as {decimal!r}")
+    comments: list[str] = []
+
+    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
+        table: list[list[str]] = []
+        row_lines: list[int] = []
+        stop = None
+        for k, line in enumerate(chunk):
+            if _is_stop(line, st.sep):
+                stop = base + k
+                break
+            number = base + k + 1
+            cells = _cells(line, st.sep)
+            if len(cells) < width:
+                raise InputFormatError(
+                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
+                    f"(line {layout.column_line}) has {width}"
+                )
+            extra = cells[width:]
+            if layout.comment_col is not None and extra and extra[0]:
+                text = extra[0]
+                for key, v in _UNESCAPES.items():
+                    text = text.replace(key, v)
+                comments.append(f"line {number}: {text}")
+                extra = extra[1:]
+            if any(c.strip() for c in extra):
+                raise InputFormatError(
+                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
+                    f"(line {layout.column_line}) has {width}"
+                    f"{' + Comment' if layout.comment_col is not None else ''}"
+                )
+            table.append(cells[:width])
+            row_lines.append(number)
+        if not table:
+            return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
+        return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
+
+    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow)
+    i = rows.stop
     if appended:
         notes.append(
             f"rows at lines {first + 1}-{i} follow a blank line without a header: appended with the "
             f"layout of the column line at line {layout.column_line}"
         )
-    values = _parse_table(st, table, row_lines, decimal, layout.names)
-    seg = _build_segment(st, layout, values, row_lines, table)
+    seg = _build_segment(st, layout, rows.values, rows.lines, sample_rows)
     if not appended:
         notes += _header_notes(layout.rows, seg, layout.header_line)
     seg = replace(
@@ -274,7 +298,7 @@ def _header_number(text: str) -> float | None:
 
 
 def _build_segment(
-    st: _State, layout: _Layout, values: np.ndarray, row_lines: list[int], table: list[list[str]]
+    st: _State, layout: _Layout, values: np.ndarray, row_lines: np.ndarray, table: list[list[str]]
 ) -> Segment:
     rows, names, chan_cols, x_cols = layout.rows, layout.names, layout.chan_cols, layout.x_cols
     lines_arr = np.asarray(row_lines, dtype=np.int64)

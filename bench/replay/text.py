@@ -6,19 +6,33 @@ and are numbered from 1 in every message. A number cell is read with Python's :f
 text (after turning a decimal comma into a point), so a sample equals its decimal text bit for bit;
 an empty cell is a missing sample (NaN). Time stamps in NI's several spellings become ISO 8601
 strings in the local time they were written in.
+
+Files of :data:`STREAM_BYTES` or more are not decoded whole: :func:`read_text` maps them and indexes
+their line starts (:class:`MappedLines`, 8 bytes per line), the readers take the lines they need
+and parse the numeric block in chunks (:mod:`bench.replay.table`), so the text held at any time is
+bounded by a chunk; a ``progress(done_bytes, total_bytes)`` callback is told as chunks are read.
 """
 
 from __future__ import annotations
 
+import codecs
 import math
+import mmap
 import re
+from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
+from typing import overload
+
+import numpy as np
 
 from bench.errors import InputFormatError
 
 __all__ = [
     "NAN",
+    "STREAM_BYTES",
+    "MappedLines",
+    "Progress",
     "TextFile",
     "canonical_unit",
     "cell_number",
@@ -32,6 +46,97 @@ NAN = math.nan
 
 #: bytes of a UTF-8 byte-order mark
 BOM = b"\xef\xbb\xbf"
+#: files this large or larger are mapped and read in chunks instead of decoded whole
+STREAM_BYTES = 8 * 1024 * 1024
+#: ``progress(done_bytes, total_bytes)``, called as a large file is read
+Progress = Callable[[int, int], None]
+_INDEX_BLOCK = 1 << 24
+
+
+class MappedLines(Sequence[str]):
+    """The lines of a memory-mapped text file, decoded on access (no end-of-line characters).
+
+    Behaves like the ``list[str]`` that :func:`read_text` makes of a small file (same lines, same
+    numbering), but holds only the file map and one int64 start offset per line.
+    """
+
+    def __init__(
+        self, mm: mmap.mmap, starts: np.ndarray, end: int, encoding: str, progress: Progress | None = None
+    ) -> None:
+        self._mm = mm
+        self._starts = starts
+        self._end = end
+        self.encoding = encoding
+        self.progress = progress
+        self._done = 0
+
+    def __len__(self) -> int:
+        return int(self._starts.size)
+
+    def _bounds(self, i: int, j: int) -> tuple[int, int]:
+        a = int(self._starts[i])
+        b = int(self._starts[j]) if j < self._starts.size else self._end
+        return a, b
+
+    def raw(self, i: int, j: int) -> bytes:
+        """The bytes of lines ``i`` to ``j - 1`` with their ends (``j`` is clipped to the line count)."""
+        j = min(j, len(self))
+        if i >= j:
+            return b""
+        a, b = self._bounds(i, j)
+        if self.progress is not None and b > self._done:
+            self._done = b
+            self.progress(b, self._end)
+        return self._mm[a:b]
+
+    def decode_block(self, raw: bytes) -> list[str]:
+        """Lines of a :meth:`raw` block, decoded, ends removed (as in :func:`read_text`)."""
+        text = raw.decode(self.encoding)
+        lines = text.split("\n")
+        if lines and lines[-1] == "":
+            lines.pop()
+        return [line[:-1] if line.endswith("\r") else line for line in lines]
+
+    @overload
+    def __getitem__(self, index: int) -> str: ...
+    @overload
+    def __getitem__(self, index: slice) -> list[str]: ...
+    def __getitem__(self, index: int | slice) -> str | list[str]:
+        if isinstance(index, slice):
+            start, stop, step = index.indices(len(self))
+            if step != 1:
+                return [self[k] for k in range(start, stop, step)]
+            return self.decode_block(self.raw(start, stop))
+        n = len(self)
+        if index < 0:
+            index += n
+        if not 0 <= index < n:
+            raise IndexError("line index out of range")
+        a, b = self._bounds(index, index + 1)
+        line = self._mm[a:b].decode(self.encoding)
+        if line.endswith("\n"):
+            line = line[:-1]
+        return line[:-1] if line.endswith("\r") else line
+
+    def __iter__(self) -> Iterator[str]:
+        for i in range(0, len(self), 4096):
+            yield from self[i : i + 4096]
+
+
+def raw_lines(lines: Sequence[str], i: int, j: int) -> bytes:
+    """Bytes of lines ``i`` to ``j - 1``, each ending in LF or CRLF; ASCII text is what the fast parser
+    needs, so a small file's lines are simply re-encoded (non-ASCII bytes make it fall back)."""
+    if isinstance(lines, MappedLines):
+        return lines.raw(i, j)
+    block = lines[i:j]
+    return ("\n".join(block) + "\n").encode("utf-8") if block else b""
+
+
+def block_lines(lines: Sequence[str], i: int, j: int, raw: bytes) -> list[str]:
+    """Lines ``i`` to ``j - 1`` as strings, decoding ``raw`` (from :func:`raw_lines`) when mapped."""
+    if isinstance(lines, MappedLines):
+        return lines.decode_block(raw)
+    return list(lines[i:j])
 
 
 @dataclass
@@ -40,8 +145,9 @@ class TextFile:
 
     #: the file
     path: Path
-    #: lines without their LF/CRLF, in file order (line number = index + 1)
-    lines: list[str]
+    #: lines without their LF/CRLF, in file order (line number = index + 1); a
+    #: :class:`MappedLines` for large files
+    lines: Sequence[str]
     #: codec used: "utf-8", "cp1252" or "latin-1"
     encoding: str
     #: "LF", "CRLF" or "none" (a single line without end)
@@ -65,9 +171,83 @@ def decode(raw: bytes) -> tuple[str, str, bool]:
     return raw.decode("latin-1"), "latin-1", bom
 
 
-def read_text(path: Path) -> TextFile:
-    """Read and decode a text export, keeping line numbers (the file is only read)."""
+def _map_text(path: Path, progress: Progress | None) -> TextFile:
+    """Map a large text file: index its line starts, find its encoding, decode nothing yet."""
     try:
+        with path.open("rb") as f:
+            mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+    except (OSError, ValueError) as err:
+        raise InputFormatError(f"{path}: cannot read: {getattr(err, 'strerror', None) or err}") from err
+    size = len(mm)
+    if b"\x00" in mm[:65536]:
+        raise InputFormatError(f"{path}: line 1: binary content (NUL bytes), not a text export")
+    bom = mm[:3] == BOM
+    view = np.frombuffer(mm, dtype=np.uint8)
+    ends: list[np.ndarray] = []
+    crlf = 0
+    utf8 = codecs.getincrementaldecoder("utf-8")()
+    cp1252 = True
+    ok_utf8 = True
+    for a in range(0, size, _INDEX_BLOCK):
+        block = view[a : a + _INDEX_BLOCK]
+        nl = np.flatnonzero(block == 10)
+        ends.append(nl + a)
+        before = nl + a - 1
+        crlf += int(np.count_nonzero(view[before[before >= 0]] == 13))
+        piece = mm[a : a + _INDEX_BLOCK]
+        if ok_utf8 and not (piece.isascii() and not utf8.getstate()[0]):
+            try:
+                utf8.decode(piece, final=a + _INDEX_BLOCK >= size)
+            except UnicodeDecodeError:
+                ok_utf8 = False
+        if not ok_utf8 and cp1252:
+            try:
+                piece.decode("cp1252")
+            except UnicodeDecodeError:
+                cp1252 = False
+    del view
+    if ok_utf8:
+        try:
+            utf8.decode(b"", final=True)
+        except UnicodeDecodeError:
+            ok_utf8 = False
+    if not ok_utf8:  # cp1252 must hold for the whole file, so check the blocks already passed
+        cp1252 = all(_decodes(mm[a : a + _INDEX_BLOCK], "cp1252") for a in range(0, size, _INDEX_BLOCK))
+    encoding = "utf-8" if ok_utf8 else ("cp1252" if cp1252 else "latin-1")
+    newlines = np.concatenate(ends) if ends else np.zeros(0, dtype=np.int64)
+    first = len(BOM) if bom else 0
+    starts = np.concatenate([[first], newlines + 1]).astype(np.int64)
+    if starts[-1] >= size:
+        starts = starts[:-1]  # the final end-of-line
+    lf = int(newlines.size)
+    newline = "none" if lf == 0 else ("CRLF" if crlf == lf else ("LF" if crlf == 0 else "mixed LF/CRLF"))
+    lines = MappedLines(mm, starts, size, encoding, progress)
+    out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
+    if bom:
+        out.notes.append("UTF-8 byte-order mark dropped")
+    if encoding != "utf-8":
+        out.notes.append(f"text decoded as {encoding} (not valid UTF-8)")
+    out.notes.append(f"large file ({size / 1e6:.1f} MB) read in chunks")
+    return out
+
+
+def _decodes(raw: bytes, encoding: str) -> bool:
+    try:
+        raw.decode(encoding)
+    except UnicodeDecodeError:
+        return False
+    return True
+
+
+def read_text(path: Path, *, progress: Progress | None = None) -> TextFile:
+    """Read and decode a text export, keeping line numbers (the file is only read).
+
+    Files of :data:`STREAM_BYTES` or more are mapped instead (:class:`MappedLines`); ``progress``
+    is then told how far the reading has come.
+    """
+    try:
+        if path.stat().st_size >= STREAM_BYTES:
+            return _map_text(path, progress)
         raw = path.read_bytes()
     except OSError as err:
         raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err

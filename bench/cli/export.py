@@ -1,0 +1,90 @@
+"""``bench export``: write a record as a plain CSV or a LabVIEW Measurement File (``.lvm``)."""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from bench.cli.helpers import echo, echo_json
+from bench.cli.options import json_option, overwrite_option, verbosity, verbosity_option
+from bench.outputs import check_output
+
+#: rows above which a progress bar is shown (about 8 MB of text for four channels)
+PROGRESS_ROWS = 100_000
+
+
+@click.command("export")
+@click.argument("record_path", metavar="RECORD", type=click.Path(dir_okay=False))
+@click.option(
+    "--format",
+    "fmt",
+    type=click.Choice(["csv", "lvm"]),
+    required=True,
+    help="csv: time + one column per channel; lvm: LabVIEW Measurement File.",
+)
+@click.option(
+    "-o",
+    "--output",
+    type=click.Path(dir_okay=False),
+    default=None,
+    metavar="FILE",
+    help="File to write [default: RECORD's stem + .csv or .lvm in the current directory].",
+)
+@overwrite_option
+@json_option
+@verbosity_option
+def export_command(record_path: str, fmt: str, output: str | None, overwrite: bool, as_json: bool) -> None:
+    """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision."""
+    from bench.inputs import open_input
+    from bench.replay.timeaxis import analyse_time, print_resolution
+    from bench.replay.writers import export_record
+
+    source = Path(record_path)
+    target = Path(output) if output is not None else Path(f"{source.stem}.{fmt}")
+    if source.exists() and target.resolve() == source.resolve():
+        raise click.BadParameter(f"{target} is the input itself; give another -o FILE", param_hint="-o")
+    check_output(target, overwrite=overwrite)
+    record = open_input(source)
+    warnings = []
+    # the import derives the rate from the time column; say so when it will not give this one back
+    time = record.time[: min(record.n_samples, 1_000_000)]
+    texts = [f"{t:#.17g}" for t in time[:100].tolist()]
+    report = analyse_time(time, None, print_resolution(texts)) if record.n_samples > 1 else None
+    if report is not None and report.rate is not None and report.rate.rate_hz != record.sample_rate:
+        warnings.append(
+            f"the rate {record.sample_rate!r} Hz is not a round rate; importing this file will give "
+            f"{report.rate.rate_hz!r} Hz (relative difference "
+            f"{abs(report.rate.rate_hz / record.sample_rate - 1):.1e}); give --rate to restore it"
+        )
+    if record.n_samples >= PROGRESS_ROWS and not as_json and verbosity() >= 0 and sys.stderr.isatty():
+        with click.progressbar(length=record.n_samples, label=f"writing {target}", file=sys.stderr) as bar:
+
+            def progress(done: int, total: int) -> None:
+                bar.update(done - bar.pos)
+
+            export_record(record, target, fmt=fmt, overwrite=overwrite, progress=progress)  # type: ignore[arg-type]
+    else:
+        export_record(record, target, fmt=fmt, overwrite=overwrite)  # type: ignore[arg-type]
+    if as_json:
+        echo_json(
+            {
+                "input": str(source),
+                "output": str(target),
+                "format": fmt,
+                "n_samples": record.n_samples,
+                "sample_rate_hz": record.sample_rate,
+                "start_time_s": record.start_time,
+                "channels": [{"name": ch.name, "unit": ch.unit} for ch in record.channels],
+                "size_bytes": target.stat().st_size,
+                "warnings": warnings,
+            }
+        )
+        return
+    for warning in warnings:
+        echo(f"warning: {warning}", level=-1)
+    echo(
+        f"wrote {target}: {fmt}, {len(record.channels)} channels x {record.n_samples} samples at "
+        f"{record.sample_rate:.10g} Hz ({target.stat().st_size / 1e6:.3g} MB)"
+    )

@@ -1,0 +1,113 @@
+"""``bench export``: CSV and LVM of simulated and imported records, re-imported bit for bit."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+from numpy.testing import assert_array_equal
+
+from bench.cases import load_case
+from bench.records import read_record, write_record
+from bench.simulate import DaqConfig, simulate_record
+
+ROOT = Path(__file__).resolve().parents[2]
+EXAMPLE = ROOT / "datasets" / "examples" / "washer-4ch.lvm"
+EXAMPLE_CSV = ROOT / "datasets" / "examples" / "washer-4ch-ptbr.csv"
+EXAMPLE_MAP = ROOT / "datasets" / "channel-maps" / "example.toml"
+#: a map for exports of `bench record`: columns already carry the sensor names, in m/s^2
+SENSOR_MAP = "".join(
+    f'[channels."{s}"]\nsensor = "{s}"\n\n' for s in ("bottom-x", "bottom-y", "top-x", "top-y")
+)
+
+
+@pytest.fixture
+def workdir(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> Path:
+    monkeypatch.chdir(tmp_path)
+    return tmp_path
+
+
+@pytest.fixture(scope="module")
+def washer(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A four-channel washing-machine record, as `bench record` makes it (1 s at 1 kHz)."""
+    record = simulate_record(load_case("mistuned"), config=DaqConfig(duration=1.0), seed=3)
+    return write_record(record, tmp_path_factory.mktemp("rec") / "washer.h5")
+
+
+def bits(a: np.ndarray) -> np.ndarray:
+    return np.ascontiguousarray(a).view(np.uint64)
+
+
+@pytest.mark.parametrize("fmt", ["csv", "lvm"])
+def test_bench_record_export_reimports_bit_for_bit(bench, workdir: Path, washer: Path, fmt: str) -> None:
+    original = read_record(washer)
+    doc = bench.json("export", str(washer), "--format", fmt)
+    assert doc["output"] == f"washer.{fmt}"
+    assert doc["warnings"] == []
+    (workdir / "map.toml").write_text(SENSOR_MAP)
+    imported = bench.json("import", f"washer.{fmt}", "-o", "back.h5", "--channels", "map.toml")
+    assert imported["format"] == ("delimited" if fmt == "csv" else "lvm")
+    assert imported["warnings"] == []
+    back = read_record(workdir / "back.h5")
+    assert_array_equal(bits(back.data), bits(original.data))
+    assert back.channel_names == original.channel_names == ("bottom-x", "bottom-y", "top-x", "top-y")
+    assert [c.unit for c in back.channels] == ["m/s^2"] * 4
+    assert back.sample_rate == original.sample_rate == 1000.0
+    assert back.start_time == original.start_time
+    assert back.metadata["import"]["rate"]["derived_from"] == "X column"
+
+
+def test_lvm_export_keeps_record_facts_in_notes(bench, workdir: Path, washer: Path) -> None:
+    import json
+
+    assert bench("export", str(washer), "--format", "lvm", "-o", "w.lvm").exit_code == 0
+    text = (workdir / "w.lvm").read_bytes().decode()
+    head = text.split("\r\n")[:30]
+    for tag in ("Writer_Version\t2", "Separator\tTab", "Decimal_Separator\t.", "X_Columns\tOne"):
+        assert tag in head
+    assert "X_Value\tbottom-x\tbottom-y\ttop-x\ttop-y\tComment" in head
+    bench("import", "w.lvm", "-o", "w.h5")
+    back = read_record(workdir / "w.h5")
+    notes = json.loads(back.metadata["import"]["segment_header"]["Notes"])
+    original = read_record(washer)
+    assert notes["source"] == "simulation"
+    assert notes["channels"][0]["sensitivity_v_per_m_s2"] == original.channels[0].sensitivity
+    assert notes["metadata"]["seed"] == 3
+    assert back.channels[0].extra["header_Y_Unit_Label"] == "m/s^2"
+
+
+@pytest.mark.parametrize("fmt", ["csv", "lvm"])
+@pytest.mark.parametrize("example", [EXAMPLE, EXAMPLE_CSV], ids=["lvm", "ptbr-csv"])
+def test_import_export_import_is_lossless(bench, workdir: Path, fmt: str, example: Path) -> None:
+    first = bench.json("import", str(example), "-o", "a.h5", "--channels", str(EXAMPLE_MAP))
+    a = read_record(workdir / "a.h5")
+    assert bench("export", "a.h5", "--format", fmt, "-o", f"a.{fmt}").exit_code == 0
+    # the exported columns carry the sensor names and the file's unit (V): a map with sensitivities
+    sens = "".join(
+        f'[channels."{c.name}"]\nsensor = "{c.name}"\nsensitivity = "100 mV/g"\n'
+        + (f"sign = {int(c.extra['sign'])}\n" if "sign" in c.extra else "")
+        for c in a.channels
+    )
+    (workdir / "m.toml").write_text(sens)
+    bench.json("import", f"a.{fmt}", "-o", "b.h5", "--channels", "m.toml")
+    b = read_record(workdir / "b.h5")
+    assert_array_equal(bits(b.data), bits(a.data))
+    assert b.channel_names == a.channel_names
+    assert [c.unit for c in b.channels] == [c.unit for c in a.channels] == ["V"] * 4
+    assert [c.sensitivity for c in b.channels] == [c.sensitivity for c in a.channels]
+    assert [c.axis for c in b.channels] == [c.axis for c in a.channels]
+    assert b.sample_rate == a.sample_rate == first["sample_rate_hz"]
+    assert b.start_time == a.start_time
+    if fmt == "lvm":
+        assert b.start_datetime == a.start_datetime
+
+
+def test_export_refuses_existing_output_and_bad_input(bench, workdir: Path, washer: Path) -> None:
+    assert bench("export", str(washer), "--format", "csv", "-o", "x.csv").exit_code == 0
+    before = (workdir / "x.csv").read_bytes()
+    bench.assert_error(bench("export", str(washer), "--format", "csv", "-o", "x.csv"), "x.csv", "--overwrite")
+    assert (workdir / "x.csv").read_bytes() == before
+    assert bench("export", str(washer), "--format", "csv", "-o", "x.csv", "--overwrite").exit_code == 0
+    bench.assert_error(bench("export", "missing.h5", "--format", "lvm"), "missing.h5", "no such file")
+    result = bench("export", str(washer), "--format", "xls")
+    assert result.exit_code == 2
+    assert "xls" in result.stderr
