@@ -5,7 +5,7 @@ Regenerate with ``.venv/bin/python tools/make_example_exports.py`` (deterministi
 A simulated washer at the paper's 13 Hz spin, as a NI USB-6009 would record it through four
 100 mV/g accelerometers (point A = bottom plane, point B = top plane; the top-y sensor is mounted
 the other way, see ``datasets/channel-maps/example.toml``). The motion is a forward whirl with an
-inverse cone (bottom and top orbits in opposite phase, as the mistuned machine of section 8), plus
+inverse cone (bottom and top orbits in phase, the top one larger: the mistuned machine of section 8), plus
 sensor noise, quantized to the 6009's 14-bit code step on +-10 V. Two files:
 
 * ``washer-4ch.lvm``: LabVIEW Measurement File as Write To Measurement File makes it (Tab, CRLF,
@@ -30,7 +30,7 @@ G = 9.80665  # [m/s^2]
 SENSITIVITY = 0.100 / G  # 100 mV/g in V/(m/s^2)
 LSB = 20.0 / 2**14  # [V], 14-bit on +-10 V
 RADIUS = {"bottom": 1.2e-3, "top": 2.0e-3}  # orbit radii [m]
-PHASE = {"bottom": 0.0, "top": np.pi}  # inverse cone
+PHASE = {"bottom": 0.0, "top": 0.0}  # inverse cone: in phase, top larger
 SIGN = {"bottom-x": 1, "bottom-y": 1, "top-x": 1, "top-y": -1}
 COLUMNS = {"bottom-x": "Dev1/ai0", "bottom-y": "Dev1/ai1", "top-x": "Dev1/ai2", "top-y": "Dev1/ai3"}
 
