@@ -251,6 +251,12 @@ class Params:
                 f"case {self.name!r}: unknown parameter(s) {', '.join(unknown)}; "
                 f"allowed keys: {', '.join(PARAMETER_KEYS)}"
             )
+        inert = sorted(set(values) & set(_ABSORBER_KEYS)) if not self.absorber else []
+        if inert:
+            raise ParameterError(
+                f"case {self.name!r} has a locked absorber (4 DOF): {', '.join(inert)} would have no effect; "
+                'use a case with a free absorber (absorber = "free"), e.g. tuned'
+            )
         changes: dict[str, Any] = dict(values)
         if "n_rods" in changes:
             changes["n_rods"] = _as_count(self.name, changes["n_rods"])

@@ -23,6 +23,7 @@ from bench.daq import usb6009
 from bench.daq.chain import ChannelChain, noise, periodic_output
 from bench.daq.config import DaqConfig
 from bench.daq.sensors import Sensor, displacement, paper_layout, sensed, specific_force
+from bench.errors import ParameterError
 from bench.model.eom import Formulation
 from bench.model.kinematics import point_motion
 from bench.model.linear import check_stability
@@ -90,6 +91,8 @@ def simulate_record(
         If the steady state cannot be found.
     """
     cfg = DaqConfig() if config is None else config
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
     check_stability(params, formulation=formulation)
     ss = periodic_steady_state(params, formulation=formulation) if steady is None else steady
     sensors = paper_layout(params, radius=cfg.sensor_radius, transverse=cfg.transverse)

@@ -308,7 +308,13 @@ def test_absorber_must_be_bool() -> None:
 
 def test_locked_case_with_given_absorber_values_still_checks_them() -> None:
     with pytest.raises(ParameterError, match=r"case 'mistuned': m_a must be > 0 kg, got -5.0"):
-        load_case("mistuned").with_overrides(m_a=-5.0)
+        dataclasses.replace(load_case("mistuned"), m_a=-5.0)
+
+
+def test_overriding_an_absorber_key_of_a_locked_case_is_refused() -> None:
+    # the 4-DOF model has no absorber: k_a, d_a, m_a, L_C would silently do nothing
+    with pytest.raises(ParameterError, match=r"case 'mistuned' has a locked absorber \(4 DOF\): d_a, k_a"):
+        load_case("mistuned").with_overrides(k_a=1e4, d_a=5.0)
 
 
 def test_negative_l_is_allowed() -> None:

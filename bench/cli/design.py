@@ -8,7 +8,6 @@ from bench.cases import Params, load_case
 from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
 from bench.cli.options import (
     Quantity,
-    case_option,
     formulation_option,
     json_option,
     overwrite_option,
@@ -59,7 +58,14 @@ class Values(click.ParamType):
 
 
 @click.command("design")
-@case_option
+@click.option(
+    "--case",
+    "case",
+    default="tuned",
+    show_default=True,
+    metavar="NAME|FILE",
+    help="Built-in case name (see `bench cases`) or a case TOML file, with a free absorber.",
+)
 @set_option
 @click.option(
     "--target-top",

@@ -42,7 +42,11 @@ def _range(text: str) -> float | None:
     help="Output record (HDF5); default CASE-UNBALANCE.h5.",
 )
 @click.option(
-    "--seed", type=int, default=0, show_default=True, help="Seed of noise and calibration tolerances."
+    "--seed",
+    type=click.IntRange(min=0),
+    default=0,
+    show_default=True,
+    help="Seed of noise and calibration tolerances (>= 0).",
 )
 @click.option(
     "--spin",

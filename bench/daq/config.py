@@ -20,6 +20,9 @@ from bench.daq.sensors import DEFAULT_RADIUS
 from bench.errors import ParameterError
 from bench.units import G_N
 
+#: bound on samples per channel at the internal noise rate (memory: ~8 bytes each, a few arrays at once)
+MAX_INTERNAL_SAMPLES = 2e7
+
 
 @dataclass(frozen=True)
 class DaqConfig:
@@ -61,6 +64,12 @@ class DaqConfig:
         n = self.duration * self.sample_rate
         if not (np.isfinite(n) and n >= 16):
             raise ParameterError(f"duration x rate must give at least 16 samples, got {n:g}")
+        if n * self.oversample > MAX_INTERNAL_SAMPLES:
+            raise ParameterError(
+                f"{self.duration:g} s at {self.sample_rate:g} Hz is {n:.3g} samples per channel, "
+                f"{n * self.oversample:.3g} at the internal rate; at most {MAX_INTERNAL_SAMPLES:.0e} "
+                f"(e.g. {MAX_INTERNAL_SAMPLES / self.oversample / self.sample_rate:g} s at this rate)"
+            )
         if self.range_v is not None:
             usb6009.check_range(self.range_v)
         checks = {

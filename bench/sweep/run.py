@@ -229,7 +229,10 @@ def _run_dask(
         client = Client(cluster)
         backend = f"dask LocalCluster, {n_workers} worker(s)"
     else:
-        client = Client(scheduler)
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as err:
+            raise BenchError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from err
         backend = f"dask scheduler {scheduler}, {len(client.scheduler_info()['workers'])} worker(s)"
     try:
         shared = client.scatter(spec, broadcast=True)

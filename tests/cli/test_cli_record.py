@@ -81,6 +81,8 @@ def test_clipping_warns_on_stderr(bench, in_tmp):
         (["--set", "k_a=-1"], ["k_a"]),
         (["--set", "L=0.5"], ["unstable"]),
         (["-o", "r.txt"], ["HDF5", ".h5"]),
+        (["--seed", "-1"], ["--seed", "-1"]),
+        (["--duration", "1e9s"], ["samples per channel", "at most"]),
     ],
 )
 def test_record_bad_input(bench, in_tmp, args, needles):

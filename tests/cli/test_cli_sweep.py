@@ -89,3 +89,18 @@ def test_nonlinear_sweep(bench) -> None:
 )
 def test_bad_input_is_one_line(bench, args, needles) -> None:
     bench.assert_error(bench("sweep", *args), *needles)
+
+
+def test_unreachable_scheduler_is_one_line(bench, tmp_path) -> None:
+    result = bench(
+        "sweep", "--case", "tuned", "--vary", "k_a=30000:60000:4", "--scheduler", "tcp://127.0.0.1:1",
+        "-o", str(tmp_path / "s.parquet"),
+    )  # fmt: skip
+    bench.assert_error(result, "cannot reach the Dask scheduler at tcp://127.0.0.1:1")
+
+
+def test_absorber_keys_of_a_locked_case_are_refused(bench, tmp_path) -> None:
+    result = bench(
+        "sweep", "--case", "mistuned", "--vary", "k_a=30000:60000:4", "-o", str(tmp_path / "s.csv")
+    )
+    bench.assert_error(result, "locked absorber", "k_a")

@@ -81,17 +81,20 @@ def _free_motion(params, formulation, t_end, rtol):
 
 
 def test_consistent_formulation_conserves_energy():
-    # damping and unbalance off, 5 s at tight tolerance: the Jacobi energy T2 + V is constant
+    # damping and unbalance off, 5 s at tight tolerance: the Jacobi energy T2 + V is constant to 1e-8
+    # of the energy in motion (measured from the equilibrium, not from the arbitrary gravity datum at A)
     p = load_case("tuned").with_overrides(d=0.0, d_t=0.0, d_a=0.0)
-    energy = _free_motion(p, "consistent", 5.0, rtol=1e-9)
-    assert np.ptp(energy) / abs(energy[0]) < 1e-8
+    energy = _free_motion(p, "consistent", 5.0, rtol=1e-10)
+    at_rest = float(eom.energy(p, np.zeros(6), np.zeros(6)))
+    assert np.ptp(energy) / abs(energy[0] - at_rest) < 1e-8
 
 
 def test_paper_formulation_does_not_conserve_energy():
     # the published coupling (-f_a at B, no axial rod force) is not energy consistent: pinned, see errata
     p = load_case("tuned").with_overrides(d=0.0, d_t=0.0, d_a=0.0)
     energy = _free_motion(p, "paper", 1.0, rtol=1e-9)
-    assert np.ptp(energy) / abs(energy[0]) > 1e-4
+    at_rest = float(eom.energy(p, np.zeros(6), np.zeros(6)))
+    assert np.ptp(energy) / abs(energy[0] - at_rest) > 1e-3
 
 
 def test_damping_dissipates_energy():
