@@ -171,6 +171,18 @@ def _differences(base: RunSummary, cand: RunSummary, base_rec: Record, cand_rec:
     if set(lb) != set(lc) or moved:
         detail = f" (moved: {', '.join(moved)})" if moved else ""
         out.append(f"sensor layouts differ{detail}")
+    unknown = [
+        label
+        for label, layout in ((base.label, lb), (cand.label, lc))
+        if any(p is None for p, _ in layout.values())
+    ]
+    if unknown and len(unknown) < 2:
+        out.append(f"sensor positions of {unknown[0]} are unknown; the layouts cannot be compared")
+    if {base.source, cand.source} == {"simulation", "import"}:
+        out.append(
+            "model vs measurement assumes both runs are the same machine at the same unbalance and speed; "
+            "the measured chain (filter, multiplexer, tilt) is corrected only where its record states it"
+        )
     return out
 
 

@@ -77,6 +77,7 @@ def test_model_against_measurement(runs):
     measured = dataclasses.replace(rec, source="import")
     comp = compare_runs((orbits, measured, "lab"), runs[("tuned", 0.25)])
     assert comp.model_error == pytest.approx({"bottom": 0.0, "top": 0.0}, abs=1e-12)
+    assert any("assumes both runs are the same machine" in w for w in comp.warnings)
     assert compare_runs(runs[("mistuned", 0.25)], runs[("tuned", 0.25)]).model_error is None
 
 

@@ -41,7 +41,7 @@ def compare_command(
     runs = []
     for path in (baseline_path, candidate_path):
         rec = open_input(path, channels=channel_map)
-        runs.append((record_orbits(rec), rec, path))
+        runs.append((record_orbits(rec, source=path), rec, path))
     comp = compare_runs(runs[0], runs[1], force=force)
     for warning in comp.warnings:
         click.echo(f"Warning: {warning}", err=True)

@@ -7,7 +7,7 @@ import sys
 import click
 
 from bench.cli.helpers import echo, echo_json
-from bench.cli.options import json_option, overwrite_option, verbosity_option
+from bench.cli.options import json_option, overwrite_option, verbosity, verbosity_option
 
 
 @click.command("reproduce")
@@ -35,14 +35,17 @@ def reproduce_command(directory: str, seed: int, overwrite: bool, as_json: bool)
 
     preflight(directory, overwrite=overwrite)
 
-    bar = click.progressbar(length=N_STEPS, label="reproducing", file=sys.stderr)
-    with bar:
+    if verbosity() < 0:  # -q: no progress
+        result = reproduce(directory, overwrite=overwrite, seed=seed)
+    else:
+        bar = click.progressbar(length=N_STEPS, label="reproducing", file=sys.stderr)
+        with bar:
 
-        def step(text: str) -> None:
-            bar.label = text
-            bar.update(1)
+            def step(text: str) -> None:
+                bar.label = text
+                bar.update(1)
 
-        result = reproduce(directory, overwrite=overwrite, seed=seed, progress=step)
+            result = reproduce(directory, overwrite=overwrite, seed=seed, progress=step)
     if as_json:
         echo_json(
             {"directory": str(result.directory), "files": [str(f) for f in result.files], **result.summary}
