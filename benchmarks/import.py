@@ -6,9 +6,11 @@ The file is what ``bench export --format csv`` writes for a four-channel record 
 of full-precision doubles, a names row and a units row), made once in a temporary folder. Timed,
 best of ``--repeat``, in the same run:
 
-* **bench read**: :func:`bench.replay.read_export` (detection, chunked parsing of the numeric block);
-* **bench import**: :func:`bench.replay.import_file` (the above plus SHA-256 of the file, the time
-  axis analysis, clipping and NaN counts: what ``bench import`` does before writing the record);
+* **bench read**: :func:`bench.replay.read_export` (detection, chunked parsing of the numeric block
+  in :data:`bench.replay.table.THREADS` threads);
+* **bench import**: :func:`bench.replay.import_file` (the above plus SHA-256 of the file, hashed in
+  a thread meanwhile, the time axis analysis, clipping and NaN counts: what ``bench import`` does
+  before writing the record);
 * **pandas**: ``pandas.read_csv(path, skiprows=[1])`` to a float64 array.
 
 Both results are checked bit for bit against the doubles written. Target: bench import no slower

@@ -175,7 +175,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     seg_notes = [f"delimiter {delimiter!r}, decimal {decimal!r}, data from line {int(row_lines[0])}"]
     time = None
     if time_col:
-        time = table[:, 0].copy()
+        time = table[:, 0]
         check_forward(time, lines_arr, path, what=f"{names[0]!r}")
         why = f"named {names[0]!r}" if had_names else "it rises on every row"
         seg_notes.append(f"the first column is the time axis ({why})")
@@ -184,7 +184,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         channels.append(
             Channel(
                 name=names[c] or f"#{c}",
-                values=table[:, c].copy(),
+                values=table[:, c],
                 unit_label=labels[c] if c < len(labels) else "",
                 index=c - (1 if time_col else 0),
                 line=first[0] + 1 if had_names else 0,

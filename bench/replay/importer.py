@@ -12,7 +12,9 @@ map to ``Record.metadata["geometry"]``. See ``docs/replay.md``.
 from __future__ import annotations
 
 import hashlib
+import mmap
 import os
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import replace
 from pathlib import Path
 from typing import Any
@@ -118,16 +120,22 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    export = read_export(path, fmt=fmt, progress=progress)
-    cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
-    return to_record(export, channel_map=cmap, rate=rate, segment=segment)
+    path = Path(path)
+    # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
+    # the GIL), so it costs no time where a second core is free
+    with ThreadPoolExecutor(1) as pool:
+        digest = pool.submit(_sha256, path)
+        export = read_export(path, fmt=fmt, progress=progress)
+        cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
+        sha256 = digest.result()
+    return _to_record(export, _file_facts(export.path, sha256), channel_map=cmap, rate=rate, segment=segment)
 
 
 def _rate(
     export: Export, seg: Segment, time: NDArray | None, report: TimeAxisReport | None, rate: float | None
 ) -> tuple[RateEstimate, list[str]]:
     warnings: list[str] = []
-    live = [ch for ch in seg.channels if ch.n_finite and ch.delta_x] or [
+    live = [ch for ch in seg.channels if ch.delta_x and ch.n_finite] or [
         ch for ch in seg.channels if ch.delta_x
     ]
     step = None
@@ -154,6 +162,13 @@ def _rate(
     return chosen, warnings
 
 
+def _nan_count(values: NDArray) -> int:
+    """NaN samples (the maximum is NaN exactly when one is, and finding it needs no temporary array)."""
+    if not values.size or not np.isnan(values.max()):
+        return 0
+    return int(np.count_nonzero(np.isnan(values)))
+
+
 def _clipping(values: NDArray, codes: NDArray | None) -> int:
     """Samples at the range limit: codes at the integer type's ends, else flat tops at the extremes.
 
@@ -164,16 +179,23 @@ def _clipping(values: NDArray, codes: NDArray | None) -> int:
     if codes is not None and np.issubdtype(codes.dtype, np.integer):
         info = np.iinfo(codes.dtype)
         return int(np.count_nonzero((codes == info.min) | (codes == info.max)))
-    v = values[~np.isnan(values)]
-    if v.size < 2 * CLIP_RUN or v.max() == v.min():
+    high, low = values.max(initial=-np.inf), values.min(initial=np.inf)
+    v = values
+    if np.isnan(high):  # NaN cells: the runs are counted over the samples that are there
+        v = values[~np.isnan(values)]
+        high, low = v.max(initial=-np.inf), v.min(initial=np.inf)
+    if v.size < 2 * CLIP_RUN or high == low:
         return 0
     count = 0
-    for extreme in (v.max(), v.min()):
-        at = np.concatenate([[0], (v == extreme).astype(np.int8), [0]])
-        edges = np.flatnonzero(np.diff(at))
-        runs = edges[1::2] - edges[::2]
+    for extreme in (high, low):
+        at = np.flatnonzero(v == extreme)
+        if at.size < 2 * CLIP_RUN:
+            continue  # too few for two runs of CLIP_RUN
+        # runs of consecutive positions: a new run starts where the position jumps
+        starts = np.concatenate([[0], np.flatnonzero(np.diff(at) != 1) + 1, [at.size]])
+        runs = np.diff(starts)
         if np.count_nonzero(runs >= CLIP_RUN) >= 2:
-            count += int(np.count_nonzero(v == extreme))
+            count += int(at.size)
     return count
 
 
@@ -202,7 +224,7 @@ def _unit(export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch:
 
 
 def _channel_info(
-    export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch: Channel, clipped: int
+    export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch: Channel, clipped: int, n_nan: int
 ) -> ChannelInfo:
     unit = _unit(export, cmap, spec, ch)
     extra: dict[str, Any] = {
@@ -213,7 +235,7 @@ def _channel_info(
         "delta_x_s": ch.delta_x,
         "delta_x_text": ch.delta_x_text,
         "start_datetime": ch.start_datetime,
-        "nan_samples": int(np.count_nonzero(np.isnan(ch.values))),
+        "nan_samples": n_nan,
     }
     extra.update({f"header_{k}": v for k, v in ch.header.items()})
     if spec is not None:
@@ -251,15 +273,20 @@ def _unique(infos: list[ChannelInfo]) -> tuple[list[ChannelInfo], list[str]]:
     return out, warnings
 
 
-def _file_facts(path: Path) -> dict[str, Any]:
-    digest = hashlib.sha256()
+def _sha256(path: Path) -> str:
+    """SHA-256 of a file, over a map of it (no copy; hashlib releases the GIL while it hashes)."""
     with path.open("rb") as f:
-        for block in iter(lambda: f.read(1 << 20), b""):
-            digest.update(block)
+        if os.fstat(f.fileno()).st_size == 0:
+            return hashlib.sha256().hexdigest()
+        with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as mm:
+            return hashlib.sha256(mm).hexdigest()
+
+
+def _file_facts(path: Path, sha256: str | None = None) -> dict[str, Any]:
     return {
         "file": path.name,
         "path": str(path.resolve()),
-        "sha256": digest.hexdigest(),
+        "sha256": sha256 or _sha256(path),
         "size_bytes": path.stat().st_size,
     }
 
@@ -272,6 +299,17 @@ def to_record(
     segment: int | None = None,
 ) -> Record:
     """Turn a read export into a record (see :func:`import_file` for the parameters and errors)."""
+    return _to_record(export, _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment)
+
+
+def _to_record(
+    export: Export,
+    facts: dict[str, Any],
+    *,
+    channel_map: ChannelMap | None,
+    rate: float | None,
+    segment: int | None,
+) -> Record:
     k, seg, warnings = choose_segment(export, channel_map, segment)
     notes = list(export.notes) + list(seg.notes)
     warnings = list(export.warnings) + list(seg.warnings) + warnings
@@ -291,8 +329,8 @@ def to_record(
     infos = []
     for i, ch in enumerate(seg.channels):
         clipped = _clipping(ch.values, ch.codes)
-        n_nan = int(np.count_nonzero(np.isnan(ch.values)))
-        if not ch.n_finite:
+        n_nan = _nan_count(ch.values)
+        if n_nan == ch.values.size:
             warnings.append(f"channel {ch.name!r} holds no samples (every cell empty)")
         elif n_nan:
             warnings.append(f"channel {ch.name!r}: {n_nan} of {ch.values.size} samples are empty or NaN")
@@ -300,7 +338,7 @@ def to_record(
             warnings.append(
                 f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)"
             )
-        infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped))
+        infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped, n_nan))
     infos, renamed = _unique(infos)
     warnings += renamed
     if channel_map is not None:
@@ -312,7 +350,7 @@ def to_record(
     codes = None
     if all(ch.codes is not None for ch in seg.channels):
         codes = np.column_stack([ch.codes for ch in seg.channels if ch.codes is not None])
-    finite_t = None if time is None else time[~np.isnan(time)]
+    finite_t = time if time is None or not _nan_count(time) else time[~np.isnan(time)]
     first = seg.channels[0]
     start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (first.x0 or 0.0)
     start_dt = next((ch.start_datetime for ch in seg.channels if ch.start_datetime), "")
@@ -327,10 +365,14 @@ def to_record(
     if report is not None:
         axis.update(report.to_dict())
         if report.uniform and finite_t is not None:
-            nominal = finite_t[0] + np.arange(finite_t.size) / chosen.rate_hz
-            axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(finite_t - nominal)))
+            # |t - (t0 + i / rate)|, worked in one array
+            deviation = np.arange(finite_t.size, dtype=np.float64)
+            deviation /= chosen.rate_hz
+            deviation += finite_t[0]
+            np.subtract(finite_t, deviation, out=deviation)
+            axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(deviation, out=deviation)))
     meta: dict[str, Any] = {
-        **_file_facts(export.path),
+        **facts,
         "format": export.format,
         "format_description": FORMATS.get(export.format, ""),
         "segment": seg.label,

@@ -7,14 +7,16 @@ text (after turning a decimal comma into a point), so a sample equals its decima
 an empty cell is a missing sample (NaN). Time stamps in NI's several spellings become ISO 8601
 strings in the local time they were written in.
 
-Files of :data:`STREAM_BYTES` or more are not decoded whole: :func:`read_text` maps them and indexes
-their line starts (:class:`MappedLines`, 8 bytes per line), the readers take the lines they need
-and parse the numeric block in chunks (:mod:`bench.replay.table`), so the text held at any time is
-bounded by a chunk; a ``progress(done_bytes, total_bytes)`` callback is told as chunks are read.
+Files of :data:`STREAM_BYTES` or more are not decoded whole: :func:`read_text` maps them and counts
+their lines (:class:`MappedLines` finds a line's start when it is asked for, from the nearest known
+one), the readers take the lines they need and parse the numeric block in chunks of bytes
+(:mod:`bench.replay.table`), so the text held at any time is bounded by a few chunks; a
+``progress(done_bytes, total_bytes)`` callback is told as chunks are read.
 """
 
 from __future__ import annotations
 
+import bisect
 import codecs
 import math
 import mmap
@@ -50,43 +52,100 @@ BOM = b"\xef\xbb\xbf"
 STREAM_BYTES = 8 * 1024 * 1024
 #: ``progress(done_bytes, total_bytes)``, called as a large file is read
 Progress = Callable[[int, int], None]
-_INDEX_BLOCK = 1 << 24
+_INDEX_BLOCK = 1 << 20
 
 
 class MappedLines(Sequence[str]):
     """The lines of a memory-mapped text file, decoded on access (no end-of-line characters).
 
     Behaves like the ``list[str]`` that :func:`read_text` makes of a small file (same lines, same
-    numbering), but holds only the file map and one int64 start offset per line.
+    numbering), but holds only the file map, the line count and the start offsets of the lines
+    looked at lately: a line's start is found from the nearest known one (a *mark*) by scanning
+    forward, so reading the file's head, a chunk after a mark or the lines in order costs no index
+    of the whole file. :func:`bench.replay.table.scan_rows` reads the numeric block by byte ranges
+    and marks the line each range starts with.
     """
 
     def __init__(
-        self, mm: mmap.mmap, starts: np.ndarray, end: int, encoding: str, progress: Progress | None = None
+        self,
+        mm: mmap.mmap,
+        path: Path,
+        *,
+        first: int,
+        count: int,
+        encoding: str,
+        progress: Progress | None = None,
     ) -> None:
         self._mm = mm
-        self._starts = starts
-        self._end = end
+        #: the mapped file
+        self.path = path
+        #: byte offset where the text ends (the file size)
+        self.end = len(mm)
+        self._count = count
         self.encoding = encoding
         self.progress = progress
         self._done = 0
+        self._marks = [0, count]  # line indexes with a known start offset, sorted
+        self._offsets = [first, self.end]
+        self._block_first = 0  # starts of the lines of the last scanned block
+        self._block = np.array([first], dtype=np.int64)
 
     def __len__(self) -> int:
-        return int(self._starts.size)
+        return self._count
 
-    def _bounds(self, i: int, j: int) -> tuple[int, int]:
-        a = int(self._starts[i])
-        b = int(self._starts[j]) if j < self._starts.size else self._end
-        return a, b
+    def mark(self, i: int, offset: int) -> None:
+        """Record that line ``i`` starts at byte ``offset``."""
+        k = bisect.bisect_left(self._marks, i)
+        if k < len(self._marks) and self._marks[k] == i:
+            return
+        self._marks.insert(k, i)
+        self._offsets.insert(k, offset)
+
+    def offset(self, i: int) -> int:
+        """Byte offset where line ``i`` starts (the end of the text for ``i == len(self)``)."""
+        if not 0 <= i <= self._count:
+            raise IndexError("line index out of range")
+        k = i - self._block_first
+        if 0 <= k < self._block.size:
+            return int(self._block[k])
+        m = bisect.bisect_right(self._marks, i) - 1
+        line, pos = self._marks[m], self._offsets[m]
+        if line == i:
+            return pos
+        view = np.frombuffer(self._mm, dtype=np.uint8)
+        scan = pos
+        while True:  # scan forward from the mark, a block at a time, marking where each block ends
+            block = view[scan : scan + _INDEX_BLOCK]
+            ends = np.flatnonzero(block == 10) + (scan + 1)
+            starts = np.concatenate([[pos], ends[ends < self.end]]).astype(np.int64)
+            if i < line + starts.size:
+                self._block_first, self._block = line, starts
+                return int(starts[i - line])
+            line, pos = line + starts.size - 1, int(starts[-1])
+            scan += block.size
+            self.mark(line, pos)
+
+    def find_newline(self, pos: int) -> int:
+        """Offset of the first LF at or after byte ``pos``, -1 if none."""
+        return self._mm.find(b"\n", pos)
+
+    def bytes_at(self, a: int, b: int) -> bytes:
+        """Bytes ``a`` to ``b`` of the file."""
+        return self._mm[a:b]
+
+    def report(self, done: int) -> None:
+        """Tell :attr:`progress` that the text up to byte ``done`` has been read."""
+        if self.progress is not None and done > self._done:
+            self._done = done
+            self.progress(done, self.end)
 
     def raw(self, i: int, j: int) -> bytes:
         """The bytes of lines ``i`` to ``j - 1`` with their ends (``j`` is clipped to the line count)."""
         j = min(j, len(self))
         if i >= j:
             return b""
-        a, b = self._bounds(i, j)
-        if self.progress is not None and b > self._done:
-            self._done = b
-            self.progress(b, self._end)
+        a, b = self.offset(i), self.offset(j)
+        self.report(b)
         return self._mm[a:b]
 
     def decode_block(self, raw: bytes) -> list[str]:
@@ -112,7 +171,7 @@ class MappedLines(Sequence[str]):
             index += n
         if not 0 <= index < n:
             raise IndexError("line index out of range")
-        a, b = self._bounds(index, index + 1)
+        a, b = self.offset(index), self.offset(index + 1)
         line = self._mm[a:b].decode(self.encoding)
         if line.endswith("\n"):
             line = line[:-1]
@@ -172,7 +231,7 @@ def decode(raw: bytes) -> tuple[str, str, bool]:
 
 
 def _map_text(path: Path, progress: Progress | None) -> TextFile:
-    """Map a large text file: index its line starts, find its encoding, decode nothing yet."""
+    """Map a large text file: count its lines, find its encoding and line ends, decode nothing yet."""
     try:
         with path.open("rb") as f:
             mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
@@ -183,19 +242,21 @@ def _map_text(path: Path, progress: Progress | None) -> TextFile:
         raise InputFormatError(f"{path}: line 1: binary content (NUL bytes), not a text export")
     bom = mm[:3] == BOM
     view = np.frombuffer(mm, dtype=np.uint8)
-    ends: list[np.ndarray] = []
-    crlf = 0
+    lf = crlf = 0
+    has_cr = mm.find(b"\r") >= 0  # CRLF line ends are only counted when the file holds a CR at all
     utf8 = codecs.getincrementaldecoder("utf-8")()
     cp1252 = True
     ok_utf8 = True
     for a in range(0, size, _INDEX_BLOCK):
         block = view[a : a + _INDEX_BLOCK]
-        nl = np.flatnonzero(block == 10)
-        ends.append(nl + a)
-        before = nl + a - 1
-        crlf += int(np.count_nonzero(view[before[before >= 0]] == 13))
+        lf += int(np.count_nonzero(block == 10))
+        if has_cr:  # CR LF pairs ending in this block
+            pair = view[max(a - 1, 0) : a + _INDEX_BLOCK]
+            crlf += int(np.count_nonzero((pair[1:] == 10) & (pair[:-1] == 13)))
+        if int(block.max()) < 0x80 and not (ok_utf8 and utf8.getstate()[0]):
+            continue  # ASCII (and no UTF-8 sequence open): valid in every candidate encoding
         piece = mm[a : a + _INDEX_BLOCK]
-        if ok_utf8 and not (piece.isascii() and not utf8.getstate()[0]):
+        if ok_utf8:
             try:
                 utf8.decode(piece, final=a + _INDEX_BLOCK >= size)
             except UnicodeDecodeError:
@@ -214,14 +275,10 @@ def _map_text(path: Path, progress: Progress | None) -> TextFile:
     if not ok_utf8:  # cp1252 must hold for the whole file, so check the blocks already passed
         cp1252 = all(_decodes(mm[a : a + _INDEX_BLOCK], "cp1252") for a in range(0, size, _INDEX_BLOCK))
     encoding = "utf-8" if ok_utf8 else ("cp1252" if cp1252 else "latin-1")
-    newlines = np.concatenate(ends) if ends else np.zeros(0, dtype=np.int64)
     first = len(BOM) if bom else 0
-    starts = np.concatenate([[first], newlines + 1]).astype(np.int64)
-    if starts[-1] >= size:
-        starts = starts[:-1]  # the final end-of-line
-    lf = int(newlines.size)
+    count = lf + (1 if size > first and mm[size - 1 : size] != b"\n" else 0)  # a last line without end
     newline = "none" if lf == 0 else ("CRLF" if crlf == lf else ("LF" if crlf == 0 else "mixed LF/CRLF"))
-    lines = MappedLines(mm, starts, size, encoding, progress)
+    lines = MappedLines(mm, path, first=first, count=count, encoding=encoding, progress=progress)
     out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
     if bom:
         out.notes.append("UTF-8 byte-order mark dropped")

@@ -70,17 +70,24 @@ def print_resolution(texts: Sequence[str]) -> float:
     return max(whole, default=0.0)
 
 
+def _finite(time: NDArray) -> tuple[NDArray | None, NDArray]:
+    """``(mask of non-NaN samples or None when all are, those samples)``."""
+    if not time.size or not np.isnan(time.max()):
+        return None, time
+    ok = ~np.isnan(time)
+    return ok, time[ok]
+
+
 def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str = "time") -> None:
     """Raise if the time column ever decreases, naming the line (NaN cells are skipped)."""
-    ok = ~np.isnan(time)
-    t = time[ok]
+    ok, t = _finite(time)
     if t.size < 2:
         return
     back = np.flatnonzero(np.diff(t) < 0)
     if back.size:
         i = back[0] + 1
-        idx = np.flatnonzero(ok)
-        where = f"line {int(lines[idx[i]])}" if lines is not None else f"sample {int(idx[i])}"
+        k = int(np.flatnonzero(ok)[i]) if ok is not None else int(i)  # the sample's index in the column
+        where = f"line {int(lines[k])}" if lines is not None else f"sample {k}"
         raise InputFormatError(
             f"{path}: {where}: the time axis goes backwards ({what} {t[i]!r} after {t[i - 1]!r})"
         )
@@ -226,8 +233,7 @@ class TimeAxisReport:
 
 def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> TimeAxisReport | None:
     """Uniformity and implied rate of a time column whose print resolution is ``resolution`` [s]."""
-    ok = ~np.isnan(time)
-    t = time[ok]
+    ok, t = _finite(time)
     if t.size < 2:
         return None
     steps = np.diff(t)
@@ -237,12 +243,15 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
     tol = 2 * resolution + 1e-6 * nominal
     regular = np.abs(steps - nominal) <= tol
     irregular = np.flatnonzero(~regular)
-    rows = np.flatnonzero(ok)
-    irregular_lines = tuple(
-        int(lines[rows[i + 1]]) if lines is not None else int(rows[i + 1]) for i in irregular[:20]
-    )
-    n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
-    span = float(steps[regular].sum())
+    rows = np.flatnonzero(ok) if ok is not None and irregular.size else None  # samples there
+    after = [int(i) + 1 if rows is None else int(rows[i + 1]) for i in irregular[:20]]  # sample index
+    irregular_lines = tuple(int(lines[k]) if lines is not None else k for k in after)
+    if irregular.size:
+        n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
+        span = float(steps[regular].sum())
+    else:  # one run of regular steps: the same sums, without the copies
+        n_runs = 1
+        span = float(steps.sum())
     rate = None
     if span > 0:
         estimate = float(np.count_nonzero(regular)) / span

@@ -67,12 +67,31 @@ def test_fast_path_refuses_what_float_refuses(engine: str, token: str) -> None:
         (b"1\t2\n\t\n", "row of empty cells"),
         (b"1\t2\nNaN\t4\n", "a spelling float() reads but the fast path leaves to it"),
         (b'1\t"2"\n3\t4\n', "quotes"),
-        (b"1\t2\n3\t4 \n", "space"),
+        (b"1\t2\n3\t4 x\n", "space inside a cell"),
+        (b"1\t2\n3\t4\x005\n", "NUL inside a cell"),
         (b"1\t2\n3\r4\t5\n", "stray CR"),
     ],
 )
 def test_fast_path_leaves_irregular_chunks(engine: str, raw: bytes, why: str) -> None:
     assert fast_table(raw, 2, sep="\t", width=2) is None, why
+
+
+#: cells a parser might read otherwise than float(): padding, NUL, NaN/Inf spellings, other digits
+ODD = [
+    " 1.5", "1.5 ", "1.5\x0b", "1.5\x0c", "1.5\x1f", "1.5\x00", "1.5\x00abc", "1 5", "+ 1", "1_0",
+    "\u0661\u0662", "1\xa0", "nan", "-nan", "NaN", "+nan", "inf", "-Infinity", "INF", "infx", "1d5",
+    "1.5f", "1e5.5", ".e1", "1.e1", "1/2", "#1", "'1'", "0x10", "1e400", "-1e400", "1e-400", "9" * 400,
+]  # fmt: skip
+
+
+@pytest.mark.parametrize("token", ODD)
+def test_fast_path_reads_odd_cells_as_float_or_not_at_all(engine: str, token: str) -> None:
+    raw = f"1,{token}\n2,3\n".encode()
+    got = fast_table(raw, 2, sep=",", width=2)
+    if got is None:
+        return  # the exact path reads it (or names it in an error)
+    want = float(token)
+    assert_array_equal(got.view(np.uint64), np.array([[1.0, want], [2.0, 3.0]]).view(np.uint64))
 
 
 def test_decimal_comma_chunks(engine: str) -> None:
@@ -126,17 +145,19 @@ def test_streamed_reading_gives_the_same_records(tmp_path: Path, monkeypatch: py
         paths += _text_files(replay_support.REALDATA)
     whole = _records(paths)
     monkeypatch.setattr(text, "STREAM_BYTES", 0)
-    for chunk, pandas_bytes in ((3, 1 << 60), (64, 0), (100_000, 0)):
-        monkeypatch.setattr(table, "CHUNK_LINES", chunk)
+    monkeypatch.setattr(text, "_INDEX_BLOCK", 256)  # line starts found over several blocks
+    for chunk, pandas_bytes, threads in ((1, 1 << 60, 1), (64, 0, 3), (2000, 0, 2), (1 << 20, 0, 1)):
+        monkeypatch.setattr(table, "CHUNK_BYTES", chunk)
         monkeypatch.setattr(table, "PANDAS_BYTES", pandas_bytes)
-        assert _records(paths) == whole
+        monkeypatch.setattr(table, "THREADS", threads)
+        assert _records(paths) == whole, (chunk, pandas_bytes, threads)
 
 
 def test_large_file_is_mapped_with_progress(write, monkeypatch: pytest.MonkeyPatch) -> None:
     rows = "".join(f"{i / 100!r}\t{float(np.sin(i))!r}\r\n" for i in range(5000))
     path = write("big.txt", "time\tv\r\n" + rows, newline="\n", encoding="utf-8")
     monkeypatch.setattr(text, "STREAM_BYTES", 1000)
-    monkeypatch.setattr(table, "CHUNK_LINES", 1000)
+    monkeypatch.setattr(table, "CHUNK_BYTES", 20_000)
     tf = read_text(path)
     assert isinstance(tf.lines, MappedLines)
     assert tf.newline == "CRLF"
@@ -148,6 +169,7 @@ def test_large_file_is_mapped_with_progress(write, monkeypatch: pytest.MonkeyPat
     rec = import_file(path, progress=lambda done, total: seen.append((done, total)))
     size = path.stat().st_size
     assert seen[-1] == (size, size)
+    assert len(seen) > 3
     assert [d for d, _ in seen] == sorted(d for d, _ in seen)
     assert rec.sample_rate == 100.0
     assert_array_equal(rec.data[:, 0], np.sin(np.arange(5000)))
