@@ -155,8 +155,11 @@ def _rate(
     elif step is not None:
         chosen = step
     else:
+        where = f"{seg.label}" if export.format == "tdms" else f"line {seg.first_line or 1}"
+        damaged = [w for w in export.warnings if "less data than expected" in w or "not a multiple" in w]
+        cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
         raise InputFormatError(
-            f"{export.path}: line {seg.first_line or 1}: no time axis (no X column, no stated interval); "
+            f"{export.path}: {where}: no time axis (no X column, no stated interval){cause}; "
             "give the sample rate with --rate"
         )
     return chosen, warnings
@@ -282,6 +285,16 @@ def _sha256(path: Path) -> str:
             return hashlib.sha256(mm).hexdigest()
 
 
+def _ends_with_line_break(path: Path) -> bool:
+    """True when the file's last byte is LF or CR (an export written to the end)."""
+    with path.open("rb") as f:
+        f.seek(0, os.SEEK_END)
+        if f.tell() == 0:
+            return True
+        f.seek(-1, os.SEEK_END)
+        return f.read(1) in (b"\n", b"\r")
+
+
 def _file_facts(path: Path, sha256: str | None = None) -> dict[str, Any]:
     return {
         "file": path.name,
@@ -313,6 +326,11 @@ def _to_record(
     k, seg, warnings = choose_segment(export, channel_map, segment)
     notes = list(export.notes) + list(seg.notes)
     warnings = list(export.warnings) + list(seg.warnings) + warnings
+    if export.format != "tdms" and not _ends_with_line_break(export.path):
+        warnings.append(
+            "the file does not end with a line break: it may have been cut short, and the last row "
+            "may be incomplete (check its last values)"
+        )
     time = seg.time
     if time is None:
         times = [ch.time for ch in seg.channels if ch.time is not None and ch.n_finite]

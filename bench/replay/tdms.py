@@ -103,6 +103,15 @@ def read_tdms(path: Path) -> Export:
 
     logged = _Collect()
     logger = logging.getLogger("nptdms")
+    # npTDMS's modules print warnings to stderr through handlers of their own: silence them while
+    # reading and keep the messages for the error or the record instead
+    muted = {
+        name: list(lg.handlers)
+        for name, lg in logging.Logger.manager.loggerDict.items()
+        if isinstance(lg, logging.Logger) and name.startswith("nptdms.")
+    }
+    for name in muted:
+        logging.getLogger(name).handlers.clear()
     logger.addHandler(logged)
     try:
         tdms = TdmsFile.read(path)
@@ -112,6 +121,8 @@ def read_tdms(path: Path) -> Export:
         ) from err
     finally:
         logger.removeHandler(logged)
+        for name, handlers in muted.items():
+            logging.getLogger(name).handlers[:] = handlers
     said = f" (npTDMS: {'; '.join(logged.messages)})" if logged.messages else ""
     segments: list[Segment] = []
     notes: list[str] = []

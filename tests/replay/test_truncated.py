@@ -1,0 +1,34 @@
+"""Files cut short: a text export warns (its last row may be incomplete), a TDMS file says so in one line."""
+
+from pathlib import Path
+
+import pytest
+import replay_support
+
+from bench.errors import InputFormatError
+from bench.replay import import_file
+
+realdata = replay_support.realdata  # the fixture
+EXAMPLE = replay_support.ROOT / "datasets" / "examples" / "washer-4ch.lvm"
+
+
+def test_text_export_without_final_line_break_warns(tmp_path: Path) -> None:
+    cut = tmp_path / "cut.lvm"
+    cut.write_bytes(EXAMPLE.read_bytes()[:5000])  # mid-number in the last row
+    warnings = import_file(cut).metadata["import"]["warnings"]
+    assert any("does not end with a line break" in w for w in warnings)
+    whole = import_file(EXAMPLE).metadata["import"]["warnings"]
+    assert not any("line break" in w for w in whole)
+
+
+def test_truncated_tdms_names_the_truncation_in_one_line(
+    tmp_path: Path, realdata: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    source = realdata / "nptdms_raw1.tdms"
+    cut = tmp_path / "cut.tdms"
+    cut.write_bytes(source.read_bytes()[:20000])
+    with pytest.raises(InputFormatError, match=r"cut\.tdms: group .*looks truncated") as err:
+        import_file(cut)
+    assert "\n" not in str(err.value)
+    assert "line 1" not in str(err.value)
+    assert capsys.readouterr().err == ""  # npTDMS's own log lines are kept, not printed
