@@ -89,7 +89,8 @@ def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str
         k = int(np.flatnonzero(ok)[i]) if ok is not None else int(i)  # the sample's index in the column
         where = f"line {int(lines[k])}" if lines is not None else f"sample {k}"
         raise InputFormatError(
-            f"{path}: {where}: the time axis goes backwards ({what} {float(t[i])!r} after {float(t[i - 1])!r})"
+            f"{path}: {where}: the time axis goes backwards "
+            f"({what} {float(t[i])!r} after {float(t[i - 1])!r})"
         )
 
 
