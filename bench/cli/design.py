@@ -40,10 +40,11 @@ class Values(click.ParamType):
 
     name = "values"
 
-    def __init__(self, kind: Kind, *, count: int, integer: bool = False) -> None:
+    def __init__(self, kind: Kind, *, count: int, integer: bool = False, positive: bool = True) -> None:
         self.kind: Kind = kind
         self.count = count
         self.integer = integer
+        self.positive = positive
 
     def convert(
         self, value: Any, param: click.Parameter | None, ctx: click.Context | None
@@ -52,9 +53,13 @@ class Values(click.ParamType):
         if isinstance(value, tuple):
             return value
         try:
-            return parse_values(str(value), self.kind, count=self.count, integer=self.integer)
+            values = parse_values(str(value), self.kind, count=self.count, integer=self.integer)
         except BenchError as err:
             self.fail(str(err), param, ctx)
+        low = min(values)
+        if low < 0 or (self.positive and low == 0):
+            self.fail(f"{value!r}: every value must be {'> 0' if self.positive else '>= 0'}", param, ctx)
+        return values
 
 
 @click.command("design")
@@ -131,7 +136,7 @@ class Values(click.ParamType):
 @click.option(
     "--damping",
     "dampings",
-    type=Values("damping", count=RANGE_COUNTS["d_a"]),
+    type=Values("damping", count=RANGE_COUNTS["d_a"], positive=False),
     default=None,
     metavar="VALUES",
     help=f"Absorber damping d_a [N s/m], e.g. 10 or 5:200 (COUNT default {RANGE_COUNTS['d_a']}).",

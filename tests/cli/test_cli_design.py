@@ -91,3 +91,15 @@ def test_plot_written_then_refused(bench, tmp_path: Path) -> None:
 )
 def test_bad_input_is_one_line(bench, args, needles) -> None:
     bench.assert_error(bench("design", *args), *needles)
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["--diameter", "0mm"], "--diameter"),
+        (["--damping=-1"], "--damping"),
+        (["--length", "-1mm:90mm"], "--length"),
+    ],
+)
+def test_design_values_out_of_range_name_their_option(bench, args, needle) -> None:
+    bench.assert_error(bench("design", *args), needle, "every value must be")
