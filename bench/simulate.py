@@ -150,6 +150,16 @@ def simulate_record(
                 },
             )
         )
+    nyquist = cfg.sample_rate / 2.0
+    if cfg.filter.kind == "none" or cfg.filter.cutoff >= nyquist:
+        cut = (
+            "no anti-alias filter"
+            if cfg.filter.kind == "none"
+            else f"the {cfg.filter.cutoff:g} Hz anti-alias cut-off"
+        )
+        warnings.append(
+            f"{cut} at {cfg.sample_rate:g} Hz sampling (Nyquist {nyquist:g} Hz): noise and harmonics alias"
+        )
     step = usb6009.code_step(range_v)
     data = codes.astype(float) * step / cfg.sensitivity
 
