@@ -136,5 +136,5 @@ def test_bad_configurations_are_rejected():
 
 def test_a_cut_off_above_nyquist_is_warned(tuned):
     rec = simulate_record(tuned, config=DaqConfig(sample_rate=500.0, noise_density=0.0))
-    assert any("aliases" in w and "Nyquist 250 Hz" in w for w in rec.metadata["warnings"])
+    assert any("harmonics alias" in w and "Nyquist 250 Hz" in w for w in rec.metadata["warnings"])
     assert not any("alias" in w for w in simulate_record(tuned).metadata["warnings"])
