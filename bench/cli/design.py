@@ -12,6 +12,7 @@ from bench.cli.options import (
     json_option,
     overwrite_option,
     plot_option,
+    reference_option,
     set_option,
     verbosity_option,
     yield_option,
@@ -141,13 +142,7 @@ class Values(click.ParamType):
     metavar="VALUES",
     help=f"Absorber damping d_a [N s/m], e.g. 10 or 5:200 (COUNT default {RANGE_COUNTS['d_a']}).",
 )
-@click.option(
-    "--reference",
-    default="mistuned",
-    show_default=True,
-    metavar="NAME|FILE",
-    help="Machine the reductions are measured against (same unbalance and spin).",
-)
+@reference_option
 @click.option("--no-confirm", is_flag=True, help="Skip the nonlinear confirmation of the chosen design.")
 @formulation_option
 @json_option

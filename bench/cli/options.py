@@ -21,6 +21,7 @@ __all__ = [
     "json_option",
     "overwrite_option",
     "plot_option",
+    "reference_option",
     "set_option",
     "unbalance_option",
     "verbosity",
@@ -114,6 +115,15 @@ channels_option = click.option(
     default=None,
     metavar="MAP",
     help="Channel map (TOML) naming the columns of a lab export (docs/channel-map.md).",
+)
+
+
+reference_option = click.option(
+    "--reference",
+    default="mistuned",
+    show_default=True,
+    metavar="NAME|FILE",
+    help="Machine the reductions are measured against (same unbalance and spin).",
 )
 
 

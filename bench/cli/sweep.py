@@ -16,6 +16,7 @@ from bench.cli.options import (
     formulation_option,
     json_option,
     overwrite_option,
+    reference_option,
     set_option,
     verbosity,
     verbosity_option,
@@ -74,13 +75,7 @@ BEST_ROWS = 3
     f"{DEFAULT_CHUNK['nonlinear']} nonlinear].",
 )
 @yield_option("Yield strength of the rods, for the safety-factor column.")
-@click.option(
-    "--reference",
-    default="mistuned",
-    show_default=True,
-    metavar="NAME|FILE",
-    help="Machine the reductions are measured against (same unbalance and spin).",
-)
+@reference_option
 @formulation_option
 @json_option
 @overwrite_option

@@ -11,7 +11,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["figure_of", "new_figure", "panels"]
+__all__ = ["figure_of", "finish_orbit_axes", "new_figure", "panels"]
 
 
 def new_figure(size: tuple[float, float]) -> Figure:
@@ -40,3 +40,15 @@ def panels(
     if len(axes) != n:
         raise ValueError(f"need {n} axes, got {len(axes)}")
     return figure_of(axes[0]), axes
+
+
+def finish_orbit_axes(axes: Sequence[Axes], limit: float) -> None:
+    """Orbit panels: x/y in mm, grid, legend, the same limits ``+-1.15 limit`` [mm] and equal aspect."""
+    for ax in axes:
+        ax.set_xlabel("x [mm]")
+        ax.set_ylabel("y [mm]")
+        ax.grid(True, alpha=0.4)
+        ax.legend(loc="upper right", fontsize="small")
+        ax.set_xlim(-1.15 * limit, 1.15 * limit)
+        ax.set_ylim(-1.15 * limit, 1.15 * limit)
+        ax.set_aspect("equal", adjustable="box")

@@ -10,7 +10,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bench.plots.canvas import panels
+from bench.plots.canvas import finish_orbit_axes, panels
 from bench.plots.orbits import PLANE_TITLES
 from bench.signal.orbits import Orbits
 
@@ -61,14 +61,7 @@ def plot_comparison(
             limit = max(limit, float(np.max(np.abs(path))), float(np.max(np.abs(direct))))
         red = 100.0 * (1.0 - candidate.planes[plane].semi_major / baseline.planes[plane].semi_major)
         ax.set_title(f"{PLANE_TITLES.get(plane, plane)}: reduction {red:.0f} %", fontsize="medium")
-        ax.set_xlabel("x [mm]")
-        ax.set_ylabel("y [mm]")
-        ax.grid(True, alpha=0.4)
-        ax.legend(loc="upper right", fontsize="small")
-    for ax in axes:
-        ax.set_xlim(-1.15 * limit, 1.15 * limit)
-        ax.set_ylim(-1.15 * limit, 1.15 * limit)
-        ax.set_aspect("equal", adjustable="box")
+    finish_orbit_axes(axes, limit)
     if title is not None:
         fig.suptitle(title)
     return fig

@@ -16,7 +16,7 @@ from typing import TYPE_CHECKING
 
 import numpy as np
 
-from bench.plots.canvas import panels
+from bench.plots.canvas import finish_orbit_axes, panels
 from bench.signal.orbits import Orbits, PlaneOrbit
 
 if TYPE_CHECKING:
@@ -123,14 +123,7 @@ def plot_orbits(
         ax.plot([0.0], [0.0], marker="+", color="0.2", linestyle="none")
         size = f"{1e3 * orbit.semi_major:.3f} x {1e3 * orbit.semi_minor:.3f} mm"
         ax.set_title(f"{PLANE_TITLES.get(plane, plane)}: {size}", fontsize="medium")
-        ax.set_xlabel("x [mm]")
-        ax.set_ylabel("y [mm]")
-        ax.grid(True, alpha=0.4)
-        ax.legend(loc="upper right", fontsize="small")
-    for ax in axes:
-        ax.set_xlim(-1.15 * limit, 1.15 * limit)
-        ax.set_ylim(-1.15 * limit, 1.15 * limit)
-        ax.set_aspect("equal", adjustable="box")
+    finish_orbit_axes(axes, limit)
     mode = f", whirl: {orbits.whirl_mode}" if orbits.whirl_mode else ""
     fig.suptitle(title if title is not None else f"Orbits at {orbits.speed_hz:.3f} Hz{mode}")
     return fig
