@@ -385,7 +385,7 @@ def _figures(
     from matplotlib.figure import Figure
 
     from bench.plots.compare import plot_comparison
-    from bench.plots.orbits import plot_orbits
+    from bench.plots.orbits import plot_paper_orbits
     from bench.plots.response import plot_unbalance_response
     from bench.plots.stress import plot_rod_stress
 
@@ -396,12 +396,14 @@ def _figures(
 
     written = []
     for key, case, paper_fig in (("fig8", "mistuned", "Fig. 8"), ("fig11", "tuned", "Fig. 11")):
-        fig = Figure(figsize=(10.0, 10.0), layout="constrained")
-        grid = fig.subplots(2, 2)
-        for row, m_D in zip(grid, UNBALANCES_KG, strict=True):
-            plot_orbits(runs[(case, m_D)].orbits, axes=list(row), title="")
-            row[0].set_ylabel(f"{m_D * 1e3:.0f} g unbalance\ny [mm]")
-        fig.suptitle(f"{paper_fig}: orbits of the {case} machine (virtual test, 13 Hz)")
+        panels = {
+            f"({'ab'[i]}) {m_D * 1e3:.0f} g unbalance": runs[(case, m_D)].orbits
+            for i, m_D in enumerate(UNBALANCES_KG)
+        }
+        machine = "mistuned absorber" if case == "mistuned" else "95 mm rod absorber"
+        fig = plot_paper_orbits(
+            panels, title=f"{paper_fig}: orbits of the machine with the {machine} (13 Hz)"
+        )
         written.append(save(fig, FIGURES[key]))
         response_key, response_case = ("fig9", "mistuned") if case == "mistuned" else ("fig12", "tuned")
         written.append(

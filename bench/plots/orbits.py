@@ -11,7 +11,7 @@ Campos & Nicoletti (2014), Figs. 8 and 11, DOI 10.1007/s40430-014-0161-1.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING
 
 import numpy as np
@@ -23,7 +23,7 @@ if TYPE_CHECKING:
     from matplotlib.axes import Axes
     from matplotlib.figure import Figure
 
-__all__ = ["PLANE_TITLES", "plot_orbits"]
+__all__ = ["PLANE_TITLES", "plot_orbits", "plot_paper_orbits"]
 
 #: panel title per plane, in the paper's point names
 PLANE_TITLES = {"bottom": "bottom plane (point A)", "top": "top plane (point B)"}
@@ -126,4 +126,65 @@ def plot_orbits(
     finish_orbit_axes(axes, limit)
     mode = f", whirl: {orbits.whirl_mode}" if orbits.whirl_mode else ""
     fig.suptitle(title if title is not None else f"Orbits at {orbits.speed_hz:.3f} Hz{mode}")
+    return fig
+
+
+def plot_paper_orbits(
+    runs: Mapping[str, Orbits],
+    *,
+    axes: Sequence[Axes] | None = None,
+    title: str | None = None,
+    markers_per_revolution: int = 24,
+) -> Figure:
+    """The paper's layout of Figs. 8 and 11: one panel per run, both planes in it.
+
+    Lines are the model (a simulated record's ground truth; the 1X ellipse when there is none),
+    markers the measured orbit over one revolution: point A (bottom) solid line and circles, point B
+    (top) dashed line and squares, as in the paper's legends.
+
+    Parameters
+    ----------
+    runs : mapping
+        Panel title (e.g. ``"(a) 250 g unbalance"``) -> orbits.
+    axes : sequence of Axes, optional
+        One per run; default a new figure with the panels side by side.
+    title : str, optional
+        Figure title.
+    markers_per_revolution : int
+        Measured points drawn over the revolution [-].
+    """
+    fig, axes = panels(axes, len(runs), (5.2 * len(runs), 5.4))
+    style = {"bottom": ("C0", "-", "o", "point A"), "top": ("C3", "--", "s", "point B")}
+    limit = 0.0
+    for ax, (label, orbits) in zip(axes, runs.items(), strict=True):
+        span = _span(orbits, 1.0)
+        for plane, orbit in orbits.planes.items():
+            color, line, marker, name = style.get(plane, ("C2", ":", "^", plane))
+            if orbits.truth is not None and plane in orbits.truth:
+                model = 1e3 * orbits.truth[plane][span]
+                model = model - model.mean(axis=0)
+                kind = "model"
+            else:
+                model = 1e3 * orbit.ellipse.path()
+                kind = "1X fit"
+            ax.plot(
+                model[:, 0], model[:, 1], color=color, linestyle=line, linewidth=1.6, label=f"{name} ({kind})"
+            )
+            measured = 1e3 * orbit.direct[span]
+            measured = measured - measured.mean(axis=0)
+            step = max(1, len(measured) // markers_per_revolution)
+            ax.plot(
+                measured[::step, 0],
+                measured[::step, 1],
+                linestyle="none",
+                marker=marker,
+                markerfacecolor="none",
+                color=color,
+                label=f"{name} (virtual test)" if orbits.truth is not None else f"{name} (measured)",
+            )
+            limit = max(limit, float(np.max(np.abs(model))), float(np.max(np.abs(measured))))
+        ax.set_title(label, fontsize="medium")
+    finish_orbit_axes(axes, limit)
+    if title is not None:
+        fig.suptitle(title)
     return fig

@@ -58,3 +58,23 @@ def test_axes_are_checked(orbits) -> None:
     ax = Figure().subplots()
     with pytest.raises(ValueError, match="need 2 axes"):
         plot_orbits(orbits, axes=[ax])
+
+
+def test_paper_layout_one_panel_per_run_with_both_planes(orbits) -> None:
+    from bench.plots.orbits import plot_paper_orbits
+
+    fig = plot_paper_orbits({"(a) 250 g": orbits, "(b) 500 g": orbits})
+    axes = fig.get_axes()
+    assert [ax.get_title() for ax in axes] == ["(a) 250 g", "(b) 500 g"]
+    for ax in axes:
+        lines = {line.get_label(): line for line in ax.get_lines()}
+        # the paper's legend: A solid line and circles, B dashed line and squares
+        assert lines["point A (model)"].get_linestyle() == "-"
+        assert lines["point B (model)"].get_linestyle() == "--"
+        assert lines["point A (virtual test)"].get_marker() == "o"
+        assert lines["point B (virtual test)"].get_marker() == "s"
+        assert ax.get_aspect() == 1.0
+        # the model line is the truth over one revolution, in mm
+        model = np.column_stack(lines["point B (model)"].get_data())
+        truth = 1e3 * orbits.truth["top"][: len(model)]
+        np.testing.assert_allclose(model, truth - truth.mean(axis=0), rtol=1e-12, atol=1e-12)
