@@ -128,6 +128,23 @@ def test_resume_after_an_interruption_loses_and_repeats_nothing(tmp_path: Path) 
     pd.testing.assert_frame_equal(table, run_sweep(spec).table, check_like=False)
 
 
+def test_a_damaged_part_is_recomputed_on_resume(tmp_path: Path) -> None:
+    spec = _spec()
+    out = tmp_path / "grid.csv"
+
+    def stop_after_two_chunks(done: int, total: int) -> None:
+        if done >= 6:
+            raise Interrupted
+
+    with pytest.raises(Interrupted):
+        run_sweep(spec, output=out, chunk_size=3, progress=stop_after_two_chunks)
+    part = tmp_path / "grid.csv.parts" / "chunk-000001.npz"
+    part.write_bytes(part.read_bytes()[:100])  # cut short, as by a full disk
+    resumed = run_sweep(spec, output=out, chunk_size=3, resume=True)
+    assert (resumed.resumed, resumed.computed) == (3, 9)
+    pd.testing.assert_frame_equal(read_sweep(out), run_sweep(spec).table, check_like=False)
+
+
 def test_overwrite_discards_old_parts_and_output_is_not_clobbered(tmp_path: Path) -> None:
     spec = _spec()
     out = tmp_path / "grid.h5"

@@ -52,6 +52,12 @@ CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
     metavar="FILE",
     help="Write the direct orbits on the kept window to FILE (time [s], displacement [mm]).",
 )
+@click.option(
+    "--no-tilt-correction",
+    "no_tilt",
+    is_flag=True,
+    help="Keep the gravity component of the tank's tilt (for data that carry no gravity term).",
+)
 @json_option
 @plot_option
 @overwrite_option
@@ -64,6 +70,7 @@ def orbits_command(
     channel_map: str | None,
     fmt: str | None,
     csv_path: str | None,
+    no_tilt: bool,
     as_json: bool,
     plot_path: str | None,
     overwrite: bool,
@@ -86,8 +93,11 @@ def orbits_command(
         method=method,  # type: ignore[arg-type]
         highpass=highpass,
         speed=speed,
+        correct_tilt=not no_tilt,
         source=str(input_path),
     )
+    for warning in orbits.settings.get("warnings", []):
+        click.echo(f"Warning: {warning}", err=True)
     if plot_path is not None:
         from bench.plots.orbits import plot_orbits
 

@@ -41,6 +41,15 @@ def _first_cell(line: str) -> str:
     return line.strip().strip('"')
 
 
+def _looks_utf16(head: bytes) -> bool:
+    """UTF-16 without a byte-order mark: every other byte of ASCII text is NUL."""
+    sample = head[:512]
+    if len(sample) < 8:
+        return False
+    even, odd = sample[0::2], sample[1::2]
+    return odd.count(0) > 0.9 * len(odd) or even.count(0) > 0.9 * len(even)
+
+
 def detect_format(path: Path) -> str:
     """The format name of ``path`` (a key of :data:`FORMATS`).
 
@@ -59,6 +68,11 @@ def detect_format(path: Path) -> str:
         return "tdms"
     if not head.strip():
         raise InputFormatError(f"{path}: line 1: empty file")
+    if head[:2] in (b"\xff\xfe", b"\xfe\xff") or _looks_utf16(head):
+        raise InputFormatError(
+            f"{path}: line 1: UTF-16 text (Excel's 'Unicode text'); save it as UTF-8 (Excel: 'CSV UTF-8') "
+            "or convert it, e.g. iconv -f UTF-16 -t UTF-8"
+        )
     if b"\x00" in head:
         raise InputFormatError(
             f"{path}: line 1: unknown layout: binary content that is not TDMS; formats: {', '.join(FORMATS)}"

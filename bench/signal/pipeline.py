@@ -46,6 +46,10 @@ PLANES = ("bottom", "top")
 HIGHPASS_RATIO = 0.2
 
 
+#: fewer revolutions than this in the kept window are warned about
+MIN_REVOLUTIONS = 20
+
+
 def _plane_channels(record: Record, source: str) -> dict[str, tuple[int, int]]:
     names = record.channel_names
     found: dict[str, tuple[int, int]] = {}
@@ -170,6 +174,15 @@ def record_orbits(
     data = record.data if cols == list(range(record.data.shape[1])) else record.data[:, cols]
     channels = [record.channels[c] for c in cols]
     acc = calibrate.to_acceleration(data, channels, [0, 1] * len(planes), source=source)
+    bad = ~np.isfinite(acc)
+    if bad.any():
+        c = int(np.flatnonzero(bad.any(axis=0))[0])
+        first = int(np.flatnonzero(bad[:, c])[0])
+        raise InputFormatError(
+            f"{source}: channel {channels[c].name} has {int(bad[:, c].sum())} empty or non-finite samples "
+            f"(the first at sample {first}, t = {record.time[first]:g} s); the orbit pipeline needs gap-free "
+            "channels: cut the record to a clean stretch or fill the gap"
+        )
 
     if speed is None:
         estimate = estimate_speed(acc, fs, band=band, harmonics=harmonics)
@@ -218,6 +231,24 @@ def record_orbits(
 
     window = integrate.kept_window(record.n_samples, fs, fc, taper)
     t0 = record.start_time + window.start / fs
+    warnings = []
+    wanted_edge = max(int(np.ceil(taper / 2.0 * record.n_samples)), int(np.ceil(fs / fc)))
+    revolutions = (window.stop - window.start) / fs * f1
+    if window.start < wanted_edge:
+        warnings.append(
+            f"record too short for the high-pass at {fc:.3g} Hz: only {window.start} of the {wanted_edge} "
+            "edge samples could be dropped, so its transient reaches the kept window (accuracy below the "
+            "stated 1 %); record longer or raise --highpass"
+        )
+    if revolutions < MIN_REVOLUTIONS:
+        warnings.append(
+            f"the kept window holds {revolutions:.1f} revolutions (fewer than {MIN_REVOLUTIONS}); the stated "
+            "accuracy is for 3 s records at 1 kHz (about 29 revolutions at 13 Hz)"
+        )
+    if estimate.method != "given":
+        lo, hi = estimate.band_hz
+        if min(f1 - lo, hi - f1) < 2 * fs / record.n_samples:
+            warnings.append(f"the speed {f1:.3f} Hz lies at the edge of the search band {lo:g}-{hi:g} Hz")
     kept = disp[window]
     gains = integrate.processing_gain(
         f1 * np.arange(1, harmonics + 1), method=method, highpass=fc, sample_rate=fs, order=order
@@ -280,6 +311,7 @@ def record_orbits(
         "whirl_thresholds": th.to_dict(),
         "speed": estimate.to_dict(),
         "channels": [ch.name for ch in channels],
+        "warnings": warnings,
     }
     return Orbits(
         speed_hz=f1,

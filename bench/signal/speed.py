@@ -110,12 +110,39 @@ def fft_peak(acc: NDArray, sample_rate: float, band: tuple[float, float] = DEFAU
             f"speed search band {band[0]:g} to {band[1]:g} Hz holds too few FFT bins "
             f"({n} samples at {sample_rate:g} Hz)"
         )
-    k = int(inside[np.argmax(power[inside])])
+    k = _fundamental(power, inside, int(inside[np.argmax(power[inside])]))
     k = min(max(k, 1), len(f) - 2)
     a, b, c = np.log(power[k - 1 : k + 2] + 1e-300)
     denom = a - 2 * b + c
     delta = 0.5 * (a - c) / denom if denom != 0 else 0.0
     return float(f[k] + np.clip(delta, -0.5, 0.5) * (f[1] - f[0]))
+
+
+#: a sub-multiple of the strongest line is taken as the fundamental when its power is at least this
+#: fraction of the strongest line's (amplitude 10 %) and it stands this far above the band's median
+SUBHARMONIC_POWER = 1e-2
+SUBHARMONIC_CONTRAST = 1e2
+
+
+def _fundamental(power: NDArray, inside: NDArray, k_peak: int) -> int:
+    """The bin of the 1X line given the strongest line's bin.
+
+    In acceleration the nX lines are weighted by n^2, so a 2X orbit component of more than a quarter of
+    the 1X one is the strongest line: look for a line at 1/3 and 1/2 of its frequency and take the lowest
+    that carries one (rotating machinery has no line below 1X at a sub-multiple of its harmonics).
+    """
+    floor = float(np.median(power[inside]))
+    lo, hi = int(inside[0]), int(inside[-1])
+    for divisor in (3, 2):
+        centre = round(k_peak / divisor)
+        if centre - 3 < lo:
+            continue
+        window = np.arange(max(lo, centre - 3), min(hi, centre + 3) + 1)
+        j = int(window[np.argmax(power[window])])
+        strong = power[j] >= SUBHARMONIC_POWER * power[k_peak] and power[j] >= SUBHARMONIC_CONTRAST * floor
+        if strong and lo < j < hi:  # a line inside the band, not an edge of the search
+            return j
+    return k_peak
 
 
 def sine_fit_energy(acc: NDArray, sample_rate: float, frequency: float, harmonics: int = 3) -> float:

@@ -166,7 +166,8 @@ def run_sweep(
         check_output(out_path, overwrite=overwrite)
         manifest = {"spec": spec.to_dict(), "chunk_size": size, "n_points": spec.n_points}
         found = _prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
-        done = {i: _read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
+        parts = {i: _read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
+        done = {i: part for i, part in parts.items() if part is not None}  # damaged parts are redone
     elif resume:
         raise ParameterError("--resume needs the output file (-o) of the interrupted sweep")
     todo = [c for c in chunks if c[0] not in done]

@@ -15,6 +15,7 @@ import json
 import os
 import re
 import shutil
+import zipfile
 from collections.abc import Mapping, Sequence
 from pathlib import Path
 from typing import TYPE_CHECKING, Any, Final
@@ -51,9 +52,13 @@ def _write_part(parts: Path, index: int, columns: Mapping[str, NDArray]) -> None
     write_atomic(parts / f"chunk-{index:06d}.npz", write, overwrite=True)
 
 
-def _read_part(path: Path) -> dict[str, NDArray]:
-    with np.load(path, allow_pickle=False) as data:
-        return {name: data[name] for name in data.files}
+def _read_part(path: Path) -> dict[str, NDArray] | None:
+    """A finished chunk, or None when its file is damaged (cut short by a full disk, say): redo it."""
+    try:
+        with path.open("rb") as fh, np.load(fh, allow_pickle=False) as data:
+            return {name: data[name] for name in data.files}
+    except (OSError, ValueError, EOFError, KeyError, zipfile.BadZipFile):
+        return None
 
 
 def _prepare_parts(

@@ -140,3 +140,21 @@ def test_json_is_strict(bench, record_file: Path) -> None:
     result = bench("orbits", str(record_file), "--json")
     json.loads(result.stdout)  # no NaN/Infinity: strict JSON
     assert "NaN" not in result.stdout
+
+
+def test_short_records_are_warned_and_the_tilt_correction_can_be_switched_off(bench, tmp_path: Path) -> None:
+    from bench.cases import load_case
+    from bench.simulate import DaqConfig, simulate_record
+
+    path = write_record(
+        simulate_record(load_case("mistuned"), config=DaqConfig(duration=1.0)), tmp_path / "s.h5"
+    )
+    result = bench("orbits", str(path))
+    assert result.exit_code == 0
+    assert "Warning: record too short for the high-pass" in result.stderr
+    assert "revolutions (fewer than 20)" in result.stderr
+    doc = json.loads(bench("orbits", str(path), "--no-tilt-correction", "--json").stdout)
+    assert doc["settings"]["gravity_tilt_correction"] is False
+    assert (
+        json.loads(bench("orbits", str(path), "--json").stdout)["settings"]["gravity_tilt_correction"] is True
+    )

@@ -32,3 +32,11 @@ def test_truncated_tdms_names_the_truncation_in_one_line(
     assert "\n" not in str(err.value)
     assert "line 1" not in str(err.value)
     assert capsys.readouterr().err == ""  # npTDMS's own log lines are kept, not printed
+
+
+@pytest.mark.parametrize("codec", ["utf-16", "utf-16-le"])
+def test_utf16_text_is_one_clear_error(tmp_path: Path, codec: str) -> None:
+    path = tmp_path / "unicode.csv"
+    path.write_bytes("time\tx\r\n0\t1\r\n0.001\t2\r\n".encode(codec))
+    with pytest.raises(InputFormatError, match=r"unicode\.csv: line 1: UTF-16 text .*save it as UTF-8"):
+        import_file(path)

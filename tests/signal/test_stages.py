@@ -224,3 +224,29 @@ def test_one_plane_only_and_settings_recorded() -> None:
     assert 2 * st["pad_samples_each_end"] >= 1.5 * st["highpass_order"] / st["highpass_hz"] * FS
     doc = orbits.to_dict()
     assert doc["planes"]["bottom"]["harmonics"][1]["order"] == 2
+
+
+@pytest.mark.parametrize("second", [0.26, 0.5, 1.0])
+def test_speed_is_the_fundamental_when_2x_dominates_the_acceleration(second: float) -> None:
+    # in acceleration nX weighs n^2: a 2X orbit above a quarter of 1X makes 2X the strongest line
+    from bench.signal.speed import estimate_speed
+
+    t = np.arange(3000) / 1000.0
+    w = 2 * np.pi * 13.37
+    x = -(w**2) * (np.cos(w * t) + second * np.cos(2 * w * t + 0.3)) * 1e-3
+    y = -(w**2) * (np.sin(w * t) + second * np.sin(2 * w * t + 0.3)) * 1e-3
+    acc = np.stack([x, y], axis=1) + np.random.default_rng(1).normal(0, 2e-3, (3000, 2))
+    assert estimate_speed(acc, 1000.0).speed_hz == pytest.approx(13.37, abs=5e-3)
+
+
+def test_non_finite_samples_are_one_clear_error() -> None:
+    t = np.arange(2000) / 1000.0
+    data = np.stack([np.cos(80 * t), np.sin(80 * t)], axis=1)
+    data[700, 1] = np.nan
+    rec = Record(
+        data=data, channels=(_channel("bottom-x"), _channel("bottom-y")), sample_rate=1000.0, source="import"
+    )
+    with pytest.raises(
+        InputFormatError, match=r"bottom-y has 1 empty or non-finite samples \(the first at sample 700"
+    ):
+        record_orbits(rec, source="gap.lvm")
