@@ -27,6 +27,7 @@ from bench.records import ChannelInfo, Record
 from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
 from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Channel, Export, Segment
+from bench.replay.provenance import apply_bench_notes, apply_x0_delays, bench_notes
 from bench.replay.segments import choose_segment
 from bench.replay.text import Progress, canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
@@ -409,6 +410,14 @@ def _to_record(
         "warnings": warnings,
     }
     metadata: dict[str, Any] = {"import": meta}
+    infos, x0_notes, x0_warnings = apply_x0_delays(infos, [ch.x0 for ch in seg.channels], chosen.rate_hz)
+    notes += x0_notes
+    warnings += x0_warnings
+    saved = bench_notes(seg.header)
+    if saved is not None:
+        infos, restored, restored_notes = apply_bench_notes(infos, saved)
+        metadata.update(restored)
+        notes += restored_notes
     if channel_map is not None and channel_map.geometry:
         metadata["geometry"] = dict(channel_map.geometry)
     return Record(

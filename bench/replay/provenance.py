@@ -1,0 +1,102 @@
+"""What an export says about its channels beyond their samples: per-channel start times and bench's own notes.
+
+Two sources are applied to the imported channels:
+
+* **per-channel X0** (LVM, SignalExpress): channels of one scan that start a fraction of a sample apart
+  were sampled one after another by a multiplexed converter; the difference becomes each channel's
+  ``delay`` (what the orbit pipeline corrects). Larger differences are reported, not corrected.
+* **bench's own LVM notes**: ``bench export`` writes the record's channel facts (position, axis, delay,
+  range) and metadata (DAQ chain, case, seed, unbalance) as JSON in the ``Notes`` header field; importing
+  such a file restores them, so that an exported record is processed as the original was.
+"""
+
+from __future__ import annotations
+
+import json
+from collections.abc import Mapping, Sequence
+from dataclasses import replace
+from typing import Any
+
+import numpy as np
+
+from bench.records import ChannelInfo
+
+#: metadata keys of an exported record brought back on import (not its own "import" section)
+RESTORED_METADATA = ("daq", "case", "solver", "seed", "unbalance_kg", "spin_hz", "time_origin", "geometry")
+
+
+def apply_x0_delays(
+    infos: Sequence[ChannelInfo], x0: Sequence[float | None], sample_rate: float
+) -> tuple[list[ChannelInfo], list[str], list[str]]:
+    """Per-channel start times within one sample period become channel delays.
+
+    Returns the channels, notes and warnings.
+    """
+    values = [v for v in x0 if v is not None and np.isfinite(v)]
+    if len(values) < 2 or len(set(values)) == 1 or len(values) != len(infos):
+        return list(infos), [], []
+    base = min(values)
+    skew = [float(v) - base for v in x0 if v is not None]
+    if max(skew) >= 1.0 / sample_rate:
+        return (
+            list(infos),
+            [],
+            [
+                f"the channels start at different times (per-channel X0 up to {max(skew):.6g} s apart, a "
+                "sample or more): not corrected; the orbit phases between channels carry this offset"
+            ],
+        )
+    out = [replace(ch, delay=d) for ch, d in zip(infos, skew, strict=True)]
+    note = f"per-channel X0 differ by up to {max(skew) * 1e6:.3g} us: taken as each channel's sampling delay"
+    return out, [note], []
+
+
+def bench_notes(header: Mapping[str, Any]) -> dict[str, Any] | None:
+    """The JSON ``bench export`` wrote in the ``Notes`` field, or None."""
+    text = header.get("Notes")
+    if not isinstance(text, str) or '"bench_export"' not in text:
+        return None
+    try:
+        facts = json.loads(text.strip())
+    except json.JSONDecodeError:
+        return None
+    return facts if isinstance(facts, dict) and "bench_export" in facts else None
+
+
+def apply_bench_notes(
+    infos: Sequence[ChannelInfo], facts: Mapping[str, Any]
+) -> tuple[list[ChannelInfo], dict[str, Any], list[str]]:
+    """Restore an exported record's channel facts and metadata. Returns channels, metadata, notes.
+
+    A channel is matched by name; what the import or a channel map already set (axis with its sign,
+    sensitivity, unit) is kept, the rest (position, axis, delay, range) is taken from the notes.
+    """
+    by_name = {c.get("name"): c for c in facts.get("channels", []) if isinstance(c, Mapping)}
+    out, restored = [], []
+    for ch in infos:
+        saved = by_name.get(ch.name)
+        if saved is None:
+            out.append(ch)
+            continue
+        position = ch.position if ch.position is not None else _triple(saved.get("position_m"))
+        axis = ch.axis if ch.axis is not None else _triple(saved.get("axis"))
+        delay = ch.delay if ch.delay else float(saved.get("delay_s") or 0.0)
+        range_v = ch.range_v if ch.range_v is not None else saved.get("range_v")
+        out.append(replace(ch, position=position, axis=axis, delay=delay, range_v=range_v))
+        restored.append(ch.name)
+    meta = facts.get("metadata")
+    metadata = {k: meta[k] for k in RESTORED_METADATA if isinstance(meta, Mapping) and k in meta}
+    notes = []
+    if restored or metadata:
+        what = ", ".join(sorted(metadata)) or "no metadata"
+        names = ", ".join(restored) or "none"
+        notes.append(
+            f"bench export notes ({facts.get('bench_export')}): channel facts of {names} and {what} restored"
+        )
+    return out, metadata, notes
+
+
+def _triple(value: Any) -> tuple[float, float, float] | None:
+    if isinstance(value, list | tuple) and len(value) == 3:
+        return (float(value[0]), float(value[1]), float(value[2]))
+    return None

@@ -1,0 +1,42 @@
+"""Per-channel start times and bench's own export notes are applied on import."""
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench.cases import load_case, with_unbalance
+from bench.records import ChannelInfo, write_record
+from bench.replay import import_file
+from bench.replay.provenance import apply_x0_delays
+from bench.replay.writers import export_record
+from bench.signal.pipeline import record_orbits
+from bench.simulate import DaqConfig, simulate_record
+
+
+def test_x0_within_a_sample_become_channel_delays() -> None:
+    infos = [ChannelInfo(n) for n in ("a", "b", "c")]
+    out, notes, warnings = apply_x0_delays(infos, [1.0, 1.0 + 2.5e-4, 1.0 + 5e-4], 1000.0)
+    assert [ch.delay for ch in out] == pytest.approx([0.0, 2.5e-4, 5e-4])
+    assert notes
+    assert not warnings
+    out, notes, warnings = apply_x0_delays(infos, [0.0, 0.002, 0.004], 1000.0)
+    assert [ch.delay for ch in out] == [0.0, 0.0, 0.0]
+    assert "not corrected" in warnings[0]
+    assert apply_x0_delays(infos, [0.5, 0.5, 0.5], 1000.0)[0] == infos
+
+
+def test_an_exported_record_is_processed_as_the_original(tmp_path: Path) -> None:
+    # round-robin multiplexing: channel delays up to 0.75 ms, which the orbit pipeline must undo
+    p = with_unbalance(load_case("mistuned"), 0.5)
+    rec = simulate_record(p, config=DaqConfig(mux="round-robin"))
+    write_record(rec, tmp_path / "r.h5")
+    export_record(rec, tmp_path / "r.lvm", fmt="lvm")
+    back = import_file(tmp_path / "r.lvm")
+    np.testing.assert_array_equal(back.data, rec.data)
+    assert [ch.delay for ch in back.channels] == [ch.delay for ch in rec.channels]
+    assert back.metadata["daq"] == rec.metadata["daq"]
+    a, b = record_orbits(rec), record_orbits(back)
+    for plane in ("bottom", "top"):
+        assert b.planes[plane].semi_major == pytest.approx(a.planes[plane].semi_major, rel=1e-9)
+        assert b.planes[plane].phase_deg == pytest.approx(a.planes[plane].phase_deg, abs=1e-6)
