@@ -127,16 +127,23 @@ def sweep_command(
             def progress(done: int, total: int) -> None:
                 bar.update(done - bar.pos)
 
-        result = run_sweep(
-            spec,
-            output=output,
-            chunk_size=chunk_size,
-            workers=workers,
-            scheduler=scheduler,
-            resume=resume,
-            overwrite=overwrite,
-            progress=progress,
-        )
+        try:
+            result = run_sweep(
+                spec,
+                output=output,
+                chunk_size=chunk_size,
+                workers=workers,
+                scheduler=scheduler,
+                resume=resume,
+                overwrite=overwrite,
+                progress=progress,
+            )
+        except KeyboardInterrupt:
+            kept = (
+                f"finished chunks are kept in {output}.parts; rerun with --resume" if output else "no output"
+            )
+            click.echo(f"\nInterrupted: {kept}", err=True)
+            sys.exit(130)
     elapsed = time.perf_counter() - started
     if as_json:
         echo_json({**result.to_dict(rows=output is None), "elapsed_s": elapsed})

@@ -123,8 +123,8 @@ def choose_segment(
     if len(parts) < len(segs):
         warnings.append(
             f"the file has {len(segs)} segments; imported {parts[0].label}"
-            f"{f' to {parts[-1].label}' if len(parts) > 1 else ''} (choose another with --segment N): "
-            f"{labels}"
+            f"{f' to {parts[-1].label}' if len(parts) > 1 else ''} "
+            f"(choose another with bench import --segment N): {labels}"
         )
     return start, _join(parts), warnings
 

@@ -51,7 +51,7 @@ __all__ = [
 #: factor to m/s^2 of each accepted unit of acceleration samples
 ACCELERATION_UNITS: dict[str, float] = {"m/s^2": 1.0, "m/s2": 1.0, "g": G_N, "mg": 1e-3 * G_N}
 #: factor to volts of each accepted unit of voltage samples
-VOLTAGE_UNITS: dict[str, float] = {"V": 1.0, "mV": 1e-3}
+VOLTAGE_UNITS: dict[str, float] = {"V": 1.0, "mV": 1e-3, "uV": 1e-6, "\u00b5V": 1e-6, "\u03bcV": 1e-6}
 #: the response correction never amplifies by more than ``1 / DEFAULT_FLOOR`` (it is applied in full
 #: where the chain passes more than half the signal, and capped beyond, phase still corrected) [-]
 DEFAULT_FLOOR = 0.5

@@ -261,7 +261,9 @@ def record_orbits(
         cx, cy = amps[:, 2 * i], amps[:, 2 * i + 1]
         e = ellipse(complex(cx[0]), complex(cy[0]))
         x, y = kept[:, 2 * i], kept[:, 2 * i + 1]
-        phase = float(np.degrees(np.angle(e.forward / reference))) if reference != 0 else float("nan")
+        # relative to bottom-x (the JSON contract); unknown without the bottom plane
+        known = reference != 0 and "bottom" in planes
+        phase = float(np.degrees(np.angle(e.forward / reference))) if known else float("nan")
         result[plane] = PlaneOrbit(
             plane=plane,
             cx=cx,
@@ -307,7 +309,7 @@ def record_orbits(
         "gravity_tilt_correction": tilt,
         "plane_spacing_m": spacing if tilt else None,
         "spin_direction": "x -> y",
-        "phase_reference": f"{next(iter(planes))}-x 1X",
+        "phase_reference": "bottom-x 1X" if "bottom" in planes else None,
         "whirl_thresholds": th.to_dict(),
         "speed": estimate.to_dict(),
         "channels": [ch.name for ch in channels],

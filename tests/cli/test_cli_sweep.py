@@ -104,3 +104,16 @@ def test_absorber_keys_of_a_locked_case_are_refused(bench, tmp_path) -> None:
         "sweep", "--case", "mistuned", "--vary", "k_a=30000:60000:4", "-o", str(tmp_path / "s.csv")
     )
     bench.assert_error(result, "locked absorber", "k_a")
+
+
+def test_an_interrupted_sweep_says_how_to_resume(bench, tmp_path, monkeypatch) -> None:
+    import bench.cli.sweep as sweep_cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(sweep_cli, "run_sweep", interrupted)
+    out = tmp_path / "s.parquet"
+    result = bench("sweep", "--case", "tuned", "--vary", "k_a=30000:60000:4", "-o", str(out))
+    assert result.exit_code == 130
+    assert f"Interrupted: finished chunks are kept in {out}.parts; rerun with --resume" in result.stderr
