@@ -122,7 +122,14 @@ class Export:
 
 
 def _time_key(ch: Channel) -> tuple[object, ...]:
-    time = None if ch.time is None else hash(np.nan_to_num(ch.time, nan=-1.0).tobytes())
+    """Channels with equal keys share a time base: the same interval, and X columns that agree where both
+    have values (a shorter channel of an ``X_Columns Multi`` file ends in empty cells, not a new base)."""
+    time: object = None
+    if ch.time is not None:
+        t = ch.time[np.isfinite(ch.time)]
+        if t.size:
+            step = float(np.median(np.diff(t))) if t.size > 1 else 0.0
+            time = (float(f"{t[0]:.12g}"), float(f"{step:.9g}"))
     return (ch.delta_x_text or ch.delta_x, time, ch.values.shape[0])
 
 
@@ -143,6 +150,7 @@ def split_by_time_base(segment: Segment) -> list[Segment]:
     for i, key in enumerate(keys):
         members = [ch for ch in segment.channels if (_time_key(ch) == key) or (i == 0 and not ch.n_finite)]
         interval = members[0].delta_x_text or (f"{members[0].delta_x:g} s" if members[0].delta_x else "")
-        label = f"{segment.label}, {'interval ' + interval if interval else f'time base {i + 1}'}"
+        names = ", ".join(ch.name for ch in members)
+        label = f"{segment.label}, {'interval ' + interval if interval else f'time base {i + 1}'} ({names})"
         parts.append(replace(segment, channels=tuple(members), label=label))
     return parts

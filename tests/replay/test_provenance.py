@@ -40,3 +40,25 @@ def test_an_exported_record_is_processed_as_the_original(tmp_path: Path) -> None
     for plane in ("bottom", "top"):
         assert b.planes[plane].semi_major == pytest.approx(a.planes[plane].semi_major, rel=1e-9)
         assert b.planes[plane].phase_deg == pytest.approx(a.planes[plane].phase_deg, abs=1e-6)
+
+
+def test_x_columns_multi_with_a_shorter_channel_is_one_time_base(tmp_path: Path) -> None:
+    # LabVIEW's X_Columns Multi: a channel with fewer samples ends in empty cells, on the same time base
+    head = [
+        "LabVIEW Measurement\t", "Writer_Version\t2", "Reader_Version\t2", "Separator\tTab",
+        "Decimal_Separator\t.", "Multi_Headings\tYes", "X_Columns\tMulti", "Time_Pref\tRelative",
+        "***End_of_Header***\t", "", "Channels\t2\t\t\t", "Samples\t6\t\t4\t",
+        "Y_Unit_Label\tV\t\tV\t", "X_Dimension\tTime\t\tTime\t", "X0\t0\t\t0\t", "Delta_X\t0.001\t\t0.001\t",
+        "***End_of_Header***\t\t\t\t", "X_Value\ta\tX_Value\tb\tComment",
+    ]  # fmt: skip
+    rows = [
+        f"{i / 1000}\t{i + 0.5}\t" + (f"{i / 1000}\t{-i - 0.25}" if i < 4 else "\t") + "\t" for i in range(6)
+    ]
+    path = tmp_path / "multi.lvm"
+    path.write_text("\n".join(head + rows) + "\n")
+    rec = import_file(path)
+    assert rec.channel_names == ("a", "b")
+    assert rec.metadata["import"]["segments_in_file"] == 1
+    np.testing.assert_array_equal(rec.channel("b")[:4], [-0.25, -1.25, -2.25, -3.25])
+    assert np.isnan(rec.channel("b")[4:]).all()
+    assert any("'b': 2 of 6 samples are empty" in w for w in rec.metadata["import"]["warnings"])
