@@ -357,6 +357,9 @@ def _to_record(
             warnings.append(
                 f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)"
             )
+        n_inf = int(np.count_nonzero(np.isinf(ch.values)))
+        if n_inf:
+            warnings.append(f"channel {ch.name!r}: {n_inf} samples are infinite (beyond 1.8e308 in the file)")
         infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped, n_nan))
     infos, renamed = _unique(infos)
     warnings += renamed

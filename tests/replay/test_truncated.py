@@ -2,6 +2,7 @@
 
 from pathlib import Path
 
+import numpy as np
 import pytest
 import replay_support
 
@@ -40,3 +41,11 @@ def test_utf16_text_is_one_clear_error(tmp_path: Path, codec: str) -> None:
     path.write_bytes("time\tx\r\n0\t1\r\n0.001\t2\r\n".encode(codec))
     with pytest.raises(InputFormatError, match=r"unicode\.csv: line 1: UTF-16 text .*save it as UTF-8"):
         import_file(path)
+
+
+def test_numbers_beyond_double_range_are_warned(tmp_path: Path) -> None:
+    path = tmp_path / "huge.txt"
+    path.write_text("a\tb\n1\t2\n2\t-1e400\n3\t4\n")
+    rec = import_file(path, rate=1000.0)
+    assert np.isneginf(rec.channel("b")[1])  # float("-1e400"), as the text says
+    assert any("'b': 1 samples are infinite" in w for w in rec.metadata["import"]["warnings"])
