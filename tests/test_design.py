@@ -263,3 +263,15 @@ def test_plot_design_artists() -> None:
     assert "[MPa]" in ax_stress.get_ylabel()
     assert "[mm]" in ax_stress.get_xlabel()
     assert "[%]" in ax_red.get_ylabel()
+
+
+def test_paper_rod_lengths_are_marked_only_for_the_papers_rods() -> None:
+    tuned = load_case("tuned")
+    space = DesignSpace.around(
+        tuned, rod_length=tuple(np.linspace(0.08, 0.16, 41)), n_rods=(12,), rod_diameter=(0.003,)
+    )
+    d = design_absorber(tuned, space, confirm=False)
+    ax_red = plot_design(d).axes[0]
+    vertical_x = {float(line.get_xdata()[0]) for line in ax_red.get_lines() if len(line.get_xdata()) == 2}
+    assert 95.0 not in vertical_x
+    assert 105.0 not in vertical_x

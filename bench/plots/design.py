@@ -29,6 +29,8 @@ __all__ = ["PAPER_RODS_MM", "plot_design"]
 
 #: the paper's rod lengths [mm] and what happened to them (section 8)
 PAPER_RODS_MM = {95.0: "paper: 95 mm (worked)", 105.0: "paper: 105 mm (collapsed, Fig. 10)"}
+#: the paper's rod set: number of rods and diameter [m] (section 2); its lengths are marked only for it
+PAPER_ROD_SET = (8, 0.0025)
 _FEASIBLE: dict[str, Any] = {"color": "C2", "alpha": 0.12}
 
 
@@ -95,8 +97,10 @@ def plot_design(design: Design, *, axes: Sequence[Axes] | None = None) -> Figure
                 length_mm[i], length_mm[j], **_FEASIBLE, label="feasible" if k == 0 and ax is ax_red else None
             )
     lo, hi = float(length_mm[0]), float(length_mm[-1])
+    p = design.params
+    paper_rods = p.n_rods == PAPER_ROD_SET[0] and abs(p.rod_diameter - PAPER_ROD_SET[1]) < 1e-9
     for mm, label in PAPER_RODS_MM.items():
-        if lo <= mm <= hi:
+        if paper_rods and lo <= mm <= hi:  # the paper's lengths mean something only for its rods
             for ax in (ax_red, ax_stress):
                 ax.axvline(mm, color="0.4", linestyle=":", linewidth=1.2)
             ax_red.annotate(
