@@ -278,6 +278,10 @@ def _map_text(path: Path, progress: Progress | None) -> TextFile:
     first = len(BOM) if bom else 0
     count = lf + (1 if size > first and mm[size - 1 : size] != b"\n" else 0)  # a last line without end
     newline = "none" if lf == 0 else ("CRLF" if crlf == lf else ("LF" if crlf == 0 else "mixed LF/CRLF"))
+    if lf == 0 and mm.find(b"\r", first) >= 0:
+        raise InputFormatError(
+            f"{path}: line 1: classic Mac OS line ends (CR only) in a large file; convert them to LF first"
+        )
     lines = MappedLines(mm, path, first=first, count=count, encoding=encoding, progress=progress)
     out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
     if bom:
@@ -313,11 +317,17 @@ def read_text(path: Path, *, progress: Progress | None = None) -> TextFile:
     text, encoding, bom = decode(raw)
     crlf = text.count("\r\n")
     lf = text.count("\n")
+    cr_only = lf == 0 and text.count("\r") > 1  # classic Mac OS line ends
+    if cr_only:
+        text = text.replace("\r", "\n")
+        lf = text.count("\n")
     lines = text.split("\n")
     if lines and lines[-1] == "":
         lines.pop()  # the final end-of-line
     lines = [line[:-1] if line.endswith("\r") else line for line in lines]
     newline = "none" if lf == 0 else ("CRLF" if crlf == lf else ("LF" if crlf == 0 else "mixed LF/CRLF"))
+    if cr_only:
+        newline = "CR"
     out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
     if bom:
         out.notes.append("UTF-8 byte-order mark dropped")

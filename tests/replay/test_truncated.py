@@ -49,3 +49,13 @@ def test_numbers_beyond_double_range_are_warned(tmp_path: Path) -> None:
     rec = import_file(path, rate=1000.0)
     assert np.isneginf(rec.channel("b")[1])  # float("-1e400"), as the text says
     assert any("'b': 1 samples are infinite" in w for w in rec.metadata["import"]["warnings"])
+
+
+def test_classic_mac_line_ends_are_read(tmp_path: Path) -> None:
+    rows = ["time,a,b", "0.0,0.000345584192064786,1.5", "0.001,-0.0013031572316043,2.5", "0.002,7e-05,3.5"]
+    path = tmp_path / "mac.csv"
+    path.write_bytes("\r".join(rows).encode() + b"\r")
+    rec = import_file(path)
+    np.testing.assert_array_equal(rec.channel("a"), [float(r.split(",")[1]) for r in rows[1:]])
+    assert rec.sample_rate == 1000.0
+    assert "line ends CR" in rec.metadata["import"]["notes"]
