@@ -134,14 +134,11 @@ class Comparison:
 
 def summarize(orbits: Orbits, record: Record, label: str) -> RunSummary:
     """The facts of one processed run that the comparison uses."""
-    unbalance = record.metadata.get("unbalance_kg")
-    if unbalance is None and isinstance(record.metadata.get("import"), Mapping):
-        unbalance = record.metadata["import"].get("unbalance_kg")
     return RunSummary(
         label=label,
         source=record.source,
         speed_hz=float(orbits.speed_hz),
-        unbalance_kg=None if unbalance is None else float(unbalance),
+        unbalance_kg=record.unbalance,
         sample_rate_hz=float(record.sample_rate),
         whirl_mode=orbits.whirl_mode,
         semi_major={k: float(v.semi_major) for k, v in orbits.planes.items()},

@@ -1,9 +1,11 @@
 """The record: the one currency between acquisition (simulate, replay) and analysis (signal, compare).
 
 A :class:`Record` holds equally spaced samples of several channels, shape ``(n_samples, n_channels)``,
-with what is known about each channel (sensor, position, axis, sensitivity, range, raw ADC codes) and
-about the run (case parameters, solver, DAQ chain, seed). Simulated records also carry the ground truth.
-Records are stored as HDF5 files in the layout of ``docs/record-format.md`` (format version 1): plain
+with what is known about each channel (sensor, position, axis, sensitivity, range, raw ADC codes), typed
+fields for what the analysis needs of the run (analog chain, plane geometry, spin, unbalance) and the
+run's provenance (case, solver, DAQ settings, seed). Simulated records also carry the ground truth.
+Records are stored as HDF5 files in the layout of ``docs/record-format.md`` (format version 2; version 1
+files still open): plain
 groups, 1-D datasets and scalar attributes that h5py, pandas (through h5py), MATLAB ``h5read`` and
 HDFView read without bench. Writing is atomic; reading validates the layout and raises
 :class:`~bench.errors.InputFormatError` naming the file and what is wrong.
@@ -21,11 +23,15 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench import __version__
-from bench.errors import InputFormatError
-from bench.outputs import write_atomic
+from bench.analog import AnalogChain
+from bench.errors import BenchError, InputFormatError
+from bench.fields import field_rows, from_attrs, stored, stored_fields, to_attrs
+from bench.outputs import jsonable, write_atomic
 
 FORMAT_NAME = "bench-record"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 2
+#: versions :func:`read_record` opens (version 1: the chain, geometry, spin and unbalance in metadata)
+READABLE_VERSIONS = (1, 2)
 
 #: channel names of the paper's four accelerometers (point A = bottom plane, point B = top plane)
 SENSOR_NAMES = ("bottom-x", "bottom-y", "top-x", "top-y")
@@ -35,46 +41,86 @@ Source = Literal["simulation", "import"]
 
 @dataclass(frozen=True)
 class ChannelInfo:
-    """What is known about one channel. Unknown items are None."""
+    """What is known about one channel. Unknown items are None.
 
-    #: channel name (``bottom-x`` ... for mapped sensors, else the name in the file)
+    Each stored field declares its HDF5 attribute (in ``/channels/<name>``), JSON key and unit once
+    (:func:`bench.fields.stored`).
+    """
+
+    #: channel name (``bottom-x`` ... for mapped sensors, else the name in the file); the HDF5 group name
     name: str
-    #: unit of the channel's samples in :attr:`Record.data` (``m/s^2`` for accelerometers)
-    unit: str = "m/s^2"
-    #: sensor position relative to point A in tank (B2) axes [m], shape (3,)
-    position: tuple[float, float, float] | None = None
-    #: sensing axis, unit vector in tank (B2) axes, shape (3,)
-    axis: tuple[float, float, float] | None = None
-    #: sensor sensitivity [V/(m/s^2)]
-    sensitivity: float | None = None
-    #: DAQ input range, +- [V]
-    range_v: float | None = None
-    #: volts per ADC code [V]; the voltage is ``codes * code_scale + code_offset``
-    code_scale: float | None = None
-    #: voltage at code 0 [V]
-    code_offset: float = 0.0
-    #: delay of this channel's samples after the nominal scan instant [s] (multiplexer)
-    delay: float = 0.0
-    #: number of samples at the ends of the ADC range (clipped)
-    clipped: int = 0
-    #: anything else (original name, sign, transverse sensitivity, ...), JSON-safe scalars
+    unit: str = stored(
+        "unit", "", "unit of the samples in data (m/s^2 for accelerometers)", kind="str", default="m/s^2"
+    )
+    position: tuple[float, float, float] | None = stored(
+        "position_m",
+        "m",
+        "sensor position relative to point A in tank (B2) axes, (3,)",
+        kind="vector3",
+        default=None,
+    )
+    axis: tuple[float, float, float] | None = stored(
+        "axis", "1", "sensing axis, unit vector in tank (B2) axes, (3,)", kind="vector3", default=None
+    )
+    sensitivity: float | None = stored(
+        "sensitivity_v_per_m_s2", "V/(m/s^2)", "sensor sensitivity", default=None
+    )
+    range_v: float | None = stored("range_v", "V", "DAQ input range, +-", default=None)
+    code_scale: float | None = stored(
+        "code_scale_v", "V", "volts per ADC code: volts = codes * code_scale_v + code_offset_v", default=None
+    )
+    code_offset: float = stored("code_offset_v", "V", "voltage at code 0", default=0.0)
+    delay: float = stored(
+        "delay_s",
+        "s",
+        "delay of the channel's samples after the nominal scan instant (multiplexer)",
+        default=0.0,
+    )
+    clipped: int = stored(
+        "clipped_samples", "1", "samples at the ends of the ADC range", kind="int", default=0
+    )
+    #: anything else (original name, sign, transverse sensitivity, ...), JSON-safe scalars; stored as
+    #: further attributes of the channel group
     extra: Mapping[str, Any] = field(default_factory=dict)
 
+    def __post_init__(self) -> None:
+        for key in ("position", "axis"):
+            value = getattr(self, key)
+            if value is not None and (len(value) != 3 or not np.all(np.isfinite(value))):
+                raise ValueError(f"channel {self.name!r}: {key} must be 3 finite numbers, got {value!r}")
+
     def to_dict(self) -> dict[str, Any]:
-        """JSON-safe dict of the fields."""
-        return {
-            "name": self.name,
-            "unit": self.unit,
-            "position_m": None if self.position is None else list(self.position),
-            "axis": None if self.axis is None else list(self.axis),
-            "sensitivity_v_per_m_s2": self.sensitivity,
-            "range_v": self.range_v,
-            "code_scale_v": self.code_scale,
-            "code_offset_v": self.code_offset,
-            "delay_s": self.delay,
-            "clipped_samples": self.clipped,
-            **dict(self.extra.items()),
-        }
+        """JSON-safe dict: the name, every declared field by its stored key (None when unknown), extras."""
+        known = {spec.key: None for spec in stored_fields(self)}
+        return {"name": self.name, **known, **to_attrs(self), **dict(self.extra.items())}
+
+
+@dataclass(frozen=True)
+class PlaneGeometry:
+    """Heights of the measurement planes above point A [m] (where their sensors are, when unknown)."""
+
+    bottom_z: float | None = stored(
+        "bottom_z_m", "m", "height of the bottom plane (A) above point A", default=None
+    )
+    top_z: float | None = stored("top_z_m", "m", "height of the top plane (B) above point A", default=None)
+
+    def __post_init__(self) -> None:
+        for key in ("bottom_z", "top_z"):
+            value = getattr(self, key)
+            if value is not None and not np.isfinite(value):
+                raise ValueError(f"plane geometry: {key} must be finite, got {value!r}")
+        if self.bottom_z is not None and self.top_z is not None and not self.top_z > self.bottom_z:
+            raise ValueError(
+                f"plane geometry: top_z {self.top_z} m must lie above bottom_z {self.bottom_z} m"
+            )
+
+    def height(self, plane: str) -> float | None:
+        """Height of ``"bottom"`` or ``"top"`` [m], None if unknown."""
+        return {"bottom": self.bottom_z, "top": self.top_z}[plane]
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe dict keyed as stored."""
+        return to_attrs(self)
 
 
 @dataclass(frozen=True)
@@ -95,26 +141,43 @@ class Truth:
 
 @dataclass(frozen=True)
 class Record:
-    """Equally spaced samples of several channels, with their metadata.
+    """Equally spaced samples of several channels, with what analysis needs to know about them.
 
-    Arrays follow the house convention ``(n_samples, n_channels)``.
+    Arrays follow the house convention ``(n_samples, n_channels)``. What the analysis reads is a typed
+    field (the analog chain, the plane geometry, the spin and the unbalance, each None when unknown);
+    :attr:`metadata` holds provenance only (case, solver, DAQ settings, seed, import facts, warnings).
+    Each stored field declares its HDF5 key and unit once (:func:`bench.fields.stored`).
     """
 
     #: samples in each channel's unit (m/s^2 for accelerometers), shape (n_samples, n_channels)
     data: NDArray
     #: one entry per column of ``data``
     channels: tuple[ChannelInfo, ...]
-    #: sample rate [Hz]
-    sample_rate: float
-    #: ``"simulation"`` or ``"import"``
-    source: Source
-    #: time of the first sample [s] (simulations: from the unbalance angle origin; imports: file's X0)
-    start_time: float = 0.0
-    #: wall-clock start of the recording if known (ISO 8601 string), else ""
-    start_datetime: str = ""
+    sample_rate: float = stored("sample_rate_hz", "Hz", "sample (scan) rate")
+    source: Source = stored("source", "", '"simulation" or "import"', kind="str")
+    start_time: float = stored(
+        "start_time_s",
+        "s",
+        "time of the first sample (simulations: from the unbalance angle origin; imports: the file's X0)",
+        default=0.0,
+    )
+    start_datetime: str = stored(
+        "start_datetime", "", "wall-clock start (ISO 8601) if known, else empty", kind="str", default=""
+    )
     #: raw ADC codes, shape (n_samples, n_channels), integers; None if the source had none
     codes: NDArray | None = None
-    #: run metadata: nested mappings of JSON-safe scalars (case, solver, daq, seed, import, ...)
+    #: the analog chain common to every channel (``/chain``); None: unknown, nothing is undone
+    chain: AnalogChain | None = None
+    #: heights of the measurement planes (``/geometry``); None: unknown (channel positions may tell)
+    geometry: PlaneGeometry | None = None
+    spin_hz: float | None = stored(
+        "spin_hz",
+        "Hz",
+        "nominal spin of the basket, if known (the orbit pipeline estimates its own)",
+        default=None,
+    )
+    unbalance: float | None = stored("unbalance_kg", "kg", "test unbalance mass m_D, if known", default=None)
+    #: provenance: nested mappings of JSON-safe scalars (case, solver, daq settings, seed, import, ...)
     metadata: Mapping[str, Any] = field(default_factory=dict)
     #: ground truth (simulations only)
     truth: Truth | None = None
@@ -130,10 +193,15 @@ class Record:
             raise ValueError(f"channel names must be unique, got {names}")
         if not (np.isfinite(self.sample_rate) and self.sample_rate > 0):
             raise ValueError(f"sample_rate must be > 0 Hz, got {self.sample_rate}")
+        if not np.isfinite(self.start_time):
+            raise ValueError(f"start_time must be finite, got {self.start_time}")
         if self.codes is not None and self.codes.shape != self.data.shape:
             raise ValueError(f"codes must have shape {self.data.shape}")
         if self.source not in ("simulation", "import"):
             raise ValueError(f"source must be 'simulation' or 'import', got {self.source!r}")
+        for key, value in (("spin_hz", self.spin_hz), ("unbalance", self.unbalance)):
+            if value is not None and not (np.isfinite(value) and value > 0):
+                raise ValueError(f"{key} must be > 0 when known, got {value!r}")
         if self.truth is not None:
             t = self.truth
             shapes = {
@@ -166,6 +234,15 @@ class Record:
         """Names of the channels, in column order."""
         return tuple(ch.name for ch in self.channels)
 
+    @property
+    def warnings(self) -> list[str]:
+        """Warnings the acquisition or the import left in the metadata."""
+        out = list(self.metadata.get("warnings", []) or [])
+        imported = self.metadata.get("import")
+        if isinstance(imported, Mapping):
+            out += list(imported.get("warnings", []) or [])
+        return [str(w) for w in out]
+
     def channel(self, name: str) -> NDArray:
         """Samples of one channel by name, shape (n_samples,)."""
         try:
@@ -179,36 +256,55 @@ class Record:
 
         return pd.DataFrame(self.data, index=pd.Index(self.time, name="time_s"), columns=self.channel_names)
 
-    def info(self) -> dict[str, Any]:
-        """JSON-safe summary (what ``bench info`` prints)."""
-        return {
-            "source": self.source,
-            "sample_rate_hz": self.sample_rate,
-            "n_samples": self.n_samples,
-            "duration_s": self.duration,
-            "start_time_s": self.start_time,
-            "start_datetime": self.start_datetime,
-            "channels": [{**ch.to_dict(), "n_samples": self.n_samples} for ch in self.channels],
-            "has_codes": self.codes is not None,
-            "has_truth": self.truth is not None,
-            "metadata": _plain(self.metadata),
-        }
+    def describe(self) -> dict[str, Any]:
+        """JSON-safe description of the record (what ``bench info --json`` prints), keyed as stored."""
+        return jsonable(
+            {
+                **{spec.key: None for spec in stored_fields(self)},
+                **to_attrs(self),
+                "n_samples": self.n_samples,
+                "duration_s": self.duration,
+                "chain": None if self.chain is None else self.chain.to_dict(),
+                "geometry": None if self.geometry is None else self.geometry.to_dict(),
+                "channels": [{**ch.to_dict(), "n_samples": self.n_samples} for ch in self.channels],
+                "has_codes": self.codes is not None,
+                "has_truth": self.truth is not None,
+                "metadata": self.metadata,
+            }
+        )
 
 
 # --------------------------------------------------------------------------------------------- HDF5
 
+#: root attributes that are facts of the file, not fields of the record
+FILE_ATTRS: tuple[tuple[str, str, str], ...] = (
+    ("format", "text", f'"{FORMAT_NAME}"'),
+    ("format_version", "1", f"{FORMAT_VERSION} (readers refuse versions they do not know; 1 is still read)"),
+    ("bench_version", "text", "version of bench that wrote the file"),
+    ("duration_s", "s", "n_samples / sample_rate_hz"),
+    ("n_samples", "1", "samples per channel"),
+    ("channel_names", "text array", "channel names in column order"),
+)
 
-def _plain(value: Any) -> Any:
-    """Convert numpy scalars and tuples to JSON-safe Python values, recursively."""
-    if isinstance(value, Mapping):
-        return {str(k): _plain(v) for k, v in value.items()}
-    if isinstance(value, list | tuple):
-        return [_plain(v) for v in value]
-    if isinstance(value, np.generic):
-        return value.item()
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    return value
+
+def format_tables() -> str:
+    """The attribute tables of ``docs/record-format.md``, generated from the field declarations.
+
+    ``tools/record_format.py`` writes them into the document; a test checks it is current.
+    """
+    sections = [
+        ("Root attributes (`/`)", [*FILE_ATTRS, *field_rows(Record)]),
+        ("Analog chain (`/chain`, absent when unknown)", field_rows(AnalogChain)),
+        ("Plane geometry (`/geometry`, absent when unknown)", field_rows(PlaneGeometry)),
+        ("Channel attributes (`/channels/<name>`)", [("index", "1", "column of the channel"),
+                                                      *field_rows(ChannelInfo)]),
+    ]  # fmt: skip
+    lines: list[str] = []
+    for title, rows in sections:
+        lines += [f"### {title}", "", "| key | unit | meaning |", "|---|---|---|"]
+        lines += [f"| `{key}` | {unit} | {doc} |" for key, unit, doc in rows]
+        lines.append("")
+    return "\n".join(lines).rstrip() + "\n"
 
 
 def _write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
@@ -241,17 +337,20 @@ def _read_attrs(obj: Any) -> dict[str, Any]:
             value = value.decode()
         elif isinstance(value, np.ndarray) and value.dtype.kind in "OSU":
             value = [v.decode() if isinstance(v, bytes) else str(v) for v in value.tolist()]
-        out[key] = _plain(value)
+        out[key] = _python(value)
     for key, child in obj.items():
         if isinstance(child, h5py.Group):
             out[key] = _read_attrs(child)
     return out
 
 
-def _channel_attrs(ch: ChannelInfo, index: int) -> dict[str, Any]:
-    d = ch.to_dict()
-    d.pop("name")
-    return {"index": index, **d}
+def _python(value: Any) -> Any:
+    """numpy scalars and arrays as Python values (NaN kept: a damaged value must stay visible)."""
+    if isinstance(value, np.ndarray):
+        return value.tolist()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
 
 
 def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
@@ -270,43 +369,48 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
                 "format": FORMAT_NAME,
                 "format_version": FORMAT_VERSION,
                 "bench_version": __version__,
-                "source": record.source,
-                "sample_rate_hz": float(record.sample_rate),
-                "start_time_s": float(record.start_time),
-                "start_datetime": record.start_datetime,
+                **to_attrs(record),
                 "duration_s": float(record.duration),
                 "n_samples": record.n_samples,
                 "channel_names": list(record.channel_names),
             }
-            _write_attrs(f, root)
+            _write_attrs(f, jsonable(root))
+            if record.chain is not None:
+                _write_attrs(f.create_group("chain"), to_attrs(record.chain))
+            if record.geometry is not None:
+                _write_attrs(f.create_group("geometry"), to_attrs(record.geometry))
             t = f.create_dataset("time", data=record.time)
             t.attrs["unit"] = "s"
             chans = f.create_group("channels")
             for i, ch in enumerate(record.channels):
                 g = chans.create_group(ch.name)
-                _write_attrs(g, _channel_attrs(ch, i))
+                _write_attrs(g, jsonable({"index": i, **to_attrs(ch), **dict(ch.extra.items())}))
                 d = g.create_dataset("data", data=np.ascontiguousarray(record.data[:, i]))
                 d.attrs["unit"] = ch.unit
                 if record.codes is not None:
                     c = g.create_dataset("codes", data=np.ascontiguousarray(record.codes[:, i]))
                     c.attrs["unit"] = "ADC code"
                     c.attrs["volts"] = "codes * code_scale_v + code_offset_v"
-            _write_attrs(f.create_group("metadata"), _plain(record.metadata))
+            _write_attrs(f.create_group("metadata"), jsonable(record.metadata))
             if record.truth is not None:
-                tg = f.create_group("truth")
-                tr = record.truth
-                items = {
-                    "sensor_displacement": (tr.sensor_displacement, "m"),
-                    "sensor_acceleration": (tr.sensor_acceleration, "m/s^2"),
-                    "plane_displacement": (tr.plane_displacement, "m"),
-                    "absorber_displacement": (tr.absorber_displacement, "m"),
-                }
-                for key, (arr, unit) in items.items():
-                    ds = tg.create_dataset(key, data=arr)
-                    ds.attrs["unit"] = unit
-                tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
+                _write_truth(f.create_group("truth"), record.truth)
 
     return write_atomic(path, write, overwrite=overwrite)
+
+
+def _write_truth(tg: Any, tr: Truth) -> None:
+    import h5py
+
+    items = {
+        "sensor_displacement": (tr.sensor_displacement, "m"),
+        "sensor_acceleration": (tr.sensor_acceleration, "m/s^2"),
+        "plane_displacement": (tr.plane_displacement, "m"),
+        "absorber_displacement": (tr.absorber_displacement, "m"),
+    }
+    for key, (arr, unit) in items.items():
+        ds = tg.create_dataset(key, data=arr)
+        ds.attrs["unit"] = unit
+    tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
 
 
 def _require(cond: bool, path: Path, what: str) -> None:
@@ -315,7 +419,7 @@ def _require(cond: bool, path: Path, what: str) -> None:
 
 
 def read_record(path: str | os.PathLike[str]) -> Record:
-    """Read a record written by :func:`write_record`.
+    """Read a record written by :func:`write_record` (format version 2, or 1 of earlier bench).
 
     Raises
     ------
@@ -341,14 +445,27 @@ def read_record(path: str | os.PathLike[str]) -> Record:
         raise InputFormatError(f"{path}: damaged bench record: {err}") from err
 
 
+def _read_channel(g: Any, name: str, n: int, path: Path) -> tuple[NDArray, NDArray | None, ChannelInfo]:
+    a = _read_attrs(g)
+    data = g["data"][...]
+    _require(data.shape == (n,), path, f"channel {name!r} has {data.shape[0]} samples, expected {n}")
+    known = {"index", *(spec.key for spec in stored_fields(ChannelInfo))}
+    info = ChannelInfo(
+        name=name,
+        **{"unit": "", **from_attrs(ChannelInfo, a, where=f"channel {name!r}")},
+        extra={k: v for k, v in a.items() if k not in known and not isinstance(v, dict)},
+    )
+    return data.astype(float), (g["codes"][...] if "codes" in g else None), info
+
+
 def _read_open(f: Any, path: Path) -> Record:
     attrs = _read_attrs(f)
     _require(attrs.get("format") == FORMAT_NAME, path, f"attribute format is {attrs.get('format')!r}")
     version = attrs.get("format_version")
     _require(
-        version == FORMAT_VERSION,
+        version in READABLE_VERSIONS,
         path,
-        f"format_version {version!r} (this bench reads version {FORMAT_VERSION})",
+        f"format_version {version!r} (this bench reads versions {', '.join(map(str, READABLE_VERSIONS))})",
     )
     names = attrs["channel_names"]
     names = [names] if isinstance(names, str) else names
@@ -357,31 +474,10 @@ def _read_open(f: Any, path: Path) -> Record:
     columns, code_columns, infos = [], [], []
     for name in names:
         _require(name in f["channels"], path, f"channel {name!r} listed but missing")
-        g = f["channels"][name]
-        a = _read_attrs(g)
-        data = g["data"][...]
-        _require(data.shape == (n,), path, f"channel {name!r} has {data.shape[0]} samples, expected {n}")
-        columns.append(data.astype(float))
-        code_columns.append(g["codes"][...] if "codes" in g else None)
-        known = {
-            "index", "unit", "position_m", "axis", "sensitivity_v_per_m_s2", "range_v", "code_scale_v",
-            "code_offset_v", "delay_s", "clipped_samples",
-        }  # fmt: skip
-        infos.append(
-            ChannelInfo(
-                name=name,
-                unit=a.get("unit", ""),
-                position=None if "position_m" not in a else tuple(a["position_m"]),
-                axis=None if "axis" not in a else tuple(a["axis"]),
-                sensitivity=a.get("sensitivity_v_per_m_s2"),
-                range_v=a.get("range_v"),
-                code_scale=a.get("code_scale_v"),
-                code_offset=float(a.get("code_offset_v", 0.0)),
-                delay=float(a.get("delay_s", 0.0)),
-                clipped=int(a.get("clipped_samples", 0)),
-                extra={k: v for k, v in a.items() if k not in known and not isinstance(v, dict)},
-            )
-        )
+        data, codes, info = _read_channel(f["channels"][name], name, n, path)
+        columns.append(data)
+        code_columns.append(codes)
+        infos.append(info)
     codes = None
     present = [c for c in code_columns if c is not None]
     if present and len(present) == len(code_columns):
@@ -395,16 +491,94 @@ def _read_open(f: Any, path: Path) -> Record:
             plane_displacement=tg["plane_displacement"][...],
             absorber_displacement=tg["absorber_displacement"][...],
         )
-    metadata = _read_attrs(f["metadata"]) if "metadata" in f else {}
+    metadata = attrs.get("metadata", {})
+    typed = from_attrs(Record, attrs, where="root")
+    if version == 1:
+        legacy, metadata = legacy_fields(metadata)
+        typed.update(legacy)
+    else:
+        typed.update(typed_from_facts({k: attrs.get(k) for k in ("chain", "geometry")}, where="/"))
     data = np.stack(columns, axis=1) if columns else np.zeros((n, 0))
-    return Record(
-        data=data,
-        channels=tuple(infos),
-        sample_rate=float(attrs["sample_rate_hz"]),
-        source=attrs["source"],
-        start_time=float(attrs.get("start_time_s", 0.0)),
-        start_datetime=str(attrs.get("start_datetime", "")),
-        codes=codes,
-        metadata=metadata,
-        truth=truth,
-    )
+    return Record(data=data, channels=tuple(infos), codes=codes, metadata=metadata, truth=truth, **typed)
+
+
+def typed_facts(record: Record) -> dict[str, Any]:
+    """The record's typed run fields as JSON-safe values keyed as stored (for an export's notes).
+
+    :func:`typed_from_facts` turns them back into :class:`Record` arguments.
+    """
+    return {
+        "chain": None if record.chain is None else record.chain.to_dict(),
+        "geometry": None if record.geometry is None else record.geometry.to_dict(),
+        "spin_hz": record.spin_hz,
+        "unbalance_kg": record.unbalance,
+    }
+
+
+def typed_from_facts(facts: Mapping[str, Any], *, where: str) -> dict[str, Any]:
+    """:class:`Record` arguments from :func:`typed_facts` (keys absent or null are left out).
+
+    Raises
+    ------
+    ValueError
+        If a value is malformed (naming ``where`` and the key).
+    """
+    out: dict[str, Any] = {}
+    if isinstance(facts.get("chain"), Mapping):
+        out["chain"] = AnalogChain(**from_attrs(AnalogChain, facts["chain"], where=f"{where} chain"))
+    if isinstance(facts.get("geometry"), Mapping):
+        out["geometry"] = PlaneGeometry(
+            **from_attrs(PlaneGeometry, facts["geometry"], where=f"{where} geometry")
+        )
+    root = {k: facts[k] for k in ("spin_hz", "unbalance_kg") if facts.get(k) is not None}
+    out.update(from_attrs(Record, root, where=where))
+    return out
+
+
+def legacy_fields(metadata: Mapping[str, Any]) -> tuple[dict[str, Any], dict[str, Any]]:
+    """Typed fields from the metadata of a format-1 record (or an export of one), and the rest.
+
+    Format 1 kept the analog chain in ``metadata["daq"]`` (``filter: {kind, order, cutoff_hz}``,
+    ``iepe_tau_s``), the plane heights in ``metadata["geometry"]`` and the spin and unbalance as
+    ``metadata["spin_hz"]``/``["unbalance_kg"]``; they become :attr:`Record.chain`, :attr:`Record.geometry`,
+    :attr:`Record.spin_hz` and :attr:`Record.unbalance`, and leave the metadata.
+
+    Raises
+    ------
+    ValueError
+        If a stated value is malformed (naming the key).
+    """
+    rest = {k: v for k, v in metadata.items() if k not in ("geometry", "spin_hz", "unbalance_kg")}
+    typed: dict[str, Any] = {}
+    daq = metadata.get("daq")
+    if isinstance(daq, Mapping) and ("filter" in daq or "iepe_tau_s" in daq):
+        filt = daq.get("filter")
+        if filt is not None and not isinstance(filt, Mapping):
+            raise ValueError(f"metadata daq.filter must be a group with kind/order/cutoff_hz, got {filt!r}")
+        try:
+            tau = float(daq.get("iepe_tau_s") or 0.0)
+            if filt is None:
+                typed["chain"] = AnalogChain(kind="none", iepe_tau=tau)
+            else:
+                typed["chain"] = AnalogChain(
+                    kind=str(filt["kind"]),  # type: ignore[arg-type]
+                    order=int(filt.get("order", 0)),
+                    cutoff=float(filt.get("cutoff_hz", 1.0)),
+                    iepe_tau=tau,
+                )
+        except (KeyError, TypeError, ValueError, BenchError) as err:
+            raise ValueError(f"metadata daq.filter is malformed: {err}") from err
+        rest["daq"] = {k: v for k, v in daq.items() if k not in ("filter", "iepe_tau_s")}
+    geometry = metadata.get("geometry")
+    if isinstance(geometry, Mapping):
+        typed["geometry"] = PlaneGeometry(**from_attrs(PlaneGeometry, geometry, where="metadata geometry"))
+    imported = metadata.get("import")
+    unbalance = metadata.get("unbalance_kg")
+    if unbalance is None and isinstance(imported, Mapping):
+        unbalance = imported.get("unbalance_kg")
+    for key, value in (("spin_hz", metadata.get("spin_hz")), ("unbalance", unbalance)):
+        if value is not None:
+            if isinstance(value, bool) or not isinstance(value, int | float):
+                raise ValueError(f"metadata {key} must be a number, got {value!r}")
+            typed[key] = float(value)
+    return typed, rest

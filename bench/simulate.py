@@ -11,7 +11,6 @@ orbit pipeline.
 
 from __future__ import annotations
 
-from dataclasses import replace
 from typing import Any
 
 import numpy as np
@@ -27,7 +26,7 @@ from bench.errors import ParameterError
 from bench.model.eom import Formulation
 from bench.model.kinematics import point_motion
 from bench.model.linear import check_stability
-from bench.model.steady import SteadyState, periodic_steady_state
+from bench.model.steady import SteadyState, fourier_coefficients, periodic_steady_state
 from bench.records import ChannelInfo, Record, Truth
 
 #: instants per period at which the sensed signal is sampled to get its harmonics
@@ -37,10 +36,7 @@ N_PERIOD_POINTS = 128
 def _harmonics(ss: SteadyState, sensor: Sensor) -> NDArray:
     """Fourier coefficients (h = 0 ... N/2 - 1) of what ``sensor`` senses over one period."""
     t = np.arange(N_PERIOD_POINTS) * ss.period / N_PERIOD_POINTS
-    x = sensed(ss.evaluate(t), sensor)
-    spec = np.fft.rfft(x) / N_PERIOD_POINTS
-    spec[1:] *= 2.0
-    return spec[: N_PERIOD_POINTS // 2]
+    return fourier_coefficients(sensed(ss.evaluate(t), sensor))
 
 
 def _rngs(seed: int, n_channels: int) -> tuple[np.random.Generator, list[np.random.Generator]]:
@@ -107,9 +103,7 @@ def simulate_record(
     truth_disp = np.empty((n, n_ch, 3))
     truth_acc = np.empty((n, n_ch))
     for c, sensor in enumerate(sensors):
-        chain = ChannelChain(
-            sensitivity=cfg.sensitivity, gain=gains[c], phase=phases[c], tau=cfg.iepe_tau, filter=cfg.filter
-        )
+        chain = ChannelChain(sensitivity=cfg.sensitivity, gain=gains[c], phase=phases[c], analog=cfg.chain)
         t_c = t_nom + delays[c]
         volts[:, c] = periodic_output(_harmonics(ss, sensor), params.spin_hz, chain, t_c) + noise(
             rng_noise[c],
@@ -151,11 +145,11 @@ def simulate_record(
             )
         )
     nyquist = cfg.sample_rate / 2.0
-    if cfg.filter.kind == "none" or cfg.filter.cutoff >= nyquist:
+    if not cfg.chain.has_lowpass or cfg.chain.cutoff >= nyquist:
         cut = (
-            "no anti-alias filter"
-            if cfg.filter.kind == "none"
-            else f"the {cfg.filter.cutoff:g} Hz anti-alias cut-off"
+            f"the {cfg.chain.cutoff:g} Hz anti-alias cut-off"
+            if cfg.chain.has_lowpass
+            else "no anti-alias filter"
         )
         warnings.append(
             f"{cut} at {cfg.sample_rate:g} Hz sampling (Nyquist {nyquist:g} Hz): noise and harmonics alias"
@@ -175,8 +169,6 @@ def simulate_record(
         "solver": _drop_none(ss.to_dict()),
         "daq": {**cfg.to_dict(), "range_v": range_v, "mux_delay_s": float(delays[1] if n_ch > 1 else 0.0)},
         "seed": int(seed),
-        "unbalance_kg": params.m_D,
-        "spin_hz": params.spin_hz,
         "time_origin": "t = 0 when the unbalance points along the tank's x axis (x2)",
         "warnings": warnings,
         "created_by": f"bench {__version__} simulate_record",
@@ -194,6 +186,9 @@ def simulate_record(
         source="simulation",
         start_time=cfg.start_time,
         codes=codes,
+        chain=cfg.chain,
+        spin_hz=params.spin_hz,
+        unbalance=params.m_D,
         metadata=metadata,
         truth=truth,
     )
@@ -206,4 +201,4 @@ def default_output_name(params: Params) -> str:
     return f"{params.name}-{text}g.h5"
 
 
-__all__ = ["DaqConfig", "default_output_name", "replace", "simulate_record"]
+__all__ = ["DaqConfig", "default_output_name", "simulate_record"]

@@ -1,12 +1,26 @@
 """Record format: round trip, refusal to overwrite, damaged and foreign files."""
 
+from dataclasses import replace
+from pathlib import Path
+
 import h5py
 import numpy as np
 import pytest
 from numpy.testing import assert_array_equal
 
+from bench.analog import AnalogChain
 from bench.errors import InputFormatError, OutputExistsError
-from bench.records import FORMAT_VERSION, ChannelInfo, Record, Truth, read_record, write_record
+from bench.fields import stored_fields
+from bench.records import (
+    FORMAT_VERSION,
+    ChannelInfo,
+    PlaneGeometry,
+    Record,
+    Truth,
+    format_tables,
+    read_record,
+    write_record,
+)
 
 
 def _record(truth=True):
@@ -112,3 +126,137 @@ def test_dataframe_view():
     df = _record().to_dataframe()
     assert list(df.columns) == ["bottom-x", "top-y"]
     assert df.index[1] == pytest.approx(0.501)
+
+
+# ------------------------------------------------------------------------------- typed run fields
+
+TYPED = {
+    "chain": AnalogChain("bessel", 4, 250.0, iepe_tau=0.5),
+    "geometry": PlaneGeometry(bottom_z=0.01, top_z=0.46),
+    "spin_hz": 13.0,
+    "unbalance": 0.25,
+}
+
+
+def test_typed_fields_round_trip_and_are_stored_under_their_declared_keys(tmp_path):
+    rec = replace(_record(), **TYPED)
+    path = write_record(rec, tmp_path / "r.h5")
+    back = read_record(path)
+    for key, value in TYPED.items():
+        assert getattr(back, key) == value
+    with h5py.File(path, "r") as f:
+        assert f.attrs["format_version"] == FORMAT_VERSION == 2
+        assert (f.attrs["spin_hz"], f.attrs["unbalance_kg"]) == (13.0, 0.25)
+        assert dict(f["chain"].attrs) == {
+            "filter_kind": "bessel", "filter_order": 4, "filter_cutoff_hz": 250.0, "iepe_tau_s": 0.5
+        }  # fmt: skip
+        assert dict(f["geometry"].attrs) == {"bottom_z_m": 0.01, "top_z_m": 0.46}
+        assert f["channels/bottom-x"].attrs["sensitivity_v_per_m_s2"] == 0.0102
+    described = rec.describe()
+    assert described["chain"]["filter_cutoff_hz"] == 250.0
+    assert (described["spin_hz"], described["unbalance_kg"]) == (13.0, 0.25)
+    assert described["geometry"] == {"bottom_z_m": 0.01, "top_z_m": 0.46}
+
+
+def test_unknown_typed_fields_are_absent_not_null(tmp_path):
+    path = write_record(_record(), tmp_path / "r.h5")
+    back = read_record(path)
+    assert (back.chain, back.geometry, back.spin_hz, back.unbalance) == (None, None, None, None)
+    with h5py.File(path, "r") as f:
+        assert {"chain", "geometry"}.isdisjoint(f)
+        assert "spin_hz" not in f.attrs
+    assert _record().describe()["chain"] is None
+
+
+def _as_version_1(path):
+    """Rewrite a version-2 file the way bench 0.1 (format 1) laid it out: run facts in the metadata."""
+    with h5py.File(path, "r+") as f:
+        f.attrs["format_version"] = 1
+        chain = dict(f["chain"].attrs)
+        geometry = dict(f["geometry"].attrs)
+        del f["chain"], f["geometry"]
+        meta = f["metadata"]
+        daq = meta.require_group("daq")
+        daq.attrs["iepe_tau_s"] = chain["iepe_tau_s"]
+        daq.attrs["device"] = "NI USB-6009 (simulated), differential"
+        filt = daq.create_group("filter")
+        filt.attrs.update({"kind": chain["filter_kind"], "order": chain["filter_order"],
+                           "cutoff_hz": chain["filter_cutoff_hz"]})  # fmt: skip
+        meta.create_group("geometry").attrs.update(geometry)
+        for key in ("spin_hz", "unbalance_kg"):
+            meta.attrs[key] = f.attrs[key]
+            del f.attrs[key]
+
+
+def test_version_1_records_still_open_with_their_typed_fields(tmp_path):
+    rec = replace(_record(), **TYPED)
+    path = write_record(rec, tmp_path / "v1.h5")
+    _as_version_1(path)
+    back = read_record(path)
+    for key, value in TYPED.items():
+        assert getattr(back, key) == value
+    # the facts left the metadata: one owner each
+    assert back.metadata["daq"] == {"device": "NI USB-6009 (simulated), differential"}
+    assert {"geometry", "spin_hz", "unbalance_kg"}.isdisjoint(back.metadata)
+    assert_array_equal(back.data, rec.data)
+
+
+def test_a_simulated_version_1_record_gives_the_same_orbits(tmp_path):
+    from bench.cases import load_case
+    from bench.signal.pipeline import record_orbits
+    from bench.simulate import DaqConfig, simulate_record
+
+    rec = simulate_record(load_case("mistuned"), config=DaqConfig(duration=2.0), seed=3)
+    write_record(rec, tmp_path / "v2.h5")
+    v2 = read_record(tmp_path / "v2.h5")
+    # bench 0.1 wrote the chain into metadata/daq; build that file from the version-2 one
+    with h5py.File(tmp_path / "v2.h5", "r") as f:
+        geometry_absent = "geometry" not in f
+    assert geometry_absent  # a simulation's plane heights are its channels' positions
+    path = tmp_path / "v1.h5"
+    write_record(replace(v2, geometry=PlaneGeometry(0.0, 0.46)), path)
+    _as_version_1(path)
+    v1 = read_record(path)
+    assert v1.chain == v2.chain == DaqConfig().chain
+    a, b = record_orbits(v1), record_orbits(v2)
+    for plane in ("bottom", "top"):
+        assert a.planes[plane].semi_major == b.planes[plane].semi_major
+        assert a.planes[plane].smax == b.planes[plane].smax
+
+
+@pytest.mark.parametrize(
+    ("where", "key", "value", "message"),
+    [
+        ("chain", "filter_order", "eight", "filter_order must be a number"),
+        ("chain", "filter_order", 8.5, "filter_order must be an integer"),
+        ("chain", "filter_kind", "chebyshev", "filter kind must be one of"),
+        ("chain", "iepe_tau_s", np.nan, "iepe_tau_s must be finite"),
+        ("geometry", "top_z_m", -1.0, "top_z .* must lie above bottom_z"),
+        ("/", "spin_hz", -13.0, "spin_hz must be > 0"),
+        ("/", "unbalance_kg", "250g", "unbalance_kg must be a number"),
+        ("channels/bottom-x", "position_m", np.array([0.1, 0.2]), "position_m must hold 3 numbers"),
+        ("channels/bottom-x", "delay_s", np.inf, "delay_s must be finite"),
+    ],
+)
+def test_damaged_typed_fields_are_one_line_naming_the_key(tmp_path, where, key, value, message):
+    path = write_record(replace(_record(), **TYPED), tmp_path / "r.h5")
+    with h5py.File(path, "r+") as f:
+        f[where].attrs[key] = value
+    with pytest.raises(InputFormatError, match=f"damaged bench record: .*{message}") as err:
+        read_record(path)
+    assert "\n" not in str(err.value)
+
+
+def test_record_format_doc_holds_the_generated_tables():
+    # regenerate with: python tools/record_format.py
+    doc = (Path(__file__).resolve().parents[1] / "docs" / "record-format.md").read_text(encoding="utf-8")
+    begin, end = "<!-- generated: record fields -->\n", "<!-- end of generated record fields -->"
+    assert begin in doc, "docs/record-format.md lost its generated section"
+    assert doc.split(begin, 1)[1].split(end, 1)[0] == "\n" + format_tables() + "\n"
+
+
+def test_stored_field_declarations_are_unique_keys():
+    for cls in (Record, ChannelInfo, PlaneGeometry, AnalogChain):
+        keys = [spec.key for spec in stored_fields(cls)]
+        assert len(keys) == len(set(keys)), cls
+        assert all(spec.doc and spec.unit is not None for spec in stored_fields(cls))

@@ -5,7 +5,7 @@ import pytest
 import scipy.signal
 from numpy.testing import assert_allclose, assert_array_equal
 
-from bench.analog import AntiAliasFilter
+from bench.analog import AnalogChain
 from bench.cases import load_case, with_unbalance
 from bench.daq import usb6009
 from bench.errors import ParameterError, StabilityError
@@ -56,7 +56,7 @@ def test_measured_noise_density_is_the_configured_one(tuned):
 
 def test_ideal_chain_reproduces_the_truth(tuned):
     # no noise, no AC coupling, no filter: the samples are the truth up to quantization
-    cfg = DaqConfig(noise_density=0.0, iepe_tau=0.0, filter=AntiAliasFilter("none"))
+    cfg = DaqConfig(noise_density=0.0, chain=AnalogChain("none", iepe_tau=0.0))
     rec = simulate_record(tuned, config=cfg)
     step = rec.channels[0].code_scale / rec.channels[0].sensitivity
     assert np.max(np.abs(rec.data - rec.truth.sensor_acceleration)) <= step / 2 + 1e-12
@@ -80,7 +80,7 @@ def test_chain_delays_and_filters_the_truth_as_stated(tuned, record):
     t = record.time
     f0 = tuned.spin_hz
     basis = np.exp(2j * np.pi * f0 * t)
-    aa = AntiAliasFilter().response([f0])[0]
+    aa = AnalogChain().lowpass_response([f0])[0]
     ac = (2j * np.pi * f0) / (1 + 2j * np.pi * f0)
     for c, ch in enumerate(record.channels):
         meas = 2 * np.mean(record.data[:, c] * np.conj(basis))

@@ -117,7 +117,7 @@ def import_command(
             "start_time_s": record.start_time,
             "start_datetime": record.start_datetime,
             "channels": channels,
-            "geometry": record.metadata.get("geometry"),
+            "geometry": None if record.geometry is None else record.geometry.to_dict(),
             "notes": meta["notes"],
             "warnings": meta["warnings"],
         }

@@ -19,9 +19,8 @@ def info_command(path: str, as_json: bool) -> None:
     from bench.inputs import open_input
 
     rec = open_input(path)
-    info = rec.info()
     if as_json:
-        echo_json(info)
+        echo_json(rec.describe())
         return
     meta = rec.metadata
     echo(
@@ -33,6 +32,11 @@ def info_command(path: str, as_json: bool) -> None:
              f"spin {case.get('spin_hz')} Hz, {case.get('formulation', '')} formulation")  # fmt: skip
     if "seed" in meta:
         echo(f"seed {meta['seed']}; truth {'stored' if rec.truth is not None else 'absent'}")
+    echo(f"chain: {'unknown (nothing undone)' if rec.chain is None else rec.chain.describe()}")
+    if rec.spin_hz is not None or rec.unbalance is not None:
+        spin = "?" if rec.spin_hz is None else f"{rec.spin_hz:g} Hz"
+        unb = "?" if rec.unbalance is None else f"{rec.unbalance * 1e3:g} g"
+        echo(f"run: spin {spin}, unbalance {unb}")
     imported = meta.get("import")
     if isinstance(imported, dict):
         _import_lines(rec, imported)
@@ -43,10 +47,7 @@ def info_command(path: str, as_json: bool) -> None:
     ]  # fmt: skip
     for line in format_table(["channel", "unit", "range", "sensitivity", "clipped"], rows):
         echo(line)
-    warnings = list(meta.get("warnings", []) or [])
-    if isinstance(imported, dict):
-        warnings += list(imported.get("warnings", []) or [])
-    for warning in warnings:
+    for warning in rec.warnings:
         echo(f"warning: {warning}")
 
 

@@ -158,7 +158,7 @@ def record_command(
     through the sensor, conditioning and 14-bit converter. The record holds raw codes, accelerations,
     the whole configuration and the ground truth (docs/record-format.md).
     """
-    from bench.analog import AntiAliasFilter
+    from bench.analog import AnalogChain
     from bench.cases import with_unbalance
     from bench.outputs import check_output
     from bench.records import write_record
@@ -177,8 +177,7 @@ def record_command(
         sensitivity=sensitivity,
         noise_density=noise,
         noise_corner=noise_corner,
-        iepe_tau=iepe_tau,
-        filter=AntiAliasFilter.parse(filter_text),
+        chain=AnalogChain.parse(filter_text, iepe_tau=iepe_tau),
         mux=mux,
         transverse=transverse,
         gain_tolerance=gain_tolerance,
@@ -187,10 +186,10 @@ def record_command(
     )
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
-    for warning in rec.metadata["warnings"]:
+    for warning in rec.warnings:
         click.echo(f"Warning: {warning}", err=True)
     if as_json:
-        echo_json({"path": str(target), **rec.info()})
+        echo_json({"path": str(target), **rec.describe()})
         return
     daq = rec.metadata["daq"]
     echo(f"wrote {target}")

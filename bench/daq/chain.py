@@ -23,14 +23,18 @@ from dataclasses import dataclass, field
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
-from bench.analog import AntiAliasFilter, ac_coupling_response
+from bench.analog import AnalogChain
 
-__all__ = ["AntiAliasFilter", "ChannelChain", "ac_coupling_response", "noise", "periodic_output"]
+__all__ = ["ChannelChain", "noise", "periodic_output"]
 
 
 @dataclass(frozen=True)
 class ChannelChain:
-    """The analog chain of one channel, from specific force [m/s^2] to volts at the DAQ input."""
+    """The analog chain of one channel, from specific force [m/s^2] to volts at the DAQ input.
+
+    The part every channel shares (AC coupling and low-pass) is the record's :class:`AnalogChain`; this
+    adds the channel's own sensitivity and calibration errors.
+    """
 
     #: sensitivity [V/(m/s^2)], nominal
     sensitivity: float
@@ -38,18 +42,14 @@ class ChannelChain:
     gain: float = 1.0
     #: constant phase error of this channel [rad] (calibration tolerance)
     phase: float = 0.0
-    #: IEPE discharge time constant [s] (0: DC coupled)
-    tau: float = 1.0
-    #: anti-alias filter
-    filter: AntiAliasFilter = field(default_factory=AntiAliasFilter)
+    #: AC coupling and anti-alias low-pass, shared by every channel
+    analog: AnalogChain = field(default_factory=AnalogChain)
 
     def response(self, f: ArrayLike) -> NDArray:
         """Volts per m/s^2 at ``f`` [Hz]: sensitivity x gain x phase x AC coupling x anti-alias."""
         f = np.asarray(f, dtype=float)
         rot = np.exp(1j * self.phase * np.sign(f))
-        return (
-            self.sensitivity * self.gain * rot * ac_coupling_response(f, self.tau) * self.filter.response(f)
-        )
+        return self.sensitivity * self.gain * rot * self.analog.response(f)
 
 
 def periodic_output(coefficients: NDArray, fundamental: float, chain: ChannelChain, t: ArrayLike) -> NDArray:

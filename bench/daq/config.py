@@ -14,7 +14,7 @@ from typing import Any
 
 import numpy as np
 
-from bench.analog import AntiAliasFilter
+from bench.analog import AnalogChain
 from bench.daq import usb6009
 from bench.daq.sensors import DEFAULT_RADIUS
 from bench.errors import ParameterError
@@ -40,10 +40,8 @@ class DaqConfig:
     noise_density: float = 10e-6 * G_N
     #: 1/f corner of the sensor noise [Hz]; 0 for white noise only
     noise_corner: float = 0.0
-    #: IEPE discharge time constant [s] (first-order high-pass); 0 for DC coupling
-    iepe_tau: float = 1.0
-    #: the external anti-alias filter
-    filter: AntiAliasFilter = field(default_factory=AntiAliasFilter)
+    #: IEPE AC coupling and the external anti-alias filter (stored as the record's ``chain``)
+    chain: AnalogChain = field(default_factory=AnalogChain)
     #: multiplexer: "burst" (1/48 kHz between channels) or "round-robin" (1/(n rate))
     mux: usb6009.MuxMode = "burst"
     #: transverse sensitivity of every sensor [-]
@@ -76,7 +74,6 @@ class DaqConfig:
             "sensitivity": (self.sensitivity, self.sensitivity > 0, "> 0 V/(m/s^2)"),
             "noise density": (self.noise_density, self.noise_density >= 0, ">= 0"),
             "noise corner": (self.noise_corner, self.noise_corner >= 0, ">= 0 Hz"),
-            "IEPE time constant": (self.iepe_tau, self.iepe_tau >= 0, ">= 0 s"),
             "transverse sensitivity": (self.transverse, 0 <= self.transverse < 1, "in [0, 1)"),
             "gain tolerance": (self.gain_tolerance, 0 <= self.gain_tolerance < 1, "in [0, 1)"),
             "phase tolerance": (
@@ -90,7 +87,7 @@ class DaqConfig:
         for name, (value, ok, rule) in checks.items():
             if not (np.isfinite(value) and ok):
                 raise ParameterError(f"{name} must be {rule}, got {value!r}")
-        if self.filter.kind != "none" and self.filter.cutoff >= self.oversample * self.sample_rate / 2:
+        if self.chain.has_lowpass and self.chain.cutoff >= self.oversample * self.sample_rate / 2:
             raise ParameterError("the anti-alias cut-off must lie below the internal Nyquist frequency")
 
     @property
@@ -99,7 +96,7 @@ class DaqConfig:
         return round(self.duration * self.sample_rate)
 
     def to_dict(self) -> dict[str, Any]:
-        """The settings as stored in ``Record.metadata["daq"]`` (keys documented in docs/record-format.md)."""
+        """The settings stored in ``Record.metadata["daq"]`` (provenance; the chain is ``Record.chain``)."""
         return {
             "device": "NI USB-6009 (simulated), differential",
             "sample_rate_hz": self.sample_rate,
@@ -110,8 +107,6 @@ class DaqConfig:
             "sensitivity_v_per_m_s2": self.sensitivity,
             "noise_density_m_s2_rthz": self.noise_density,
             "noise_corner_hz": self.noise_corner,
-            "iepe_tau_s": self.iepe_tau,
-            "filter": self.filter.to_dict(),
             "mux_mode": self.mux,
             "transverse": self.transverse,
             "gain_tolerance": self.gain_tolerance,

@@ -125,8 +125,11 @@ def _synthesize(coefficients: NDArray, spin: float, t: NDArray) -> SteadyMotion:
     return SteadyMotion(t=t, q=q, qd=qd, qdd=qdd)
 
 
-def _fourier(samples: NDArray) -> NDArray:
-    """Coefficients (h = 0 ... N/2 - 1) of real samples on a uniform grid over one period."""
+def fourier_coefficients(samples: NDArray) -> NDArray:
+    """Coefficients ``c_h`` (h = 0 ... N/2 - 1) of real samples on a uniform grid over one period.
+
+    ``x(t) = Re(sum_h c_h exp(j h omega t))`` along axis 0; ``c_0`` is the mean.
+    """
     n = samples.shape[0]
     spec = np.fft.rfft(samples, axis=0) / n
     spec[1:] *= 2.0
@@ -199,7 +202,7 @@ def _harmonic_balance(
         err = float(np.max(np.abs(r) / scale))
         if err < tol:
             return coeff, iteration, err
-        big_r = _fourier(r)[: n_harm + 1]
+        big_r = fourier_coefficients(r)[: n_harm + 1]
         coeff = coeff - np.linalg.solve(z, big_r[..., None])[..., 0]
         coeff[0] = coeff[0].real
     raise SimulationError(
@@ -252,7 +255,7 @@ def _shooting(
         )
     final = _integrate_period(params, formulation, y, period, dense=True, **kw)
     t = np.arange(n_points) * period / n_points
-    return _fourier(final.sol(t).T[:, :n]), iteration
+    return fourier_coefficients(final.sol(t).T[:, :n]), iteration
 
 
 def periodic_steady_state(

@@ -6,7 +6,7 @@ sensing ``axis`` (``(-1, 0, 0)`` for an x sensor with ``sign = -1``; the sign is
 ``extra["sign"]``, for information) so that the analysis calibrates. Everything the file says that
 a record has no field for (header fields, per-channel X0/Delta_X, comments, how the rate was
 derived, reader notes and warnings) goes to ``Record.metadata["import"]``; plane heights from the
-map to ``Record.metadata["geometry"]``. See ``docs/replay.md``.
+map become :attr:`Record.geometry`. See ``docs/replay.md``.
 """
 
 from __future__ import annotations
@@ -15,7 +15,7 @@ import hashlib
 import mmap
 import os
 from concurrent.futures import ThreadPoolExecutor
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from pathlib import Path
 from typing import Any
 
@@ -23,7 +23,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
-from bench.records import ChannelInfo, Record
+from bench.records import SENSOR_NAMES, ChannelInfo, PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
 from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Channel, Export, Segment
@@ -316,6 +316,27 @@ def to_record(
     return _to_record(export, _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment)
 
 
+@dataclass(frozen=True)
+class _TimeBase:
+    """The segment's time axis and the rate chosen for it."""
+
+    time: NDArray | None
+    report: TimeAxisReport | None
+    rate: RateEstimate
+    warnings: list[str]
+
+
+@dataclass(frozen=True)
+class _Channels:
+    """The segment's channels as record channels, with what was seen in them."""
+
+    infos: list[ChannelInfo]
+    data: NDArray
+    codes: NDArray | None
+    notes: list[str]
+    warnings: list[str]
+
+
 def _to_record(
     export: Export,
     facts: dict[str, Any],
@@ -324,14 +345,75 @@ def _to_record(
     rate: float | None,
     segment: int | None,
 ) -> Record:
-    k, seg, warnings = choose_segment(export, channel_map, segment)
-    notes = list(export.notes) + list(seg.notes)
-    warnings = list(export.warnings) + list(seg.warnings) + warnings
-    if export.format != "tdms" and not _ends_with_line_break(export.path):
-        warnings.append(
-            "the file does not end with a line break: it may have been cut short, and the last row "
-            "may be incomplete (check its last values)"
-        )
+    k, seg, chosen_warnings = choose_segment(export, channel_map, segment)
+    notes = [*export.notes, *seg.notes]
+    warnings = [*export.warnings, *seg.warnings, *chosen_warnings, *_cut_short(export)]
+    base = _time_base(export, seg, rate)
+    chans = _channels(export, seg, channel_map)
+    start_time, start_dt, start_notes = _start(seg, base.time)
+    notes += [*chans.notes, *start_notes]
+    warnings += [*base.warnings, *chans.warnings]
+    meta: dict[str, Any] = {
+        **facts,
+        "format": export.format,
+        "format_description": FORMATS.get(export.format, ""),
+        "segment": seg.label,
+        "segment_index": k + 1,
+        "segments_in_file": len(export.segments),
+        "rows": seg.n_rows,
+        "first_line": seg.first_line,
+        "rate": base.rate.to_dict(),
+        "time_axis": _axis_facts(base),
+        "header": dict(seg.file_header or export.header),
+        "segment_header": dict(seg.header),
+        "comments": list(seg.comments[:MAX_COMMENTS]),
+        "n_comments": len(seg.comments),
+        "channel_map": "" if channel_map is None else str(channel_map.path),
+        "notes": notes,
+        "warnings": warnings,
+    }
+    infos, x0_notes, x0_warnings = apply_x0_delays(
+        chans.infos, [ch.x0 for ch in seg.channels], base.rate.rate_hz
+    )
+    notes += x0_notes
+    warnings += x0_warnings
+    metadata: dict[str, Any] = {"import": meta}
+    fields: dict[str, Any] = {}
+    saved = bench_notes(seg.header)
+    if saved is not None:
+        restored = apply_bench_notes(infos, saved)
+        infos, fields = restored.channels, restored.fields
+        metadata.update(restored.metadata)
+        notes += restored.notes
+    if channel_map is not None and channel_map.geometry:
+        g = channel_map.geometry
+        fields["geometry"] = PlaneGeometry(bottom_z=g.get("bottom_z_m"), top_z=g.get("top_z_m"))
+    return Record(
+        data=chans.data,
+        channels=tuple(infos),
+        sample_rate=base.rate.rate_hz,
+        source="import",
+        start_time=start_time,
+        start_datetime=start_dt,
+        codes=chans.codes,
+        metadata=metadata,
+        **fields,
+    )
+
+
+def _cut_short(export: Export) -> list[str]:
+    """A warning when a text export does not end with a line break."""
+    if export.format == "tdms" or _ends_with_line_break(export.path):
+        return []
+    return [
+        "the file does not end with a line break: it may have been cut short, and the last row "
+        "may be incomplete (check its last values)"
+    ]
+
+
+def _time_base(export: Export, seg: Segment, rate: float | None) -> _TimeBase:
+    """The segment's X values (its own, or the first channel's) and the chosen rate."""
+    warnings: list[str] = []
     time = seg.time
     if time is None:
         times = [ch.time for ch in seg.channels if ch.time is not None and ch.n_finite]
@@ -344,38 +426,58 @@ def _to_record(
     warnings += rate_warnings
     if report is not None and (w := report.warning()):
         warnings.append(w)
+    return _TimeBase(time=time, report=report, rate=chosen, warnings=warnings)
+
+
+def _channels(export: Export, seg: Segment, channel_map: ChannelMap | None) -> _Channels:
+    """Record channels of the segment: names, units and sensors from the map, clipping and gaps."""
     specs = {} if channel_map is None else channel_map.resolve(seg.names, source=export.path)
-    infos = []
+    infos, warnings, notes = [], [], []
     for i, ch in enumerate(seg.channels):
         clipped = _clipping(ch.values, ch.codes)
         n_nan = _nan_count(ch.values)
-        if n_nan == ch.values.size:
-            warnings.append(f"channel {ch.name!r} holds no samples (every cell empty)")
-        elif n_nan:
-            warnings.append(f"channel {ch.name!r}: {n_nan} of {ch.values.size} samples are empty or NaN")
-        if clipped:
-            warnings.append(
-                f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)"
-            )
-        n_inf = int(np.count_nonzero(np.isinf(ch.values)))
-        if n_inf:
-            warnings.append(f"channel {ch.name!r}: {n_inf} samples are infinite (beyond 1.8e308 in the file)")
+        warnings += _channel_warnings(ch, clipped, n_nan)
         infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped, n_nan))
     infos, renamed = _unique(infos)
     warnings += renamed
     if channel_map is not None:
         mapped = {s.sensor for s in specs.values() if s.sensor}
-        missing = [s for s in ("bottom-x", "bottom-y", "top-x", "top-y") if s not in mapped]
+        missing = [s for s in SENSOR_NAMES if s not in mapped]
         if missing:
             notes.append(f"the channel map names no column for {', '.join(missing)}")
-    data = np.column_stack([ch.values for ch in seg.channels])
     codes = None
     if all(ch.codes is not None for ch in seg.channels):
         codes = np.column_stack([ch.codes for ch in seg.channels if ch.codes is not None])
-    finite_t = time if time is None or not _nan_count(time) else time[~np.isnan(time)]
+    data = np.column_stack([ch.values for ch in seg.channels])
+    return _Channels(infos=infos, data=data, codes=codes, notes=notes, warnings=warnings)
+
+
+def _channel_warnings(ch: Channel, clipped: int, n_nan: int) -> list[str]:
+    """What is wrong with one channel's samples: empty cells, clipping, infinities."""
+    out = []
+    if n_nan == ch.values.size:
+        out.append(f"channel {ch.name!r} holds no samples (every cell empty)")
+    elif n_nan:
+        out.append(f"channel {ch.name!r}: {n_nan} of {ch.values.size} samples are empty or NaN")
+    if clipped:
+        out.append(f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)")
+    n_inf = int(np.count_nonzero(np.isinf(ch.values)))
+    if n_inf:
+        out.append(f"channel {ch.name!r}: {n_inf} samples are infinite (beyond 1.8e308 in the file)")
+    return out
+
+
+def _finite_time(time: NDArray | None) -> NDArray | None:
+    return time if time is None or not _nan_count(time) else time[~np.isnan(time)]
+
+
+def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
+    """Time of the first sample [s], the wall-clock start (ISO 8601 or ""), and notes."""
+    finite_t = _finite_time(time)
     first = seg.channels[0]
     start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (first.x0 or 0.0)
     start_dt = next((ch.start_datetime for ch in seg.channels if ch.start_datetime), "")
+    notes = []
     if not start_dt and any(
         parse_stamp(ch.header.get("Date", ""), ch.header.get("Time", ""))[1] for ch in seg.channels
     ):
@@ -383,53 +485,20 @@ def _to_record(
             "the file's start date/time is LabVIEW's 1904 epoch in local time (t0 not set); "
             "start_datetime left empty"
         )
-    axis: dict[str, Any] = {"source": "X column" if time is not None else chosen.source}
-    if report is not None:
-        axis.update(report.to_dict())
-        if report.uniform and finite_t is not None:
+    return start_time, start_dt, notes
+
+
+def _axis_facts(base: _TimeBase) -> dict[str, Any]:
+    """How the time axis was read, and how far its values are from the nominal instants."""
+    axis: dict[str, Any] = {"source": "X column" if base.time is not None else base.rate.source}
+    finite_t = _finite_time(base.time)
+    if base.report is not None:
+        axis.update(base.report.to_dict())
+        if base.report.uniform and finite_t is not None:
             # |t - (t0 + i / rate)|, worked in one array
             deviation = np.arange(finite_t.size, dtype=np.float64)
-            deviation /= chosen.rate_hz
+            deviation /= base.rate.rate_hz
             deviation += finite_t[0]
             np.subtract(finite_t, deviation, out=deviation)
             axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(deviation, out=deviation)))
-    meta: dict[str, Any] = {
-        **facts,
-        "format": export.format,
-        "format_description": FORMATS.get(export.format, ""),
-        "segment": seg.label,
-        "segment_index": k + 1,
-        "segments_in_file": len(export.segments),
-        "rows": seg.n_rows,
-        "first_line": seg.first_line,
-        "rate": chosen.to_dict(),
-        "time_axis": axis,
-        "header": dict(seg.file_header or export.header),
-        "segment_header": dict(seg.header),
-        "comments": list(seg.comments[:MAX_COMMENTS]),
-        "n_comments": len(seg.comments),
-        "channel_map": "" if channel_map is None else str(channel_map.path),
-        "notes": notes,
-        "warnings": warnings,
-    }
-    metadata: dict[str, Any] = {"import": meta}
-    infos, x0_notes, x0_warnings = apply_x0_delays(infos, [ch.x0 for ch in seg.channels], chosen.rate_hz)
-    notes += x0_notes
-    warnings += x0_warnings
-    saved = bench_notes(seg.header)
-    if saved is not None:
-        infos, restored, restored_notes = apply_bench_notes(infos, saved)
-        metadata.update(restored)
-        notes += restored_notes
-    if channel_map is not None and channel_map.geometry:
-        metadata["geometry"] = dict(channel_map.geometry)
-    return Record(
-        data=data,
-        channels=tuple(infos),
-        sample_rate=chosen.rate_hz,
-        source="import",
-        start_time=start_time,
-        start_datetime=start_dt,
-        codes=codes,
-        metadata=metadata,
-    )
+    return axis

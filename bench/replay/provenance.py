@@ -14,15 +14,17 @@ from __future__ import annotations
 
 import json
 from collections.abc import Mapping, Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 from typing import Any
 
 import numpy as np
 
-from bench.records import ChannelInfo
+from bench.errors import BenchError
+from bench.records import ChannelInfo, legacy_fields, typed_from_facts
 
-#: metadata keys of an exported record brought back on import (not its own "import" section)
-RESTORED_METADATA = ("daq", "case", "solver", "seed", "unbalance_kg", "spin_hz", "time_origin", "geometry")
+#: metadata keys of an exported record brought back on import (not its own "import" section); the
+#: typed fields (chain, geometry, spin, unbalance) come back as fields
+RESTORED_METADATA = ("daq", "case", "solver", "seed", "time_origin")
 
 
 def apply_x0_delays(
@@ -63,13 +65,25 @@ def bench_notes(header: Mapping[str, Any]) -> dict[str, Any] | None:
     return facts if isinstance(facts, dict) and "bench_export" in facts else None
 
 
-def apply_bench_notes(
-    infos: Sequence[ChannelInfo], facts: Mapping[str, Any]
-) -> tuple[list[ChannelInfo], dict[str, Any], list[str]]:
-    """Restore an exported record's channel facts and metadata. Returns channels, metadata, notes.
+@dataclass(frozen=True)
+class Restored:
+    """What an exported record's notes bring back."""
+
+    #: the channels with their restored facts
+    channels: list[ChannelInfo]
+    #: typed :class:`~bench.records.Record` fields (chain, geometry, spin_hz, unbalance)
+    fields: dict[str, Any]
+    #: provenance metadata (:data:`RESTORED_METADATA`)
+    metadata: dict[str, Any]
+    notes: list[str]
+
+
+def apply_bench_notes(infos: Sequence[ChannelInfo], facts: Mapping[str, Any]) -> Restored:
+    """Restore an exported record's channel facts, typed fields and metadata.
 
     A channel is matched by name; what the import or a channel map already set (axis with its sign,
-    sensitivity, unit) is kept, the rest (position, axis, delay, range) is taken from the notes.
+    sensitivity, unit) is kept, the rest (position, axis, delay, range) is taken from the notes. Notes of
+    a format-1 record (chain, geometry, spin and unbalance inside the metadata) are read too.
     """
     by_name = {c.get("name"): c for c in facts.get("channels", []) if isinstance(c, Mapping)}
     out, restored = [], []
@@ -85,15 +99,22 @@ def apply_bench_notes(
         out.append(replace(ch, position=position, axis=axis, delay=delay, range_v=range_v))
         restored.append(ch.name)
     meta = facts.get("metadata")
-    metadata = {k: meta[k] for k in RESTORED_METADATA if isinstance(meta, Mapping) and k in meta}
+    meta = meta if isinstance(meta, Mapping) else {}
     notes = []
-    if restored or metadata:
-        what = ", ".join(sorted(metadata)) or "no metadata"
+    try:
+        legacy, meta = legacy_fields(meta)
+        fields = {**legacy, **typed_from_facts(facts, where="bench export notes")}
+    except (ValueError, BenchError) as err:
+        fields = {}  # the samples are still the file's; nothing more is claimed
+        notes.append(f"bench export notes: chain/geometry/spin/unbalance not restored ({err})")
+    metadata = {k: meta[k] for k in RESTORED_METADATA if k in meta}
+    if restored or metadata or fields:
+        what = ", ".join(sorted([*metadata, *fields])) or "no metadata"
         names = ", ".join(restored) or "none"
         notes.append(
             f"bench export notes ({facts.get('bench_export')}): channel facts of {names} and {what} restored"
         )
-    return out, metadata, notes
+    return Restored(channels=out, fields=fields, metadata=metadata, notes=notes)
 
 
 def _triple(value: Any) -> tuple[float, float, float] | None:

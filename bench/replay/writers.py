@@ -41,7 +41,7 @@ import numpy as np
 from bench import __version__
 from bench.errors import ParameterError
 from bench.outputs import jsonable, write_atomic
-from bench.records import Record
+from bench.records import Record, typed_facts
 
 __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "lvm_text_rows", "write_csv", "write_lvm"]
 
@@ -132,6 +132,7 @@ def _notes(record: Record) -> str:
         "start_time_s": record.start_time,
         "start_datetime": record.start_datetime,
         "channels": [ch.to_dict() for ch in record.channels],
+        **typed_facts(record),
         "metadata": record.metadata,
     }
     text = json.dumps(jsonable(facts), separators=(",", ":"), ensure_ascii=True)

@@ -3,16 +3,15 @@
 * Units: each channel's samples (``m/s^2``, ``g``, ``mg``, ``V``, ``mV``) become m/s^2 with the channel's
   sensitivity [V/(m/s^2)]; the sign follows the channel's sensing axis (a sensor mounted along ``-x`` is
   read as ``+x``).
-* Analog response: the record states its chain in ``metadata["daq"]`` (``"filter"``: ``{"kind", "order",
-  "cutoff_hz"}``; ``"iepe_tau_s"``: the IEPE discharge time constant, 0 for DC coupling), the keys that
-  :mod:`bench.analog` describes and the simulator writes. :func:`response_correction` and
+* Analog response: the record states its chain as :attr:`~bench.records.Record.chain` (an
+  :class:`~bench.analog.AnalogChain`: AC coupling and low-pass). :func:`response_correction` and
   :func:`delay_correction` undo that response and the channel's multiplexer delay in the frequency
   domain. The filter lag common to all channels does not change an orbit's shape, but it moves the orbit
   in time against the truth; the delay between channels does change the shape (0.1 deg per channel at
   13 Hz with the USB-6009's 48 kS/s multiplexer).
 * Gravity: a horizontal accelerometer on a rocking tank senses ``-g`` times the tilt. With two planes of
   sensors the tilt is the difference of their displacements over the spacing, and
-  :func:`correct_gravity_tilt` (:func:`gravity_tilt_hook` in the spectrum) removes it exactly (0.1 to
+    :func:`correct_gravity_tilt` removes it exactly (both integration routes) (0.1 to
   0.3 % of the 1X orbit in the paper's cases).
 
 References
@@ -23,14 +22,12 @@ User Guide (multiplexed sampling). ``docs/orbits.md``.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Mapping, Sequence
-from dataclasses import dataclass
-from typing import Any
+from collections.abc import Callable, Sequence
 
 import numpy as np
-from numpy.typing import ArrayLike, NDArray
+from numpy.typing import NDArray
 
-from bench.analog import AntiAliasFilter, ac_coupling_response
+from bench.analog import AnalogChain
 from bench.errors import InputFormatError
 from bench.records import ChannelInfo
 from bench.units import G_N
@@ -38,12 +35,9 @@ from bench.units import G_N
 __all__ = [
     "ACCELERATION_UNITS",
     "DEFAULT_FLOOR",
-    "ChainSpec",
     "axis_sign",
-    "chain_from_metadata",
     "correct_gravity_tilt",
     "delay_correction",
-    "gravity_tilt_hook",
     "response_correction",
     "to_acceleration",
 ]
@@ -120,81 +114,17 @@ def to_acceleration(
     return data * factors
 
 
-@dataclass(frozen=True)
-class ChainSpec:
-    """The analog chain a record states (the same for every channel)."""
-
-    #: anti-alias low-pass, None if none is stated
-    filter: AntiAliasFilter | None = None
-    #: IEPE discharge time constant [s]; 0 for DC coupling
-    iepe_tau: float = 0.0
-
-    def response(self, f: ArrayLike) -> NDArray:
-        """Complex response of the chain at ``f`` [Hz], sensitivity excluded [-]."""
-        f = np.asarray(f, dtype=float)
-        h = ac_coupling_response(f, self.iepe_tau)
-        if self.filter is not None:
-            h = h * self.filter.response(f)
-        return np.asarray(h, dtype=complex)
-
-    def to_dict(self) -> dict[str, Any]:
-        """JSON-safe description."""
-        return {"filter": None if self.filter is None else self.filter.to_dict(), "iepe_tau_s": self.iepe_tau}
-
-
-def chain_from_metadata(metadata: Mapping[str, Any]) -> ChainSpec | None:
-    """The chain stated in ``metadata["daq"]``, or None when it states neither filter nor coupling.
-
-    Keys read: ``daq.filter.kind``, ``daq.filter.order``, ``daq.filter.cutoff_hz`` and ``daq.iepe_tau_s``.
-
-    Raises
-    ------
-    InputFormatError
-        If the stated filter is malformed.
-
-    Examples
-    --------
-    >>> spec = chain_from_metadata(
-    ...     {"daq": {"filter": {"kind": "butterworth", "order": 8, "cutoff_hz": 300.0}, "iepe_tau_s": 1.0}}
-    ... )
-    >>> spec.filter.order, spec.iepe_tau
-    (8, 1.0)
-    >>> chain_from_metadata({}) is None
-    True
-    """
-    daq = metadata.get("daq")
-    if not isinstance(daq, Mapping):
-        return None
-    filt = daq.get("filter")
-    tau = daq.get("iepe_tau_s")
-    if filt is None and tau is None:
-        return None
-    spec_filter = None
-    if isinstance(filt, Mapping):
-        try:
-            spec_filter = AntiAliasFilter(
-                kind=str(filt["kind"]),  # type: ignore[arg-type]
-                order=int(filt.get("order", 0)),
-                cutoff=float(filt.get("cutoff_hz", 1.0)),
-            )
-        except (KeyError, TypeError, ValueError) as err:
-            raise InputFormatError(f"metadata daq.filter is malformed: {err}") from err
-    elif filt is not None:
-        raise InputFormatError(f"metadata daq.filter must be a group with kind/order/cutoff_hz, got {filt!r}")
-    return ChainSpec(filter=spec_filter, iepe_tau=float(tau or 0.0))
-
-
 #: the chain's response is evaluated on at most this many frequencies and interpolated in between [-]
 RESPONSE_GRID = 8193
 
 
-def response_correction(chain: ChainSpec, *, floor: float = DEFAULT_FLOOR) -> Callable[[NDArray], NDArray]:
+def response_correction(chain: AnalogChain, *, floor: float = DEFAULT_FLOOR) -> Callable[[NDArray], NDArray]:
     """Spectrum multiplier that undoes the chain's response, ``multiplier(f)`` for ``f`` [Hz] >= 0.
 
     Parameters
     ----------
-    chain : ChainSpec
-        The stated chain.
+    chain : AnalogChain
+        The record's chain (:attr:`~bench.records.Record.chain`).
     floor : float
         Smallest response magnitude divided out; below it the magnitude correction is capped at
         ``1 / floor`` (the phase is still corrected) [-].
@@ -240,24 +170,6 @@ def delay_correction(f: NDArray, delay: float) -> NDArray:
         step[0] = 1.0
         return np.cumprod(step, out=step)
     return np.exp(-2j * np.pi * f * delay)
-
-
-def gravity_tilt_hook(spacing: float) -> Callable[[list[NDArray], NDArray, NDArray], None]:
-    """Spectral form of :func:`correct_gravity_tilt` for :func:`~bench.signal.integrate.integrate_frequency`.
-
-    The returned hook takes the displacement spectra ``[D_bottom, D_top]`` of one axis, the frequencies and
-    the integration kernel ``K = -|H_hp|^3 / omega^2`` and adds ``K (g / L) (D_top - D_bottom)`` to both.
-    """
-
-    def hook(spectra: list[NDArray], f: NDArray, kernel: NDArray) -> None:
-        bottom, top = spectra
-        term = top - bottom
-        term *= kernel
-        term *= G_N / spacing
-        bottom += term
-        top += term
-
-    return hook
 
 
 def correct_gravity_tilt(

@@ -208,11 +208,6 @@ def _prepare_into(buf: NDArray, acc: NDArray, pad: int, lobe: NDArray, s: NDArra
         seg[n - k :] *= lobe[::-1]
 
 
-#: a hook run on the spectra of a group of channels before the inverse FFT:
-#: ``hook(spectra, f, kernel)``, modifying ``spectra`` (list of complex arrays) in place
-GroupHook = Callable[[list[NDArray], NDArray, NDArray], None]
-
-
 def integrate_frequency(
     acc: NDArray,
     sample_rate: float,
@@ -222,8 +217,6 @@ def integrate_frequency(
     taper: float = DEFAULT_TAPER,
     response: Correction | None = None,
     delays: Sequence[float] | None = None,
-    groups: Sequence[Sequence[int]] | None = None,
-    group_hook: GroupHook | None = None,
 ) -> NDArray:
     """Displacement from acceleration by omega arithmetic with a magnitude-only high-pass.
 
@@ -245,10 +238,6 @@ def integrate_frequency(
     delays : sequence of float, optional
         Per channel, the delay of its samples after the nominal instant [s], undone exactly
         (:func:`bench.signal.calibrate.delay_correction`).
-    groups, group_hook : optional
-        Channels whose spectra are held together (e.g. the x sensors of both planes) and a hook that
-        combines them before the inverse FFT (the gravity-tilt correction,
-        :func:`bench.signal.calibrate.gravity_tilt_hook`). Default: one channel at a time, no hook.
 
     Returns
     -------
@@ -257,7 +246,7 @@ def integrate_frequency(
 
     Notes
     -----
-    ``D(f) = -A(f) |H_hp(f)|^3 / (2 pi f)^2`` on the padded spectrum, a group of channels at a time (memory of
+    ``D(f) = -A(f) |H_hp(f)|^3 / (2 pi f)^2`` on the padded spectrum, one channel at a time (memory of
     a few channel-lengths). The FFT length is the next fast length of ``n + 2 pad``, pads of
     :func:`pad_samples`.
 
@@ -287,20 +276,13 @@ def integrate_frequency(
     s = np.arange(n, dtype=float) - (n - 1) / 2.0
     result = np.empty((n, n_ch), order="F")  # columns contiguous: one channel is written at a time
     buf = np.empty(m)
-    for group in groups if groups is not None else [[c] for c in range(n_ch)]:
-        spectra = []
-        for c in group:
-            _prepare_into(buf, acc[:, c], pad, lobe, s)
-            spec = scipy.fft.rfft(buf)
-            spec *= full
-            if delays is not None and delays[c]:
-                spec *= delay_correction(f, delays[c])
-            spectra.append(spec)
-        if group_hook is not None:
-            group_hook(spectra, f, kernel)
-        for c, spec in zip(group, spectra, strict=True):
-            result[:, c] = scipy.fft.irfft(spec, m, overwrite_x=True)[pad : pad + n]
-        del spectra
+    for c in range(n_ch):
+        _prepare_into(buf, acc[:, c], pad, lobe, s)
+        spec = scipy.fft.rfft(buf)
+        spec *= full
+        if delays is not None and delays[c]:
+            spec *= delay_correction(f, delays[c])
+        result[:, c] = scipy.fft.irfft(spec, m, overwrite_x=True)[pad : pad + n]
     return result
 
 

@@ -4,8 +4,10 @@
 :mod:`~bench.signal.calibrate`, :mod:`~bench.signal.speed`, :mod:`~bench.signal.integrate` and
 :mod:`~bench.signal.orbits`, and every choice made is stored in :attr:`Orbits.settings`. The pipeline knows
 nothing of the machine model: it reads only the record (samples, channel names, units, sensitivities,
-axes, positions, delays and the analog chain the metadata states), so a lab export is processed exactly
-like a simulation.
+axes, positions, delays, and its typed chain and geometry), so a lab export is processed exactly like a
+simulation. Each stage is a short function returning a small result (:func:`select_planes`,
+:func:`calibrated_acceleration`, :func:`one_times_speed`, :func:`highpass_corner`,
+:func:`chain_correction`, :func:`displacement`, :func:`plane_orbits`, :func:`two_plane_whirl`).
 
 References
 ----------
@@ -15,12 +17,14 @@ Campos & Nicoletti (2014), section 3 and Figs. 8, 11, DOI 10.1007/s40430-014-016
 from __future__ import annotations
 
 from collections.abc import Mapping
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
 import scipy.fft
 from numpy.typing import NDArray
 
+from bench.analog import AnalogChain
 from bench.errors import InputFormatError, ParameterError
 from bench.records import Record
 from bench.signal import calibrate, integrate
@@ -28,6 +32,7 @@ from bench.signal.orbits import (
     DEFAULT_HARMONICS,
     Orbits,
     PlaneOrbit,
+    WhirlMode,
     WhirlThresholds,
     ellipse,
     fit_harmonics,
@@ -38,7 +43,23 @@ from bench.signal.orbits import (
 )
 from bench.signal.speed import DEFAULT_BAND, SpeedEstimate, estimate_speed
 
-__all__ = ["HIGHPASS_RATIO", "PLANES", "record_orbits"]
+__all__ = [
+    "HIGHPASS_RATIO",
+    "PLANES",
+    "ChainCorrection",
+    "PlaneSelection",
+    "TwoPlaneWhirl",
+    "calibrated_acceleration",
+    "chain_correction",
+    "displacement",
+    "highpass_corner",
+    "one_times_speed",
+    "plane_orbits",
+    "record_orbits",
+    "select_planes",
+    "two_plane_whirl",
+    "window_warnings",
+]
 
 #: measurement planes and their channels
 PLANES = ("bottom", "top")
@@ -50,42 +71,132 @@ HIGHPASS_RATIO = 0.2
 MIN_REVOLUTIONS = 20
 
 
-def _plane_channels(record: Record, source: str) -> dict[str, tuple[int, int]]:
+@dataclass(frozen=True)
+class PlaneSelection:
+    """Which columns of a record make the measurement planes, and where the planes are."""
+
+    #: plane name -> (column of x, column of y) in the record, bottom first
+    planes: Mapping[str, tuple[int, int]]
+    #: plane heights above point A [m], for the planes whose height is known
+    heights: Mapping[str, float]
+
+    @property
+    def columns(self) -> list[int]:
+        """Record columns in processing order: x, y of each plane."""
+        return [c for pair in self.planes.values() for c in pair]
+
+    @property
+    def spacing(self) -> float | None:
+        """Height of the top plane above the bottom one [m], when both are known and differ."""
+        if len(self.heights) == 2 and self.heights["top"] != self.heights["bottom"]:
+            return self.heights["top"] - self.heights["bottom"]
+        return None
+
+
+def select_planes(record: Record, source: str = "record") -> PlaneSelection:
+    """Stage 1: the complete planes (``<plane>-x`` and ``<plane>-y``) and their heights.
+
+    Heights come from the channels' positions, else from :attr:`Record.geometry`.
+
+    Raises
+    ------
+    InputFormatError
+        If the record has no complete plane.
+    """
     names = record.channel_names
-    found: dict[str, tuple[int, int]] = {}
+    planes: dict[str, tuple[int, int]] = {}
     for plane in PLANES:
         x, y = f"{plane}-x", f"{plane}-y"
         if x in names and y in names:
-            found[plane] = (names.index(x), names.index(y))
-    if not found:
+            planes[plane] = (names.index(x), names.index(y))
+    if not planes:
         raise InputFormatError(
             f"{source}: no measurement plane: orbits need channels bottom-x and bottom-y and/or top-x and "
             f"top-y; the record has {', '.join(names) or 'none'} (name them with --channels MAP)"
         )
-    return found
-
-
-def _heights(record: Record, planes: Mapping[str, tuple[int, int]]) -> dict[str, float]:
-    """Plane heights [m] from the channel positions, else from ``metadata["geometry"]``."""
-    out: dict[str, float] = {}
-    geometry = record.metadata.get("geometry", {})
+    heights: dict[str, float] = {}
     for plane, cols in planes.items():
         pos = [record.channels[c].position for c in cols]
+        stated = None if record.geometry is None else record.geometry.height(plane)
         if all(p is not None for p in pos):
-            out[plane] = float(np.mean([p[2] for p in pos if p is not None]))
-        elif isinstance(geometry, Mapping) and f"{plane}_z_m" in geometry:
-            out[plane] = float(geometry[f"{plane}_z_m"])
-    return out
+            heights[plane] = float(np.mean([p[2] for p in pos if p is not None]))
+        elif stated is not None:
+            heights[plane] = stated
+    return PlaneSelection(planes=planes, heights=heights)
 
 
-def _apply_corrections(
-    acc: NDArray,
-    sample_rate: float,
-    response: integrate.Correction | None,
-    delays: list[float] | None,
-    pad: int,
-) -> NDArray:
+def calibrated_acceleration(record: Record, selection: PlaneSelection, source: str = "record") -> NDArray:
+    """Stage 2: the planes' channels as acceleration along the nominal axes [m/s^2], gap-free.
+
+    Raises
+    ------
+    InputFormatError
+        For a unit that is not an acceleration or voltage, or empty/non-finite samples.
+    """
+    cols = selection.columns
+    data = record.data if cols == list(range(record.data.shape[1])) else record.data[:, cols]
+    channels = [record.channels[c] for c in cols]
+    acc = calibrate.to_acceleration(data, channels, [0, 1] * len(selection.planes), source=source)
+    bad = ~np.isfinite(acc)
+    if bad.any():
+        c = int(np.flatnonzero(bad.any(axis=0))[0])
+        first = int(np.flatnonzero(bad[:, c])[0])
+        raise InputFormatError(
+            f"{source}: channel {channels[c].name} has {int(bad[:, c].sum())} empty or non-finite samples "
+            f"(the first at sample {first}, t = {record.time[first]:g} s); the orbit pipeline needs gap-free "
+            "channels: cut the record to a clean stretch or fill the gap"
+        )
+    return acc
+
+
+def one_times_speed(
+    acc: NDArray, sample_rate: float, *, speed: float | None, band: tuple[float, float], harmonics: int
+) -> SpeedEstimate:
+    """Stage 3: the 1X frequency, estimated from the data or as given (checked against Nyquist)."""
+    if speed is None:
+        return estimate_speed(acc, sample_rate, band=band, harmonics=harmonics)
+    if not (np.isfinite(speed) and 0 < speed < sample_rate / 2):
+        raise ParameterError(f"--speed must be between 0 and {sample_rate / 2:g} Hz, got {speed:g} Hz")
+    return SpeedEstimate(speed, float("nan"), "given", band, harmonics, acc.shape[0])
+
+
+def highpass_corner(speed_hz: float, highpass: float | None) -> float:
+    """Stage 4: the high-pass corner [Hz], ``HIGHPASS_RATIO x f_1X`` unless given; below the 1X."""
+    fc = HIGHPASS_RATIO * speed_hz if highpass is None else float(highpass)
+    if not (np.isfinite(fc) and 0 < fc < speed_hz):
+        raise ParameterError(
+            f"--highpass must be between 0 and the 1X frequency {speed_hz:.3f} Hz, got {fc:g} Hz"
+        )
+    return fc
+
+
+@dataclass(frozen=True)
+class ChainCorrection:
+    """What is undone of the acquisition: the record's analog chain and each channel's delay."""
+
+    #: the chain undone (None: unknown or not corrected)
+    chain: AnalogChain | None
+    #: per channel in processing order, the sampling delay undone [s] (None: not corrected)
+    delays: list[float] | None
+
+    @property
+    def response(self) -> integrate.Correction | None:
+        """Spectrum multiplier undoing the chain, or None."""
+        return None if self.chain is None else calibrate.response_correction(self.chain)
+
+
+def chain_correction(record: Record, selection: PlaneSelection, *, enabled: bool) -> ChainCorrection:
+    """Stage 5: the corrections the record allows (:attr:`Record.chain`, channel delays)."""
+    if not enabled:
+        return ChainCorrection(chain=None, delays=None)
+    return ChainCorrection(chain=record.chain, delays=[record.channels[c].delay for c in selection.columns])
+
+
+def _apply_corrections(acc: NDArray, sample_rate: float, correction: ChainCorrection, pad: int) -> NDArray:
     """Undo the chain's response and the channels' delays on the padded acceleration (time route only)."""
+    response, delays = correction.response, correction.delays
+    if response is None and not (delays is not None and any(delays)):
+        return acc
     n, n_ch = acc.shape
     m = scipy.fft.next_fast_len(n + 2 * pad, real=True)
     f = np.fft.rfftfreq(m, 1.0 / sample_rate)
@@ -100,6 +211,128 @@ def _apply_corrections(
             spec *= calibrate.delay_correction(f, delays[c])
         out[:, c] = scipy.fft.irfft(spec, m)[pad : pad + n] + mean
     return out
+
+
+def displacement(
+    acc: NDArray,
+    sample_rate: float,
+    *,
+    method: integrate.Method,
+    highpass: float,
+    order: int,
+    taper: float,
+    correction: ChainCorrection,
+    tilt_spacing: float | None,
+) -> NDArray:
+    """Stage 6: double integration by the chosen route, then the gravity-tilt correction.
+
+    Both routes share one tilt correction (:func:`~bench.signal.calibrate.correct_gravity_tilt`, with the
+    frequency route's double integration of the tilt term), applied when ``tilt_spacing`` is given and the
+    columns are ``bottom-x, bottom-y, top-x, top-y``.
+    """
+    options: dict[str, Any] = {"highpass": highpass, "order": order, "taper": taper}
+    if method == "frequency":
+        disp = integrate.integrate_frequency(
+            acc, sample_rate, **options, response=correction.response, delays=correction.delays
+        )
+    else:
+        pad = integrate.pad_samples(highpass, sample_rate, order)
+        disp = integrate.integrate_time(
+            _apply_corrections(acc, sample_rate, correction, pad), sample_rate, **options
+        )
+    if tilt_spacing is not None:
+
+        def integrate_one(a: NDArray) -> NDArray:
+            return integrate.integrate_frequency(a[:, None], sample_rate, **options)[:, 0]
+
+        for axis in (0, 1):
+            b, t = calibrate.correct_gravity_tilt(
+                disp[:, axis], disp[:, 2 + axis], tilt_spacing, integrate_one
+            )
+            disp[:, axis], disp[:, 2 + axis] = b, t
+    return disp
+
+
+def window_warnings(
+    n_samples: int, sample_rate: float, window: slice, *, highpass: float, taper: float, speed: SpeedEstimate
+) -> list[str]:
+    """Stage 7: what limits the accuracy of the kept window (short record, few revolutions, band edge)."""
+    warnings = []
+    f1 = speed.speed_hz
+    wanted_edge = max(int(np.ceil(taper / 2.0 * n_samples)), int(np.ceil(sample_rate / highpass)))
+    revolutions = (window.stop - window.start) / sample_rate * f1
+    if window.start < wanted_edge:
+        warnings.append(
+            f"record too short for the high-pass at {highpass:.3g} Hz: only {window.start} of the "
+            f"{wanted_edge} edge samples could be dropped, so its transient reaches the kept window "
+            "(accuracy below the stated 1 %); record longer or raise --highpass"
+        )
+    if revolutions < MIN_REVOLUTIONS:
+        warnings.append(
+            f"the kept window holds {revolutions:.1f} revolutions (fewer than {MIN_REVOLUTIONS}); the stated "
+            "accuracy is for 3 s records at 1 kHz (about 29 revolutions at 13 Hz)"
+        )
+    if speed.method != "given":
+        lo, hi = speed.band_hz
+        if min(f1 - lo, hi - f1) < 2 * sample_rate / n_samples:
+            warnings.append(f"the speed {f1:.3f} Hz lies at the edge of the search band {lo:g}-{hi:g} Hz")
+    return warnings
+
+
+def plane_orbits(kept: NDArray, amps: NDArray, selection: PlaneSelection) -> dict[str, PlaneOrbit]:
+    """Stage 8: each plane's orbit from the kept displacement and its corrected harmonic amplitudes.
+
+    ``amps`` has shape (harmonics, 2 x planes); phases are relative to bottom-x 1X (NaN without the bottom
+    plane, the JSON contract's reference).
+    """
+    reference = amps[0, 0]
+    known = reference != 0 and "bottom" in selection.planes
+    result: dict[str, PlaneOrbit] = {}
+    for i, plane in enumerate(selection.planes):
+        cx, cy = amps[:, 2 * i], amps[:, 2 * i + 1]
+        e = ellipse(complex(cx[0]), complex(cy[0]))
+        x, y = kept[:, 2 * i], kept[:, 2 * i + 1]
+        result[plane] = PlaneOrbit(
+            plane=plane,
+            cx=cx,
+            cy=cy,
+            ellipse=e,
+            smax=smax_pk(x, y),
+            pp_x=peak_to_peak(x),
+            pp_y=peak_to_peak(y),
+            phase_deg=float(np.degrees(np.angle(e.forward / reference))) if known else float("nan"),
+            direct=kept[:, 2 * i : 2 * i + 2],
+            z=selection.heights.get(plane),
+        )
+    return result
+
+
+@dataclass(frozen=True)
+class TwoPlaneWhirl:
+    """The whirl of the two planes together (all None with one plane)."""
+
+    mode: WhirlMode | None = None
+    #: |top| / |bottom| of the forward 1X [-]
+    ratio: float | None = None
+    #: arg(top / bottom) of the forward 1X [deg]
+    phase_difference_deg: float | None = None
+    #: height of the conical node above point A [m]
+    node_height: float | None = None
+
+
+def two_plane_whirl(
+    planes: Mapping[str, PlaneOrbit], heights: Mapping[str, float], thresholds: WhirlThresholds | None
+) -> TwoPlaneWhirl:
+    """Stage 9: the whirl mode, amplitude ratio, phase difference and node of the two planes."""
+    if len(planes) != 2:
+        return TwoPlaneWhirl()
+    rb, rt = planes["bottom"].ellipse.forward, planes["top"].ellipse.forward
+    return TwoPlaneWhirl(
+        mode=whirl_mode(rb, rt, thresholds),
+        ratio=abs(rt) / abs(rb) if rb != 0 else float("inf"),
+        phase_difference_deg=float(np.degrees(np.angle(rt / rb))) if rb != 0 else float("nan"),
+        node_height=node_height(rb, rt, heights["bottom"], heights["top"]) if len(heights) == 2 else None,
+    )
 
 
 def record_orbits(
@@ -138,7 +371,7 @@ def record_orbits(
     taper : float
         Tukey fraction [-].
     correct_response : bool
-        Undo the analog chain stated in ``metadata["daq"]`` and each channel's multiplexer delay.
+        Undo the record's analog chain (:attr:`Record.chain`) and each channel's multiplexer delay.
     correct_tilt : bool
         Remove the gravity component of the tank's tilt (needs both planes and their heights).
     band : (float, float)
@@ -169,128 +402,76 @@ def record_orbits(
     if harmonics < 1:
         raise ParameterError(f"harmonics must be >= 1, got {harmonics}")
     fs = record.sample_rate
-    planes = _plane_channels(record, source)
-    cols = [c for pair in planes.values() for c in pair]
-    data = record.data if cols == list(range(record.data.shape[1])) else record.data[:, cols]
-    channels = [record.channels[c] for c in cols]
-    acc = calibrate.to_acceleration(data, channels, [0, 1] * len(planes), source=source)
-    bad = ~np.isfinite(acc)
-    if bad.any():
-        c = int(np.flatnonzero(bad.any(axis=0))[0])
-        first = int(np.flatnonzero(bad[:, c])[0])
-        raise InputFormatError(
-            f"{source}: channel {channels[c].name} has {int(bad[:, c].sum())} empty or non-finite samples "
-            f"(the first at sample {first}, t = {record.time[first]:g} s); the orbit pipeline needs gap-free "
-            "channels: cut the record to a clean stretch or fill the gap"
-        )
-
-    if speed is None:
-        estimate = estimate_speed(acc, fs, band=band, harmonics=harmonics)
-    else:
-        if not (np.isfinite(speed) and 0 < speed < fs / 2):
-            raise ParameterError(f"--speed must be between 0 and {fs / 2:g} Hz, got {speed:g} Hz")
-        estimate = SpeedEstimate(speed, float("nan"), "given", band, harmonics, record.n_samples)
+    selection = select_planes(record, source)
+    acc = calibrated_acceleration(record, selection, source)
+    estimate = one_times_speed(acc, fs, speed=speed, band=band, harmonics=harmonics)
     f1 = estimate.speed_hz
-    fc = HIGHPASS_RATIO * f1 if highpass is None else float(highpass)
-    if not (np.isfinite(fc) and 0 < fc < f1):
-        raise ParameterError(f"--highpass must be between 0 and the 1X frequency {f1:.3f} Hz, got {fc:g} Hz")
-
-    chain = calibrate.chain_from_metadata(record.metadata) if correct_response else None
-    response = None if chain is None else calibrate.response_correction(chain)
-    delays = [ch.delay for ch in channels] if correct_response else None
-    heights = _heights(record, planes)
-    tilt = correct_tilt and len(planes) == 2 and len(heights) == 2 and heights["top"] != heights["bottom"]
-    spacing = heights["top"] - heights["bottom"] if tilt else float("nan")
-    pad = integrate.pad_samples(fc, fs, order)
-    options: dict[str, Any] = {"highpass": fc, "order": order, "taper": taper}
-    if method == "frequency":
-        disp = integrate.integrate_frequency(
-            acc,
-            fs,
-            **options,
-            response=response,
-            delays=delays,
-            groups=[(0, 2), (1, 3)] if tilt else None,
-            group_hook=calibrate.gravity_tilt_hook(spacing) if tilt else None,
-        )
-    else:
-        if response is not None or (delays is not None and any(delays)):
-            acc = _apply_corrections(acc, fs, response, delays, pad)
-        disp = integrate.integrate_time(acc, fs, **options)
-        if tilt:
-
-            def integrate_one(a: NDArray) -> NDArray:
-                return integrate.integrate_frequency(a[:, None], fs, **options)[:, 0]
-
-            for axis in (0, 1):
-                b, t = calibrate.correct_gravity_tilt(
-                    disp[:, axis], disp[:, 2 + axis], spacing, integrate_one
-                )
-                disp[:, axis], disp[:, 2 + axis] = b, t
+    fc = highpass_corner(f1, highpass)
+    correction = chain_correction(record, selection, enabled=correct_response)
+    tilt = selection.spacing if correct_tilt and len(selection.planes) == 2 else None
+    disp = displacement(
+        acc,
+        fs,
+        method=method,
+        highpass=fc,
+        order=order,
+        taper=taper,
+        correction=correction,
+        tilt_spacing=tilt,
+    )
     del acc
-
     window = integrate.kept_window(record.n_samples, fs, fc, taper)
-    t0 = record.start_time + window.start / fs
-    warnings = []
-    wanted_edge = max(int(np.ceil(taper / 2.0 * record.n_samples)), int(np.ceil(fs / fc)))
-    revolutions = (window.stop - window.start) / fs * f1
-    if window.start < wanted_edge:
-        warnings.append(
-            f"record too short for the high-pass at {fc:.3g} Hz: only {window.start} of the {wanted_edge} "
-            "edge samples could be dropped, so its transient reaches the kept window (accuracy below the "
-            "stated 1 %); record longer or raise --highpass"
-        )
-    if revolutions < MIN_REVOLUTIONS:
-        warnings.append(
-            f"the kept window holds {revolutions:.1f} revolutions (fewer than {MIN_REVOLUTIONS}); the stated "
-            "accuracy is for 3 s records at 1 kHz (about 29 revolutions at 13 Hz)"
-        )
-    if estimate.method != "given":
-        lo, hi = estimate.band_hz
-        if min(f1 - lo, hi - f1) < 2 * fs / record.n_samples:
-            warnings.append(f"the speed {f1:.3f} Hz lies at the edge of the search band {lo:g}-{hi:g} Hz")
     kept = disp[window]
     gains = integrate.processing_gain(
         f1 * np.arange(1, harmonics + 1), method=method, highpass=fc, sample_rate=fs, order=order
     )
+    t0 = record.start_time + window.start / fs
     amps = fit_harmonics(kept, fs, f1, start_time=t0, harmonics=harmonics) / gains[:, None]
-
-    reference = amps[0, 0]  # bottom-x if present, else the first plane's x
-    result: dict[str, PlaneOrbit] = {}
-    for i, plane in enumerate(planes):
-        cx, cy = amps[:, 2 * i], amps[:, 2 * i + 1]
-        e = ellipse(complex(cx[0]), complex(cy[0]))
-        x, y = kept[:, 2 * i], kept[:, 2 * i + 1]
-        # relative to bottom-x (the JSON contract); unknown without the bottom plane
-        known = reference != 0 and "bottom" in planes
-        phase = float(np.degrees(np.angle(e.forward / reference))) if known else float("nan")
-        result[plane] = PlaneOrbit(
-            plane=plane,
-            cx=cx,
-            cy=cy,
-            ellipse=e,
-            smax=smax_pk(x, y),
-            pp_x=peak_to_peak(x),
-            pp_y=peak_to_peak(y),
-            phase_deg=phase,
-            direct=kept[:, 2 * i : 2 * i + 2],
-            z=heights.get(plane),
-        )
-
-    mode = ratio = dphase = node = None
-    if len(result) == 2:
-        rb, rt = result["bottom"].ellipse.forward, result["top"].ellipse.forward
-        mode = whirl_mode(rb, rt, thresholds)
-        ratio = abs(rt) / abs(rb) if rb != 0 else float("inf")
-        dphase = float(np.degrees(np.angle(rt / rb))) if rb != 0 else float("nan")
-        if len(heights) == 2:
-            node = node_height(rb, rt, heights["bottom"], heights["top"])
-
+    planes = plane_orbits(kept, amps, selection)
+    whirl = two_plane_whirl(planes, selection.heights, thresholds)
     truth = None
     if record.truth is not None:
-        truth = {plane: record.truth.plane_displacement[window, PLANES.index(plane), :2] for plane in result}
+        truth = {plane: record.truth.plane_displacement[window, PLANES.index(plane), :2] for plane in planes}
+    settings = _settings(
+        method=method, highpass=highpass, fc=fc, order=order, taper=taper, window=window, harmonics=harmonics,
+        gains=gains, correction=correction, tilt=tilt, selection=selection, thresholds=thresholds,
+        estimate=estimate, record=record,
+        warnings=window_warnings(record.n_samples, fs, window, highpass=fc, taper=taper, speed=estimate),
+    )  # fmt: skip
+    return Orbits(
+        speed_hz=f1,
+        planes=planes,
+        whirl_mode=whirl.mode,
+        ratio=whirl.ratio,
+        phase_difference_deg=whirl.phase_difference_deg,
+        node_height=whirl.node_height,
+        time=record.start_time + np.arange(window.start, window.stop) / fs,
+        settings=settings,
+        truth=truth,
+    )
+
+
+def _settings(
+    *,
+    method: str,
+    highpass: float | None,
+    fc: float,
+    order: int,
+    taper: float,
+    window: slice,
+    harmonics: int,
+    gains: NDArray,
+    correction: ChainCorrection,
+    tilt: float | None,
+    selection: PlaneSelection,
+    thresholds: WhirlThresholds | None,
+    estimate: SpeedEstimate,
+    record: Record,
+    warnings: list[str],
+) -> dict[str, Any]:
+    """Every choice the pipeline made, JSON-safe (``Orbits.settings``)."""
     th = WhirlThresholds() if thresholds is None else thresholds
-    settings: dict[str, Any] = {
+    return {
         "method": method,
         "highpass_hz": fc,
         "highpass_default": highpass is None,
@@ -300,29 +481,18 @@ def record_orbits(
         else "sosfiltfilt Butterworth at each stage (zero phase)",
         "detrend": "linear least squares",
         "taper_fraction": taper,
-        "pad_samples_each_end": pad,
+        "pad_samples_each_end": integrate.pad_samples(fc, record.sample_rate, order),
         "kept_window_samples": [window.start, window.stop],
         "harmonics": harmonics,
         "gain_correction": [float(g) for g in gains],
-        "response_correction": None if chain is None else chain.to_dict(),
-        "delay_correction_s": [ch.delay for ch in channels] if correct_response else None,
-        "gravity_tilt_correction": tilt,
-        "plane_spacing_m": spacing if tilt else None,
+        "response_correction": None if correction.chain is None else correction.chain.to_dict(),
+        "delay_correction_s": correction.delays,
+        "gravity_tilt_correction": tilt is not None,
+        "plane_spacing_m": tilt,
         "spin_direction": "x -> y",
-        "phase_reference": "bottom-x 1X" if "bottom" in planes else None,
+        "phase_reference": "bottom-x 1X" if "bottom" in selection.planes else None,
         "whirl_thresholds": th.to_dict(),
         "speed": estimate.to_dict(),
-        "channels": [ch.name for ch in channels],
+        "channels": [record.channels[c].name for c in selection.columns],
         "warnings": warnings,
     }
-    return Orbits(
-        speed_hz=f1,
-        planes=result,
-        whirl_mode=mode,
-        ratio=ratio,
-        phase_difference_deg=dphase,
-        node_height=node,
-        time=record.start_time + np.arange(window.start, window.stop) / fs,
-        settings=settings,
-        truth=truth,
-    )

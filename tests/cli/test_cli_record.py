@@ -7,6 +7,7 @@ import h5py
 import numpy as np
 import pytest
 
+from bench.analog import AnalogChain
 from bench.records import read_record
 
 
@@ -37,11 +38,12 @@ def test_record_options_reach_the_file(bench, in_tmp):
     daq = rec.metadata["daq"]
     assert (rec.n_samples, rec.sample_rate) == (4000, 2000.0)
     assert daq["range_v"] == 2.0
-    assert daq["filter"] == {"kind": "bessel", "order": 4, "cutoff_hz": 400.0}
+    assert rec.chain == AnalogChain("bessel", 4, 400.0, iepe_tau=1.0)
+    assert "filter" not in daq  # the chain is a typed field, not metadata
     assert daq["noise_density_m_s2_rthz"] == pytest.approx(20e-6 * 9.80665)
     assert rec.channels[1].delay == pytest.approx(1 / 8000)
     assert rec.metadata["seed"] == 4
-    assert rec.metadata["unbalance_kg"] == 0.5
+    assert (rec.unbalance, rec.spin_hz) == (0.5, 13.0)
 
 
 def test_info_json_contract(bench, in_tmp):

@@ -6,6 +6,7 @@ import pytest
 import replay_support
 
 from bench.errors import InputFormatError
+from bench.records import PlaneGeometry
 from bench.replay import import_file, load_channel_map
 
 write = replay_support.write
@@ -49,7 +50,7 @@ def test_map_by_name_position_and_loose_name(tmp_path: Path, export: Path) -> No
     assert top_y.sensitivity is None
     assert top_y.extra["sign"] == -1
     assert bottom_x.unit == "m/s^2"
-    assert record.metadata["geometry"] == {"bottom_z_m": 0.01, "top_z_m": 0.46}
+    assert record.geometry == PlaneGeometry(bottom_z=0.01, top_z=0.46)
     assert any("bottom-y" in n for n in record.metadata["import"]["notes"])  # not mapped
     assert record.data[0, 0] == 0.1  # never scaled
 

@@ -7,7 +7,7 @@ import pytest
 import replay_support
 from numpy.testing import assert_array_equal
 
-from bench.records import read_record, write_record
+from bench.records import PlaneGeometry, read_record, write_record
 from bench.replay import detect_format, import_file, read_export
 from bench.replay.timeaxis import snap_rate
 from bench.units import G_N
@@ -122,7 +122,7 @@ def test_example_lvm_with_map_round_trip(tmp_path: Path) -> None:
     assert [ch.extra["sign"] for ch in record.channels] == [1, 1, 1, -1]
     assert [ch.axis for ch in record.channels] == [(1, 0, 0), (0, 1, 0), (1, 0, 0), (0, -1, 0)]
     assert all(ch.unit == "V" and ch.sensitivity == pytest.approx(0.1 / G_N) for ch in record.channels)
-    assert record.metadata["geometry"] == {"bottom_z_m": 0.0, "top_z_m": 0.46}
+    assert record.geometry == PlaneGeometry(bottom_z=0.0, top_z=0.46)
     assert record.data.shape == (2000, 4)
     assert record.sample_rate == 1000.0
     # unscaled: the record holds the volts of the file; calibrated amplitude ~ r w^2 (1.2 mm at 13 Hz)
@@ -133,7 +133,7 @@ def test_example_lvm_with_map_round_trip(tmp_path: Path) -> None:
     assert back.data.tobytes() == record.data.tobytes()
     assert back.channels[3].extra["sign"] == -1
     assert back.channels[3].axis == (0.0, -1.0, 0.0)
-    assert back.metadata["geometry"] == {"bottom_z_m": 0.0, "top_z_m": 0.46}
+    assert back.geometry == PlaneGeometry(bottom_z=0.0, top_z=0.46)
     assert back.metadata["import"]["format"] == "lvm"
     assert back.metadata["import"]["rate"]["derived_from"] == "X column"
 

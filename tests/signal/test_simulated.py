@@ -23,10 +23,10 @@ PAPER_CASES = [(case, m) for case in ("mistuned", "tuned") for m in (0.25, 0.5)]
 def test_1x_semi_axes_agree_with_the_truth_within_1_percent(case: str, unbalance: float) -> None:
     record = simulate_record(with_unbalance(load_case(case), unbalance), seed=4)
     assert record.truth is not None
-    spin = record.metadata["spin_hz"]
+    spin = record.spin_hz
     orbits = record_orbits(record)
     assert orbits.speed_hz == pytest.approx(spin, abs=5e-3)
-    assert orbits.settings["response_correction"]["filter"]["order"] == 8
+    assert orbits.settings["response_correction"]["filter_order"] == 8
     for i, plane in enumerate(("bottom", "top")):
         c = fit_harmonics(
             record.truth.plane_displacement[:, i, :2], record.sample_rate, spin, start_time=record.start_time

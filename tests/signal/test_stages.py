@@ -8,9 +8,9 @@ import scipy.signal
 from numpy.testing import assert_allclose
 from synthetic import CASES, make_synthetic
 
-from bench.analog import AntiAliasFilter
+from bench.analog import AnalogChain
 from bench.errors import InputFormatError, ParameterError
-from bench.records import ChannelInfo, Record
+from bench.records import ChannelInfo, Record, legacy_fields
 from bench.signal import calibrate, integrate, speed
 from bench.signal.orbits import (
     WhirlThresholds,
@@ -136,7 +136,7 @@ def test_unit_errors_name_the_channel() -> None:
 
 
 def test_response_correction_undoes_the_chain_in_the_passband() -> None:
-    spec = calibrate.ChainSpec(filter=AntiAliasFilter("butterworth", 8, 300.0), iepe_tau=1.0)
+    spec = AnalogChain("butterworth", 8, 300.0, iepe_tau=1.0)
     f = np.linspace(0.0, 500.0, 20001)  # long: the interpolated multiplier
     mult = calibrate.response_correction(spec)(f)
     passband = (f > 1.0) & (f < 280.0)
@@ -145,11 +145,16 @@ def test_response_correction_undoes_the_chain_in_the_passband() -> None:
     assert_allclose(calibrate.delay_correction(f, 2e-5), np.exp(-2j * np.pi * f * 2e-5), atol=1e-9)
 
 
-def test_chain_from_metadata_errors() -> None:
-    with pytest.raises(InputFormatError, match=r"daq\.filter"):
-        calibrate.chain_from_metadata({"daq": {"filter": "butterworth"}})
-    with pytest.raises(InputFormatError, match=r"daq\.filter is malformed"):
-        calibrate.chain_from_metadata({"daq": {"filter": {"order": 8}}})
+def test_legacy_chain_errors() -> None:
+    # a format-1 record kept the chain in its metadata; malformed entries are named
+    with pytest.raises(ValueError, match=r"daq\.filter"):
+        legacy_fields({"daq": {"filter": "butterworth"}})
+    with pytest.raises(ValueError, match=r"daq\.filter is malformed"):
+        legacy_fields({"daq": {"filter": {"order": 8}}})
+    typed, rest = legacy_fields({"daq": {"filter": {"kind": "bessel", "order": 4, "cutoff_hz": 250.0},
+                                         "iepe_tau_s": 0.5, "device": "x"}, "spin_hz": 13.0})  # fmt: skip
+    assert typed == {"chain": AnalogChain("bessel", 4, 250.0, iepe_tau=0.5), "spin_hz": 13.0}
+    assert rest == {"daq": {"device": "x"}}
 
 
 # ------------------------------------------------------------------------------------------- orbits
