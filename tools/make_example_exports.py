@@ -22,11 +22,13 @@ from pathlib import Path
 
 import numpy as np
 
+from bench.units import G_N
+
 OUT = Path(__file__).resolve().parent.parent / "datasets" / "examples"
 RATE = 1000.0  # [Hz]
 SECONDS = 2.0  # [s]
 SPIN = 13.0  # [Hz], paper Table 1
-G = 9.80665  # [m/s^2]
+G = G_N  # [m/s^2], standard gravity
 SENSITIVITY = 0.100 / G  # 100 mV/g in V/(m/s^2)
 LSB = 20.0 / 2**14  # [V], 14-bit on +-10 V
 RADIUS = {"bottom": 1.2e-3, "top": 2.0e-3}  # orbit radii [m]

@@ -8,6 +8,7 @@ import click
 
 from bench.cli.helpers import echo, echo_json, format_table
 from bench.cli.options import json_option, verbosity_option
+from bench.units import G_N
 
 
 @click.command("info")
@@ -38,7 +39,7 @@ def info_command(path: str, as_json: bool) -> None:
         _import_lines(rec, imported)
     rows = [
         [ch.name, ch.unit or "?", "-" if ch.range_v is None else f"+-{ch.range_v:g} V",
-         "-" if ch.sensitivity is None else f"{ch.sensitivity * 1e3 * 9.80665:.1f} mV/g", str(ch.clipped)]
+         "-" if ch.sensitivity is None else f"{ch.sensitivity * 1e3 * G_N:.1f} mV/g", str(ch.clipped)]
         for ch in rec.channels
     ]  # fmt: skip
     for line in format_table(["channel", "unit", "range", "sensitivity", "clipped"], rows):

@@ -55,9 +55,10 @@ from bench.model.kinematics import (
     point_motion,
     rotation,
 )
+from bench.units import G_N
 
-#: standard gravity [m/s^2] (the paper does not state the value it used)
-G = 9.80665
+#: standard gravity [m/s^2] (the paper does not state the value it used); :data:`bench.units.G_N`
+G = G_N
 
 Formulation = Literal["paper", "consistent"]
 FORMULATIONS: tuple[str, ...] = get_args(Formulation)

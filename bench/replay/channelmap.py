@@ -27,12 +27,12 @@ from typing import Any, Final
 
 from bench.errors import InputFormatError, UnitError
 from bench.records import SENSOR_NAMES
-from bench.units import parse_quantity
+from bench.units import COLUMN_ACCELERATION_UNITS, COLUMN_UNITS, parse_quantity
 
 __all__ = ["MAP_UNITS", "ChannelMap", "ChannelSpec", "load_channel_map"]
 
-#: units a map may give a column (``unit = ...``)
-MAP_UNITS: Final = ("V", "g", "m/s^2")
+#: units a map may give a column (``unit = ...``): :data:`bench.units.COLUMN_UNITS`
+MAP_UNITS: Final = COLUMN_UNITS
 _CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit")
 _GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
 
@@ -199,7 +199,7 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
         sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
         if sensitivity is not None and not sensitivity > 0:
             raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
-        if sensitivity is not None and unit in ("g", "m/s^2"):
+        if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
             raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
         specs.append(
             ChannelSpec(

@@ -23,6 +23,7 @@ from bench.replay.export import Channel, Export, Segment
 from bench.replay.table import scan_rows
 from bench.replay.text import NAN, TextFile, canonical_unit
 from bench.replay.timeaxis import check_forward, print_resolution
+from bench.units import COLUMN_UNITS, TIME_LABELS
 
 __all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter"]
 
@@ -206,7 +207,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
 def _unit_in_name(name: str) -> str:
     """``"bottom-x (V)"`` -> ``"V"``: a known unit in brackets at the end of a name, else ""."""
     m = _NAME_UNIT.match(name)
-    return m[2] if m and canonical_unit(m[2]) in ("V", "g", "m/s^2", "s") else ""
+    return m[2] if m and canonical_unit(m[2]) in (*COLUMN_UNITS, "s") else ""
 
 
 def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) -> bool:
@@ -216,6 +217,6 @@ def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) 
     if names is not None:
         m = _NAME_UNIT.match(names[0])
         base = (m[1] if m else names[0]).strip().lower()
-        return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or labels[0].lower() in ("s", "sec")
+        return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or labels[0].lower() in TIME_LABELS
     col = table[:, 0]
     return bool(col.size >= 3 and np.all(np.diff(col) > 0))

@@ -31,6 +31,7 @@ from bench.replay.provenance import apply_bench_notes, apply_x0_delays, bench_no
 from bench.replay.segments import choose_segment
 from bench.replay.text import Progress, canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
+from bench.units import COLUMN_ACCELERATION_UNITS
 
 __all__ = ["import_file", "read_export", "to_record"]
 
@@ -40,7 +41,7 @@ INTERVAL_NAMES = {"signalexpress-text": "dt", "nicsv": "Interval", "tdms": "wf_i
 CLIP_RUN = 3
 #: comment cells kept in the metadata (the count is always kept)
 MAX_COMMENTS = 200
-_ACCEL_UNITS = ("g", "m/s^2")
+_ACCEL_UNITS = COLUMN_ACCELERATION_UNITS
 
 
 def read_export(

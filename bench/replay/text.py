@@ -29,6 +29,7 @@ from typing import overload
 import numpy as np
 
 from bench.errors import InputFormatError
+from bench.units import UNIT_LABELS
 
 __all__ = [
     "NAN",
@@ -434,24 +435,6 @@ def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
 
 
 _UNIT_IN_LABEL = re.compile(r"[(\[]\s*([^()\[\]]+?)\s*[)\]]\s*$")
-_UNIT_ALIASES = {
-    "v": "V",
-    "volt": "V",
-    "volts": "V",
-    "voltage": "V",
-    "g": "g",
-    "gs": "g",
-    "g's": "g",
-    "gn": "g",
-    "acceleration": "",
-    "m/s^2": "m/s^2",
-    "m/s2": "m/s^2",
-    "m/s\u00b2": "m/s^2",
-    "m/s/s": "m/s^2",
-    "m s^-2": "m/s^2",
-    "m/(s^2)": "m/s^2",
-    "m/sec^2": "m/s^2",
-}
 
 
 def canonical_unit(label: str) -> str:
@@ -467,9 +450,9 @@ def canonical_unit(label: str) -> str:
     """
     text = label.strip()
     m = _UNIT_IN_LABEL.search(text)
-    if m and m[1].strip().lower() in _UNIT_ALIASES:
+    if m and m[1].strip().lower() in UNIT_LABELS:
         text = m[1].strip()
-    alias = _UNIT_ALIASES.get(text.lower())
+    alias = UNIT_LABELS.get(text.lower())
     if alias is None:
         return text
     return alias

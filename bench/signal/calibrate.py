@@ -33,7 +33,7 @@ from numpy.typing import ArrayLike, NDArray
 from bench.analog import AntiAliasFilter, ac_coupling_response
 from bench.errors import InputFormatError
 from bench.records import ChannelInfo
-from bench.units import G_N
+from bench.units import ACCELERATION_UNITS, G_N, VOLTAGE_UNITS
 
 __all__ = [
     "ACCELERATION_UNITS",
@@ -48,10 +48,6 @@ __all__ = [
     "to_acceleration",
 ]
 
-#: factor to m/s^2 of each accepted unit of acceleration samples
-ACCELERATION_UNITS: dict[str, float] = {"m/s^2": 1.0, "m/s2": 1.0, "g": G_N, "mg": 1e-3 * G_N}
-#: factor to volts of each accepted unit of voltage samples
-VOLTAGE_UNITS: dict[str, float] = {"V": 1.0, "mV": 1e-3, "uV": 1e-6, "\u00b5V": 1e-6, "\u03bcV": 1e-6}
 #: the response correction never amplifies by more than ``1 / DEFAULT_FLOOR`` (it is applied in full
 #: where the chain passes more than half the signal, and capped beyond, phase still corrected) [-]
 DEFAULT_FLOOR = 0.5
