@@ -4,7 +4,15 @@ A case is a TOML file whose keys are the symbols of Campos & Nicoletti (2014): t
 ``description``, ``absorber = "locked" | "free"``, the machine parameters (``m``, ``I_P``, ...,
 ``spin_hz``, and ``m_a``, ``L_C``, ``k_a``, ``d_a`` for the absorber) and a ``[rods]`` table
 (``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod``) describing the absorber's elastic elements
-for the rod stress check (Eq. 26). All values are plain SI numbers; :data:`UNITS` gives each unit.
+for the rod stress check. All values are plain SI numbers; :data:`UNITS` gives each unit, derived from
+the quantity kind of each key (:data:`KINDS`), which ``--set`` uses to parse values with units.
+
+This module owns Eq. (26), the tie between ``k_a`` and the rods: ``k_a = n_rods 12 E I / l^3`` with
+``I = pi d^4 / 64`` (:func:`rod_stiffness`, :func:`rod_length`). A case file may omit ``k_a``: it is then
+derived from the rods; a ``k_a`` that disagrees with its rods by more than :data:`EQ26_RTOL` is refused.
+:meth:`Params.with_overrides` is the one override function and keeps the tie: setting ``k_a``
+re-derives ``rod_length``, setting a rod key re-derives ``k_a``, setting both ``k_a`` and ``rod_length``
+is refused.
 
 Built-in cases live in ``bench/data/cases``: ``mistuned`` (Table 1), ``tuned`` (Table 2, 95 mm
 rods) and ``tuned-105mm`` (Eq. 25, the 105 mm rods that collapsed, Fig. 10).
@@ -25,79 +33,72 @@ from importlib import resources
 from pathlib import Path
 from typing import Any, Final
 
-from bench.errors import InputFormatError, ParameterError
+from bench.errors import InputFormatError, ParameterError, UnitError
+from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity
 
 __all__ = [
+    "EQ26_RTOL",
+    "KINDS",
     "PARAMETER_KEYS",
+    "ROD_KEYS",
     "UNITS",
     "Params",
     "apply_overrides",
     "builtin_cases",
     "load_case",
     "parse_override",
+    "rod_length",
+    "rod_second_moment",
+    "rod_stiffness",
     "with_unbalance",
 ]
 
-#: Numeric parameter keys, in the order of :class:`Params`; also the keys ``--set`` accepts.
-PARAMETER_KEYS: Final[tuple[str, ...]] = (
-    "m",
-    "I_P",
-    "I_T",
-    "L",
-    "L_B",
-    "k",
-    "k_t",
-    "d",
-    "d_t",
-    "m_D",
-    "e_D",
-    "L_D",
-    "spin_hz",
-    "m_a",
-    "L_C",
-    "k_a",
-    "d_a",
-    "n_rods",
-    "rod_diameter",
-    "rod_length",
-    "E_rod",
-)
-
-#: SI unit of every parameter key, for documentation and printed tables.
-UNITS: Final[dict[str, str]] = {
-    "m": "kg",
-    "I_P": "kg m^2",
-    "I_T": "kg m^2",
-    "L": "m",
-    "L_B": "m",
-    "k": "N/m",
-    "k_t": "N m/rad",
-    "d": "N s/m",
-    "d_t": "N m s/rad",
-    "m_D": "kg",
-    "e_D": "m",
-    "L_D": "m",
-    "spin_hz": "Hz",
-    "m_a": "kg",
-    "L_C": "m",
-    "k_a": "N/m",
-    "d_a": "N s/m",
-    "n_rods": "1",
-    "rod_diameter": "m",
-    "rod_length": "m",
-    "E_rod": "Pa",
+#: Quantity kind of every parameter key (:data:`bench.units.SI_UNITS`), in the order of :class:`Params`;
+#: the one declaration of what each key measures.
+KINDS: Final[dict[str, Kind]] = {
+    "m": "mass",
+    "I_P": "inertia",
+    "I_T": "inertia",
+    "L": "length",
+    "L_B": "length",
+    "k": "stiffness",
+    "k_t": "angular_stiffness",
+    "d": "damping",
+    "d_t": "angular_damping",
+    "m_D": "mass",
+    "e_D": "length",
+    "L_D": "length",
+    "spin_hz": "frequency",
+    "m_a": "mass",
+    "L_C": "length",
+    "k_a": "stiffness",
+    "d_a": "damping",
+    "n_rods": "dimensionless",
+    "rod_diameter": "length",
+    "rod_length": "length",
+    "E_rod": "stress",
 }
+#: Numeric parameter keys, in the order of :class:`Params`; also the keys ``--set`` accepts.
+PARAMETER_KEYS: Final[tuple[str, ...]] = tuple(KINDS)
+#: SI unit of every parameter key, for documentation and printed tables.
+UNITS: Final[dict[str, str]] = {key: SI_UNITS[kind] for key, kind in KINDS.items()}
+#: The rod keys (the ``[rods]`` table of a case file); with ``k_a`` they are tied by Eq. (26).
+ROD_KEYS: Final = ("n_rods", "rod_diameter", "rod_length", "E_rod")
+#: Relative tolerance of a case file's ``k_a`` against Eq. (26) for its rods [1]. The built-in
+#: ``tuned-105mm`` states Eq. 25's 33,359.3 N/m with the paper's rounded 105 mm rods (Eq. 26 gives
+#: 33,392.8 N/m, 1.0e-3 apart; 105.04 mm would agree); 2e-3 admits that rounding (0.07 % in length)
+#: and refuses real disagreements (1 mm in 100 mm is 3 % in ``k_a``).
+EQ26_RTOL: Final = 2e-3
 
 _ABSORBER_KEYS: Final = ("m_a", "L_C", "k_a", "d_a")
-_ROD_KEYS: Final = ("n_rods", "rod_diameter", "rod_length", "E_rod")
 _TOP_KEYS: Final = (
     "description",
     "absorber",
-    *(key for key in PARAMETER_KEYS if key not in _ROD_KEYS),
+    *(key for key in PARAMETER_KEYS if key not in ROD_KEYS),
     "rods",
 )
 _POSITIVE: Final = frozenset(
-    {"m", "I_P", "I_T", "k", "k_t", "m_D", "spin_hz", "L_B", "e_D", "m_a", "k_a", "L_C"} | set(_ROD_KEYS)
+    {"m", "I_P", "I_T", "k", "k_t", "m_D", "spin_hz", "L_B", "e_D", "m_a", "k_a", "L_C"} | set(ROD_KEYS)
 )
 _NON_NEGATIVE: Final = frozenset({"d", "d_t", "d_a"})
 _ABSORBER_MODES: Final = {"locked": False, "free": True}
@@ -193,14 +194,7 @@ class Params:
                 if key in _ABSORBER_KEYS and not self.absorber:
                     continue
                 raise ParameterError(f"{where}: {key} [{UNITS[key]}] is required when the absorber is free")
-            if isinstance(value, bool) or not isinstance(value, int | float):
-                raise ParameterError(f"{where}: {key} must be a number, got {value!r}")
-            if not math.isfinite(value):
-                raise ParameterError(f"{where}: {key} must be finite, got {value!r}")
-            if key in _POSITIVE and not value > 0:
-                raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}, got {value!r}")
-            if key in _NON_NEGATIVE and not value >= 0:
-                raise ParameterError(f"{where}: {key} must be >= 0 {UNITS[key]}, got {value!r}")
+            _check_value(where, key, value)
 
     @property
     def spin(self) -> float:
@@ -223,7 +217,13 @@ class Params:
         return dataclasses.asdict(self)
 
     def with_overrides(self, **values: float) -> "Params":
-        """Return a validated copy with some numeric parameters replaced.
+        """Return a validated copy with some numeric parameters replaced, ``k_a`` and the rods tied.
+
+        The one override function of bench (``--set``, :func:`apply_overrides`, design and sweep
+        points all come here). With a free absorber, Eq. (26) ``k_a = n_rods 12 E I / l^3`` is kept:
+        a new ``k_a`` re-derives ``rod_length`` (the rods that give this stiffness, so the rod stress
+        is theirs); a new rod key (``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod``)
+        re-derives ``k_a``. A locked absorber has no ``k_a`` to tie: the rods change alone.
 
         Parameters
         ----------
@@ -238,12 +238,22 @@ class Params:
         Raises
         ------
         ParameterError
-            If a key is not in :data:`PARAMETER_KEYS` or a new value breaks validation.
+            If a key is not in :data:`PARAMETER_KEYS`, an absorber key is set on a locked absorber,
+            both ``k_a`` and ``rod_length`` are given (Eq. 26 ties them), or a new value breaks
+            validation.
+
+        References
+        ----------
+        Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
 
         Examples
         --------
         >>> load_case("tuned").with_overrides(m_D=0.5).m_D
         0.5
+        >>> round(load_case("tuned").with_overrides(rod_length=0.105).k_a, 1)
+        33392.8
+        >>> round(1e3 * load_case("tuned").with_overrides(k_a=33359.3).rod_length, 2)
+        105.04
         """
         unknown = sorted(set(values) - set(PARAMETER_KEYS))
         if unknown:
@@ -257,10 +267,119 @@ class Params:
                 f"case {self.name!r} has a locked absorber (4 DOF): {', '.join(inert)} would have no effect; "
                 'use a case with a free absorber (absorber = "free"), e.g. tuned'
             )
+        if "k_a" in values and "rod_length" in values:
+            raise ParameterError(
+                f"case {self.name!r}: k_a and rod_length are tied by Eq. 26 (k_a = n_rods 12 E I / l^3): "
+                "give one of them, not both"
+            )
         changes: dict[str, Any] = dict(values)
         if "n_rods" in changes:
             changes["n_rods"] = _as_count(self.name, changes["n_rods"])
-        return dataclasses.replace(self, **changes)
+        new = dataclasses.replace(self, **changes)  # validates the given values before deriving
+        if not new.absorber:
+            return new
+        if "k_a" in values:
+            assert new.k_a is not None  # a free absorber has k_a (validated)
+            length = rod_length(new.E_rod, new.rod_diameter, new.k_a / new.n_rods)  # Eq. (26) inverted
+            return dataclasses.replace(new, rod_length=length)
+        if any(key in values for key in ROD_KEYS):
+            return dataclasses.replace(new, k_a=_rods_k_a(new))  # Eq. (26)
+        return new
+
+
+def _check_value(where: str, key: str, value: object) -> None:
+    """Refuse a value of ``key`` that is not a finite number or breaks the key's sign rule."""
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        raise ParameterError(f"{where}: {key} must be a number, got {value!r}")
+    if not math.isfinite(value):
+        raise ParameterError(f"{where}: {key} must be finite, got {value!r}")
+    if key in _POSITIVE and not value > 0:
+        raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}, got {value!r}")
+    if key in _NON_NEGATIVE and not value >= 0:
+        raise ParameterError(f"{where}: {key} must be >= 0 {UNITS[key]}, got {value!r}")
+
+
+def rod_second_moment(diameter: float) -> float:
+    """Area moment of inertia of a round rod, ``I = pi d^4 / 64`` [m^4].
+
+    Parameters
+    ----------
+    diameter : float
+        Rod diameter [m].
+
+    Returns
+    -------
+    float
+        Second moment of area [m^4].
+
+    References
+    ----------
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
+    """
+    return math.pi * diameter**4 / 64.0  # Eq. (26)
+
+
+def rod_stiffness(E: float, diameter: float, length: float) -> float:
+    """Lateral stiffness of one clamped-clamped rod, ``12 E I / l^3`` [N/m] (Eq. 26).
+
+    ``k_a`` of a case is ``n_rods`` times this.
+
+    Parameters
+    ----------
+    E : float
+        Young modulus [Pa].
+    diameter, length : float
+        Rod diameter and free length between ring and basket top [m].
+
+    Returns
+    -------
+    float
+        Stiffness of one rod [N/m].
+
+    References
+    ----------
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
+
+    Examples
+    --------
+    >>> round(rod_stiffness(210e9, 2.5e-3, 0.095), 1)  # the paper's 5,635.8 N/m
+    5635.9
+    """
+    return 12.0 * E * rod_second_moment(diameter) / length**3  # Eq. (26)
+
+
+def rod_length(E: float, diameter: float, stiffness: float) -> float:
+    """Rod length giving a per-rod stiffness, ``l = (12 E I / k_eq)^(1/3)`` [m] (Eq. 26 inverted).
+
+    Parameters
+    ----------
+    E : float
+        Young modulus [Pa].
+    diameter : float
+        Rod diameter [m].
+    stiffness : float
+        Stiffness of one rod, ``k_a / n_rods`` [N/m].
+
+    Returns
+    -------
+    float
+        Free rod length [m].
+
+    References
+    ----------
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
+
+    Examples
+    --------
+    >>> round(rod_length(210e9, 2.5e-3, 4169.9) * 1e3, 1)  # the paper's 105 mm
+    105.0
+    """
+    return (12.0 * E * rod_second_moment(diameter) / stiffness) ** (1.0 / 3.0)  # Eq. (26)
+
+
+def _rods_k_a(p: Params) -> float:
+    """``k_a`` of the case's rods [N/m]: ``n_rods 12 E I / l^3``."""
+    return p.n_rods * rod_stiffness(p.E_rod, p.rod_diameter, p.rod_length)  # Eq. (26)
 
 
 def _as_count(name: str, value: object) -> object:
@@ -358,10 +477,10 @@ def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:
     rods = data.get("rods", {})
     if not isinstance(rods, Mapping):
         raise ParameterError(f"{where}: rods must be a table, got {rods!r}")
-    unknown = [key for key in rods if key not in _ROD_KEYS]
+    unknown = [key for key in rods if key not in ROD_KEYS]
     if unknown:
         raise ParameterError(
-            f"{where}: unknown key(s) in [rods] {', '.join(unknown)}; allowed: {', '.join(_ROD_KEYS)}"
+            f"{where}: unknown key(s) in [rods] {', '.join(unknown)}; allowed: {', '.join(ROD_KEYS)}"
         )
     mode = data.get("absorber")
     if not isinstance(mode, str) or mode not in _ABSORBER_MODES:
@@ -376,21 +495,44 @@ def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:
     values |= {key: _as_float(value) for key, value in rods.items() if key != "n_rods"}
     if "n_rods" in rods:
         values["n_rods"] = _as_count(name, rods["n_rods"])
-    # The absorber keys are optional when the absorber is locked.
-    required = [key for key in PARAMETER_KEYS if free or key not in _ABSORBER_KEYS]
+    # The absorber keys are optional when the absorber is locked; k_a may follow from the rods.
+    required = [key for key in PARAMETER_KEYS if key != "k_a" and (free or key not in _ABSORBER_KEYS)]
     missing = [key for key in required if key not in values]
     if missing:
         raise ParameterError(f"{where}: missing required key(s) {', '.join(missing)}")
+    if free and "k_a" not in values:
+        for key in ROD_KEYS:
+            _check_value(f"case {name!r}", key, values[key])
+        values["k_a"] = values["n_rods"] * rod_stiffness(
+            values["E_rod"], values["rod_diameter"], values["rod_length"]
+        )  # Eq. (26)
+    elif "k_a" in values:
+        _check_tie(Params(name=name, description=description, absorber=free, source=source, **values), where)
     return Params(name=name, description=description, absorber=free, source=source, **values)
 
 
+def _check_tie(p: Params, where: str) -> None:
+    """Refuse a case whose ``k_a`` disagrees with its rods (Eq. 26) by more than :data:`EQ26_RTOL`."""
+    assert p.k_a is not None  # given in the file and validated
+    rods = _rods_k_a(p)  # Eq. (26)
+    if abs(p.k_a - rods) > EQ26_RTOL * rods:
+        raise ParameterError(
+            f"{where}: k_a = {p.k_a:g} N/m disagrees with the rods: Eq. 26 gives {rods:.1f} N/m for "
+            f"{p.n_rods} rods of {p.rod_diameter * 1e3:g} mm x {p.rod_length * 1e3:g} mm "
+            f"(E_rod = {p.E_rod / 1e9:g} GPa); remove k_a to derive it from the rods, "
+            f"or make the two agree within {EQ26_RTOL:.1%}"
+        )
+
+
 def parse_override(text: str) -> tuple[str, float]:
-    """Parse one ``--set KEY=VALUE`` override; the value is a plain SI number.
+    """Parse one ``--set KEY=VALUE`` override; the value takes a unit of the key's kind, else is SI.
 
     Parameters
     ----------
     text : str
-        ``KEY=VALUE`` with ``KEY`` in :data:`PARAMETER_KEYS`.
+        ``KEY=VALUE`` with ``KEY`` in :data:`PARAMETER_KEYS`; ``VALUE`` a plain number in the SI unit
+        of the key (:data:`UNITS`) or a number with a unit of its kind (:data:`KINDS`), as for
+        ``--vary``: ``rod_length=100mm``, ``k_a=40kN/m``, ``spin_hz=780rpm``, ``m_D=250g``.
 
     Returns
     -------
@@ -402,34 +544,44 @@ def parse_override(text: str) -> tuple[str, float]:
     Raises
     ------
     ParameterError
-        If there is no ``=``, the key is unknown, or the value is not a finite number.
+        If there is no ``=``, the key is unknown, or the value is not a finite number with a unit
+        of the key's kind (the message lists the accepted units).
 
     Examples
     --------
     >>> parse_override("k_a=40000")
     ('k_a', 40000.0)
+    >>> parse_override("rod_length=100mm")
+    ('rod_length', 0.1)
+    >>> parse_override("spin_hz=780rpm")
+    ('spin_hz', 13.0)
     """
     key, sep, raw = text.partition("=")
     key, raw = key.strip(), raw.strip()
     if not sep or not key:
-        raise ParameterError(f"bad override {text!r}: expected KEY=VALUE, e.g. 'k_a=40000'")
+        raise ParameterError(
+            f"bad override {text!r}: expected KEY=VALUE, e.g. 'k_a=40000' or 'rod_length=100mm'"
+        )
     if key not in PARAMETER_KEYS:
         raise ParameterError(
             f"bad override {text!r}: unknown key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}"
         )
     try:
-        value = float(raw)
-    except ValueError:
-        value = math.nan
-    if not math.isfinite(value):
+        value = parse_quantity(raw, KINDS[key])
+    except UnitError:
+        units = ", ".join(UNIT_FACTORS[KINDS[key]])
         raise ParameterError(
             f"bad override {text!r}: {key} needs a finite number in {UNITS[key]}, got {raw!r}"
-        )
+            + (f"; units accepted: {units}" if units else "")
+        ) from None
     return key, value
 
 
 def apply_overrides(params: Params, overrides: Sequence[str]) -> Params:
-    """Apply ``KEY=VALUE`` overrides in order (a repeated key: the last one wins).
+    """Apply ``KEY=VALUE`` overrides in order (a repeated key: the last one wins), ``k_a`` and rods tied.
+
+    The texts are parsed by :func:`parse_override` and applied at once by :meth:`Params.with_overrides`
+    (so ``k_a`` and ``rod_length`` together are refused, Eq. 26).
 
     Parameters
     ----------

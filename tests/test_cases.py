@@ -12,16 +12,22 @@ from pathlib import Path
 import pytest
 
 from bench.cases import (
+    EQ26_RTOL,
+    KINDS,
     PARAMETER_KEYS,
+    ROD_KEYS,
     UNITS,
     Params,
     apply_overrides,
     builtin_cases,
     load_case,
     parse_override,
+    rod_length,
+    rod_stiffness,
     with_unbalance,
 )
 from bench.errors import BenchError, InputFormatError, ParameterError
+from bench.units import SI_UNITS, UNIT_FACTORS
 
 TABLE_1 = {
     "m": 30.0,
@@ -66,7 +72,7 @@ L_D = 0.15
 spin_hz = 13.0
 m_a = 5.0
 L_C = 0.56
-k_a = 40000.0
+k_a = 38656.3
 d_a = 10.0
 
 [rods]
@@ -179,7 +185,7 @@ def test_user_toml_loads(tmp_path: Path) -> None:
     assert p.source == str(path)
     assert p.k == 2100.0
     assert isinstance(p.k, float)
-    assert p.k_a == 40000.0
+    assert p.k_a == 38656.3  # Eq. 26 for its 8 rods of 2.5 mm x 100 mm
     assert p.m_D == 0.5
     assert load_case(str(path)) == p
 
@@ -236,8 +242,74 @@ def test_rods_must_be_a_table(tmp_path: Path) -> None:
 
 
 def test_missing_keys(tmp_path: Path) -> None:
-    text = TUNED_TOML.replace("k_a = 40000.0\n", "").replace("rod_length = 0.1\n", "")
-    with pytest.raises(ParameterError, match=r"missing required key\(s\) k_a, rod_length"):
+    text = (
+        TUNED_TOML.replace("k_a = 38656.3\n", "").replace("rod_length = 0.1\n", "").replace("m_a = 5.0\n", "")
+    )
+    with pytest.raises(ParameterError, match=r"missing required key\(s\) m_a, rod_length$"):
+        load_case(_write(tmp_path, text))
+
+
+# -- Eq. (26) in case files: k_a and the rods agree, or k_a is derived ---------------------------------
+
+
+@pytest.mark.parametrize("name", ["mistuned", "tuned", "tuned-105mm"])
+def test_builtin_cases_pass_the_eq26_check(name: str) -> None:
+    p = load_case(name)
+    if p.k_a is not None:
+        assert p.k_a == pytest.approx(_rod_stiffness(p), rel=EQ26_RTOL)
+
+
+def test_case_file_without_k_a_derives_it_from_the_rods(tmp_path: Path) -> None:
+    """A copied case with only rod_length changed and k_a removed: k_a follows from Eq. (26)."""
+    text = TUNED_TOML.replace("k_a = 38656.3\n", "").replace("rod_length = 0.1", "rod_length = 0.105")
+    p = load_case(_write(tmp_path, text))
+    assert p.k_a == pytest.approx(33392.78, abs=0.01)  # docs/glossary.md: 8 x 4,174.1 N/m
+    assert p.k_a == pytest.approx(_rod_stiffness(p), rel=1e-12)
+
+
+def test_case_file_whose_k_a_disagrees_with_its_rods_is_refused(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace("rod_length = 0.1", "rod_length = 0.105")  # k_a still that of 100 mm rods
+    path = _write(tmp_path, text)
+    match = (
+        r"case 'user' \(.*user\.toml\): k_a = 38656\.3 N/m disagrees with the rods: Eq\. 26 gives "
+        r"33392\.8 N/m for 8 rods of 2\.5 mm x 105 mm \(E_rod = 210 GPa\); remove k_a to derive it "
+        r"from the rods, or make the two agree within 0\.2%$"
+    )
+    with pytest.raises(ParameterError, match=match):
+        load_case(path)
+
+
+def test_case_file_k_a_within_the_tolerance_is_kept(tmp_path: Path) -> None:
+    k_a = 38656.3 * (1 + 0.9 * EQ26_RTOL)
+    p = load_case(_write(tmp_path, TUNED_TOML.replace("k_a = 38656.3", f"k_a = {k_a!r}")))
+    assert p.k_a == k_a  # as given, not re-derived
+    k_a = 38656.3 * (1 + 1.1 * EQ26_RTOL)
+    with pytest.raises(ParameterError, match="disagrees with the rods"):
+        load_case(_write(tmp_path, TUNED_TOML.replace("k_a = 38656.3", f"k_a = {k_a!r}"), "off.toml"))
+
+
+def test_locked_case_file_with_a_disagreeing_k_a_is_refused(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace('"free"', '"locked"').replace("k_a = 38656.3", "k_a = 45086.8")
+    with pytest.raises(ParameterError, match=r"k_a = 45086\.8 N/m disagrees with the rods"):
+        load_case(_write(tmp_path, text))
+
+
+def test_locked_case_file_does_not_derive_k_a(tmp_path: Path) -> None:
+    text = TUNED_TOML.replace('"free"', '"locked"').replace("k_a = 38656.3\n", "")
+    assert load_case(_write(tmp_path, text)).k_a is None
+
+
+@pytest.mark.parametrize(
+    ("old", "new", "match"),
+    [
+        ("rod_length = 0.1", "rod_length = -0.1", r"case 'user': rod_length must be > 0 m, got -0\.1"),
+        ("E_rod = 210e9", 'E_rod = "210 GPa"', r"case 'user': E_rod must be a number, got '210 GPa'"),
+        ("n_rods = 8", "n_rods = 0", r"case 'user': n_rods must be > 0 1, got 0"),
+    ],
+)
+def test_bad_rods_are_refused_before_deriving_k_a(tmp_path: Path, old: str, new: str, match: str) -> None:
+    text = TUNED_TOML.replace("k_a = 38656.3\n", "").replace(old, new)
+    with pytest.raises(ParameterError, match=match):
         load_case(_write(tmp_path, text))
 
 
@@ -260,7 +332,7 @@ def test_bad_description(tmp_path: Path) -> None:
     [
         ("k = 2100", "k = -2100", r"case 'user': k must be > 0 N/m, got -2100.0"),
         ("d_a = 10.0", "d_a = -1.0", r"d_a must be >= 0 N s/m, got -1.0"),
-        ("k_a = 40000.0", "k_a = nan", r"k_a must be finite, got nan"),
+        ("k_a = 38656.3", "k_a = nan", r"k_a must be finite, got nan"),
         ("m = 25.0", 'm = "25 kg"', r"m must be a number, got '25 kg'"),
         ("m = 25.0", "m = true", r"m must be a number, got True"),
         ("n_rods = 8", "n_rods = 8.5", r"n_rods must be an integer, got 8.5"),
@@ -331,10 +403,51 @@ def test_with_overrides() -> None:
     p = load_case("tuned")
     q = p.with_overrides(k_a=40000.0, d_a=0.0, n_rods=6.0)
     assert (q.k_a, q.d_a, q.n_rods) == (40000.0, 0.0, 6)
+    assert q.rod_length == pytest.approx(rod_length(210e9, 2.5e-3, 40000.0 / 6), rel=1e-12)  # Eq. 26
     assert isinstance(q.n_rods, int)
     assert q.name == p.name
     assert q.source == p.source
     assert p.k_a == 45086.8  # the original is untouched
+
+
+def test_with_overrides_keeps_eq26() -> None:
+    """Setting k_a re-derives rod_length; setting a rod key re-derives k_a; other keys leave both."""
+    tuned = load_case("tuned")
+    q = tuned.with_overrides(k_a=33359.3)
+    assert q.k_a == 33359.3
+    assert 1e3 * q.rod_length == pytest.approx(105.04, abs=0.01)  # Eq. 26 inverted, Sect. 8
+    assert q.k_a == pytest.approx(_rod_stiffness(q), rel=1e-12)
+    for key, value in (("rod_length", 0.105), ("rod_diameter", 3e-3), ("n_rods", 10), ("E_rod", 200e9)):
+        q = tuned.with_overrides(**{key: value})
+        assert q.k_a == pytest.approx(_rod_stiffness(q), rel=1e-12), key
+        assert q.k_a != tuned.k_a
+    q = tuned.with_overrides(m_D=0.5, d_a=20.0)
+    assert (q.k_a, q.rod_length) == (tuned.k_a, tuned.rod_length)
+    locked = load_case("mistuned").with_overrides(rod_length=0.105)
+    assert (locked.k_a, locked.rod_length) == (None, 0.105)
+
+
+def test_with_overrides_refuses_k_a_and_rod_length_together() -> None:
+    with pytest.raises(
+        ParameterError,
+        match=r"case 'tuned': k_a and rod_length are tied by Eq\. 26 \(k_a = n_rods 12 E I / l\^3\): "
+        r"give one of them, not both$",
+    ):
+        load_case("tuned").with_overrides(k_a=40000.0, rod_length=0.1)
+
+
+def test_with_overrides_validates_before_deriving() -> None:
+    with pytest.raises(ParameterError, match=r"case 'tuned': E_rod must be > 0 Pa, got -1\.0"):
+        load_case("tuned").with_overrides(E_rod=-1.0)
+    with pytest.raises(ParameterError, match=r"case 'tuned': n_rods must be > 0 1, got 0"):
+        load_case("tuned").with_overrides(n_rods=0, k_a=4e4)
+
+
+def test_eq26_functions() -> None:
+    """Eq. (26) both ways, against the paper's per-rod numbers (Sect. 8)."""
+    assert rod_stiffness(210e9, 2.5e-3, 0.095) == pytest.approx(5635.8, abs=0.1)
+    assert rod_length(210e9, 2.5e-3, 4169.9) == pytest.approx(0.105, abs=1e-4)
+    assert rod_length(210e9, 2.5e-3, rod_stiffness(210e9, 2.5e-3, 0.1)) == pytest.approx(0.1, rel=1e-12)
 
 
 def test_with_overrides_unknown_key() -> None:
@@ -360,6 +473,16 @@ def test_with_unbalance() -> None:
         (" m_D = 0.5 ", ("m_D", 0.5)),
         ("L=-0.1", ("L", -0.1)),
         ("E_rod=2.1e11", ("E_rod", 2.1e11)),
+        ("rod_length=100mm", ("rod_length", 0.1)),
+        ("k_a=40kN/m", ("k_a", 40000.0)),
+        ("spin_hz=780rpm", ("spin_hz", 13.0)),
+        ("spin_hz=13", ("spin_hz", 13.0)),
+        ("m_D=250g", ("m_D", 0.25)),
+        ("E_rod=210 GPa", ("E_rod", 210e9)),
+        ("d_a = 20 N s/m", ("d_a", 20.0)),
+        ("I_P=0.632 kg m^2", ("I_P", 0.632)),
+        ("k_t=100 N m/rad", ("k_t", 100.0)),
+        ("n_rods=10", ("n_rods", 10.0)),
     ],
 )
 def test_parse_override(text: str, expected: tuple[str, float]) -> None:
@@ -374,7 +497,13 @@ def test_parse_override(text: str, expected: tuple[str, float]) -> None:
         ("omega=3", r"unknown key 'omega'; allowed keys: m, I_P, I_T"),
         ("k_a=stiff", r"k_a needs a finite number in N/m, got 'stiff'"),
         ("k_a=", r"k_a needs a finite number in N/m, got ''"),
-        ("m_D=250g", r"m_D needs a finite number in kg, got '250g'"),
+        (
+            "m_D=250 furlongs",
+            r"m_D needs a finite number in kg, got '250 furlongs'; units accepted: kg, g, mg$",
+        ),
+        ("rod_length=95kg", r"rod_length needs a finite number in m, got '95kg'; units accepted: m, cm, mm$"),
+        ("I_P=1kg", r"I_P needs a finite number in kg m\^2, got '1kg'; units accepted: kg m\^2$"),
+        ("n_rods=8mm", r"n_rods needs a finite number in 1, got '8mm'$"),
         ("k_a=nan", r"k_a needs a finite number in N/m, got 'nan'"),
         ("k_a=inf", r"k_a needs a finite number"),
     ],
@@ -389,6 +518,21 @@ def test_apply_overrides() -> None:
     assert p.k_a == 41000.0
     assert p.m_D == 0.5
     assert apply_overrides(p, []) == p
+
+
+def test_apply_overrides_takes_units_and_keeps_eq26() -> None:
+    p = apply_overrides(load_case("tuned"), ["rod_length=105mm", "m_D=500g", "spin_hz=720rpm"])
+    assert (p.rod_length, p.m_D, p.spin_hz) == (pytest.approx(0.105), 0.5, pytest.approx(12.0))
+    assert p.k_a == pytest.approx(_rod_stiffness(p), rel=1e-12)
+    with pytest.raises(ParameterError, match=r"k_a and rod_length are tied by Eq\. 26"):
+        apply_overrides(load_case("tuned"), ["k_a=40kN/m", "rod_length=100mm"])
+
+
+def test_every_key_has_one_kind_and_its_unit() -> None:
+    assert tuple(KINDS) == PARAMETER_KEYS
+    assert {key: SI_UNITS[kind] for key, kind in KINDS.items()} == UNITS
+    assert all(UNITS[key] in UNIT_FACTORS[KINDS[key]] or KINDS[key] == "dimensionless" for key in KINDS)
+    assert set(ROD_KEYS) < set(PARAMETER_KEYS)
 
 
 def test_apply_overrides_fails_on_bad_value() -> None:

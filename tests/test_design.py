@@ -10,7 +10,6 @@ from numpy.testing import assert_allclose
 from bench.cases import load_case, with_unbalance
 from bench.design import (
     DesignSpace,
-    apply_design,
     design_absorber,
     evaluate,
     parse_values,
@@ -50,21 +49,22 @@ def test_eq26_both_ways_are_inverse() -> None:
         assert rod_set_frequency_hz(5.0, length=length, **RODS) == pytest.approx(f, rel=1e-12)
 
 
-def test_apply_design_ties_k_a_to_the_rods() -> None:
+def test_overrides_tie_k_a_to_the_rods() -> None:
+    """The design's candidates are overrides of the case; Eq. (26) ties k_a and the rods there."""
     tuned = load_case("tuned")
-    p = apply_design(tuned, {"rod_length": 0.105})
+    p = tuned.with_overrides(rod_length=0.105)
     assert p.k_a == pytest.approx(8 * rod_stiffness(210e9, 2.5e-3, 0.105), rel=1e-12)
-    p = apply_design(tuned, {"n_rods": 12, "rod_diameter": 3e-3})
+    p = tuned.with_overrides(n_rods=12, rod_diameter=3e-3)
     assert p.k_a == pytest.approx(12 * rod_stiffness(210e9, 3e-3, 0.095), rel=1e-12)
-    p = apply_design(tuned, {"k_a": 33359.3})
+    p = tuned.with_overrides(k_a=33359.3)
     assert 1e3 * p.rod_length == pytest.approx(105.04, abs=0.01)
     assert p.k_a == 33359.3
-    p = apply_design(tuned, {"d_a": 50.0})  # nothing about the rods: k_a kept as given by the case
+    p = tuned.with_overrides(d_a=50.0)  # nothing about the rods: k_a kept as given by the case
     assert (p.k_a, p.rod_length, p.d_a) == (tuned.k_a, tuned.rod_length, 50.0)
-    locked = apply_design(load_case("mistuned"), {"rod_length": 0.105})
+    locked = load_case("mistuned").with_overrides(rod_length=0.105)
     assert locked.k_a is None
     with pytest.raises(ParameterError, match=r"k_a and rod_length are tied by Eq\. 26"):
-        apply_design(tuned, {"k_a": 40000.0, "rod_length": 0.1})
+        tuned.with_overrides(k_a=40000.0, rod_length=0.1)
 
 
 # -- evaluation -----------------------------------------------------------------------------------------
@@ -76,7 +76,7 @@ def test_batched_linear_evaluation_equals_the_single_point_route() -> None:
     points = [
         tuned,
         tuned.with_overrides(L_B=0.5, m_D=0.5),
-        apply_design(tuned, {"rod_length": 0.105, "spin_hz": 12.0}),
+        tuned.with_overrides(rod_length=0.105, spin_hz=12.0),
         tuned.with_overrides(d_a=80.0, L_B=0.5),
     ]
     e = evaluate(points)
@@ -106,7 +106,7 @@ def test_reductions_of_the_95mm_absorber_do_not_depend_on_the_unbalance() -> Non
 def test_stress_flags_the_105mm_rods_at_500g_and_passes_the_95mm_ones() -> None:
     """Assumed rod material: spring-steel wire, yield 1.5 GPa (docs/model.md); Fig. 10's collapse."""
     tuned = with_unbalance(load_case("tuned"), 0.5)
-    e = evaluate([apply_design(tuned, {"rod_length": length}) for length in (0.095, 0.105)])
+    e = evaluate([tuned.with_overrides(rod_length=length) for length in (0.095, 0.105)])
     assert e.rod_stress[0] < DEFAULT_YIELD < e.rod_stress[1]
     assert e.rod_stress[0] == pytest.approx(1.318e9, rel=5e-3)
 
@@ -167,6 +167,17 @@ def test_parse_values_forms_and_errors() -> None:
         parse_values("1:2:3:4", "length", count=2)
     with pytest.raises(UnitError, match="unknown unit"):
         parse_values("95 furlongs", "length", count=2)
+
+
+def test_parse_values_bare_numbers() -> None:
+    """Bare numbers are SI unless a unit is required (the design options); counts and zero never need one."""
+    assert parse_values("0.08:0.13:2", "length", count=2) == (0.08, 0.13)
+    assert parse_values("6:8", "dimensionless", count=0, integer=True, require_unit=True) == (6.0, 7.0, 8.0)
+    assert parse_values("0,5mm", "length", count=2, require_unit=True) == (0.0, 0.005)
+    with pytest.raises(UnitError, match=r"'2\.5' needs a unit .*did you mean 2\.5mm\?"):
+        parse_values("2.5,3mm", "length", count=2, require_unit=True)
+    with pytest.raises(UnitError, match=r"'130' needs a unit .*did you mean 130mm\?"):
+        parse_values("80mm:130", "length", count=2, require_unit=True)
 
 
 # -- the search -----------------------------------------------------------------------------------------

@@ -8,7 +8,7 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from bench.cases import Params, load_case, parse_override
+from bench.cases import Params, apply_overrides, load_case
 from bench.cli.options import verbosity
 from bench.errors import ParameterError
 from bench.outputs import check_output, json_dumps, write_atomic
@@ -22,14 +22,12 @@ __all__ = ["check_plot_path", "echo", "echo_json", "format_table", "load_params"
 def load_params(case: str, overrides: Sequence[str]) -> Params:
     """Load ``--case`` and apply the ``--set`` overrides (the last of a repeated key wins).
 
-    ``k_a`` and the rods stay tied by Eq. (26), as in ``bench design`` and ``bench sweep``: setting
-    ``k_a`` re-derives the rod length (so the rod stress is that of the rods giving the stiffness),
-    setting a rod key re-derives ``k_a`` (:func:`bench.design.apply_design`).
+    Values take units (``rod_length=100mm``) or are SI. ``k_a`` and the rods stay tied by Eq. (26), as
+    in ``bench design`` and ``bench sweep``: setting ``k_a`` re-derives the rod length (so the rod
+    stress is that of the rods giving the stiffness), setting a rod key re-derives ``k_a``
+    (:func:`bench.cases.apply_overrides`).
     """
-    from bench.design import apply_design
-
-    values = dict(parse_override(text) for text in overrides)
-    return apply_design(load_case(case), values)
+    return apply_overrides(load_case(case), overrides)
 
 
 def echo(text: str = "", *, level: int = 0) -> None:

@@ -5,9 +5,9 @@ rods collapsed because its rods yielded, the slightly mistuned 95 mm one worked,
 absorber must be improved regarding geometry of the elastic elements and damping". This package holds
 
 * :mod:`~bench.design.rods`: Eqs. (25)-(26) both ways, the rod length that tunes the ring to a frequency,
-  and the frequency of a rod set (:func:`tuning_rod_length`, :func:`rod_set_frequency_hz`);
-  :func:`apply_design` keeps ``k_a`` and the rods consistent (``k_a = n_rods * 12 E I / l^3``) whenever
-  either changes;
+  and the frequency of a rod set (:func:`tuning_rod_length`, :func:`rod_set_frequency_hz`); every
+  candidate is a :meth:`bench.cases.Params.with_overrides` of the case, which keeps ``k_a`` and the rods
+  consistent (``k_a = n_rods * 12 E I / l^3``, Eq. 26) whenever either changes;
 * :mod:`~bench.design.evaluation`: :func:`evaluate`, orbit radii at A, B and of the ring, rod stress and
   the reductions against a reference machine (the mistuned one, at the same unbalance and spin) for many
   parameter points at once: the linear response in one batched solve, or the nonlinear periodic steady
@@ -30,7 +30,7 @@ from bench.design.evaluation import STATUS_FAILED as STATUS_FAILED
 from bench.design.evaluation import STATUS_OK as STATUS_OK
 from bench.design.evaluation import STATUS_UNSTABLE as STATUS_UNSTABLE
 from bench.design.evaluation import Evaluation, evaluate
-from bench.design.rods import ROD_GEOMETRY_KEYS, apply_design, rod_set_frequency_hz, tuning_rod_length
+from bench.design.rods import ROD_GEOMETRY_KEYS, rod_set_frequency_hz, tuning_rod_length
 from bench.design.search import (
     DEFAULT_SAFETY_FACTOR,
     PAPER_WINDOW_HZ,
@@ -53,7 +53,6 @@ __all__ = [
     "DesignMetrics",
     "DesignSpace",
     "Evaluation",
-    "apply_design",
     "design_absorber",
     "evaluate",
     "parse_values",

@@ -25,7 +25,6 @@ from numpy.typing import NDArray
 
 from bench.cases import Params
 from bench.design.evaluation import STATUS_OK, Evaluation, evaluate
-from bench.design.rods import apply_design
 from bench.design.space import DesignSpace
 from bench.errors import ParameterError, SimulationError
 from bench.model.absorber import DEFAULT_YIELD, absorber_frequency_hz
@@ -272,7 +271,7 @@ def design_absorber(
     base = params.with_overrides(m_D=unbalance)
     allowable = yield_strength / safety_factor
     values = space.candidates()
-    points = [apply_design(base, v) for v in values]
+    points = [base.with_overrides(**v) for v in values]
     e = evaluate(points, reference=reference, formulation=formulation)
     ok = e.status == STATUS_OK
     feasible = ok & (e.rod_stress <= allowable)

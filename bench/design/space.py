@@ -3,7 +3,7 @@
 * :func:`parse_values`: one value, a comma list or a range ``START:STOP[:COUNT]``, with units (also the
   values of a sweep axis, :func:`bench.sweep.parse_vary`);
 * :class:`DesignSpace`: the allowed rod lengths, diameters, rod counts, ring masses and dampings, and
-  every combination of them as override values for :func:`bench.design.apply_design`.
+  every combination of them as override values for :meth:`bench.cases.Params.with_overrides`.
 """
 
 from __future__ import annotations
@@ -22,7 +22,9 @@ from bench.units import Kind, parse_quantity
 __all__ = ["DesignSpace", "parse_values"]
 
 
-def parse_values(text: str, kind: Kind, *, count: int, integer: bool = False) -> tuple[float, ...]:
+def parse_values(
+    text: str, kind: Kind, *, count: int, integer: bool = False, require_unit: bool = False
+) -> tuple[float, ...]:
     """Parse a value set: one value, a comma list, or a range ``START:STOP[:COUNT]`` (units allowed).
 
     Parameters
@@ -35,6 +37,9 @@ def parse_values(text: str, kind: Kind, *, count: int, integer: bool = False) ->
         Number of points of a range given without ``COUNT``.
     integer : bool
         Values must be whole numbers (rod counts); a range then steps by one.
+    require_unit : bool
+        Refuse bare numbers where ``kind`` needs a unit (see :func:`bench.units.parse_quantity`);
+        default False: a bare number is SI.
 
     Returns
     -------
@@ -44,7 +49,7 @@ def parse_values(text: str, kind: Kind, *, count: int, integer: bool = False) ->
     Raises
     ------
     UnitError
-        If a value does not parse.
+        If a value does not parse, or (``require_unit``) is a bare number of a kind that needs a unit.
     ParameterError
         If a range is empty or a count is not an integer >= 2, or an integer value is not whole.
 
@@ -59,9 +64,10 @@ def parse_values(text: str, kind: Kind, *, count: int, integer: bool = False) ->
     """
     parts = [part.strip() for part in text.split(":")]
     if len(parts) == 1:
-        values = tuple(parse_quantity(item.strip(), kind) for item in text.split(","))
+        values = tuple(parse_quantity(item, kind, require_unit=require_unit) for item in text.split(","))
     elif len(parts) in (2, 3):
-        start, stop = parse_quantity(parts[0], kind), parse_quantity(parts[1], kind)
+        start = parse_quantity(parts[0], kind, require_unit=require_unit)
+        stop = parse_quantity(parts[1], kind, require_unit=require_unit)
         if not start < stop:
             raise ParameterError(f"bad range {text!r}: START must be less than STOP")
         if integer and len(parts) == 2:

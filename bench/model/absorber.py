@@ -2,7 +2,9 @@
 
 Each of the ``n_rods`` steel rods is a clamped-clamped (guided) Euler-Bernoulli beam whose free end moves
 with the ring: stiffness ``12 E I / l^3`` (Eq. 26) and, for a tip deflection ``delta``, end moment
-``6 E I delta / l^2`` and peak bending stress ``sigma = 3 E d delta / l^2``. The ring whirls with the
+``6 E I delta / l^2`` and peak bending stress ``sigma = 3 E d delta / l^2``. Eq. (26) and the tie of ``k_a``
+to the rods are owned by :mod:`bench.cases` (floor 2); :func:`rod_stiffness`, :func:`rod_length` and
+:func:`rod_second_moment` are imported from there and re-exported here. The ring whirls with the
 basket, so a forward circular relative orbit is a *static* deflection in the basket's frame: the rods
 yield (as the 105 mm set did, Fig. 10) rather than fatigue, and the check is against the yield strength.
 
@@ -20,45 +22,23 @@ from typing import Any, TypeVar
 
 from numpy.typing import NDArray
 
-from bench.cases import Params
+from bench.cases import Params, rod_length, rod_second_moment, rod_stiffness
 from bench.errors import ParameterError
+
+__all__ = [
+    "DEFAULT_YIELD",
+    "RodStress",
+    "absorber_frequency_hz",
+    "rod_bending_stress",
+    "rod_length",
+    "rod_second_moment",
+    "rod_stiffness",
+    "rod_stress",
+    "tuning_stiffness",
+]
 
 #: default yield strength of the rod wire [Pa]; see docs/model.md (assumed spring-steel wire)
 DEFAULT_YIELD = 1.5e9
-
-
-def rod_second_moment(diameter: float) -> float:
-    """Area moment of inertia of a round rod, ``pi d^4 / 64`` [m^4]; ``diameter`` [m]."""
-    return math.pi * diameter**4 / 64.0
-
-
-def rod_stiffness(E: float, diameter: float, length: float) -> float:
-    """Lateral stiffness of one clamped-clamped rod, ``12 E I / l^3`` [N/m] (Eq. 26).
-
-    Parameters
-    ----------
-    E : float
-        Young modulus [Pa].
-    diameter, length : float
-        Rod diameter and free length between ring and basket top [m].
-
-    Examples
-    --------
-    >>> round(rod_stiffness(210e9, 2.5e-3, 0.095), 1)  # the paper's 5,635.8 N/m
-    5635.9
-    """
-    return 12.0 * E * rod_second_moment(diameter) / length**3  # Eq. (26)
-
-
-def rod_length(E: float, diameter: float, stiffness: float) -> float:
-    """Rod length giving a per-rod stiffness, ``l = (12 E I / k_eq)^(1/3)`` [m] (Eq. 26 inverted).
-
-    Examples
-    --------
-    >>> round(rod_length(210e9, 2.5e-3, 4169.9) * 1e3, 1)  # the paper's 105 mm
-    105.0
-    """
-    return (12.0 * E * rod_second_moment(diameter) / stiffness) ** (1.0 / 3.0)  # Eq. (26)
 
 
 def tuning_stiffness(m_a: float, frequency_hz: float) -> float:

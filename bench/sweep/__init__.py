@@ -2,10 +2,10 @@
 
 A sweep (:class:`SweepSpec`) is a case, one or more axes ``KEY = values`` over any
 :data:`bench.cases.PARAMETER_KEYS` and the evaluation settings. Point ``i`` is the ``i``-th combination in
-C order (the last axis varies fastest); ``k_a`` and the rods stay tied by Eq. (26) as in
-:func:`bench.design.apply_design`. Each point gives one row (:data:`COLUMNS`): the varied parameters,
-``k_a`` and ``rod_length``, the orbit radii at A and B [m], the ring's radius, the rod stress, the reductions
-against the mistuned machine at the same unbalance and spin, and a status.
+C order (the last axis varies fastest); ``k_a`` and the rods stay tied by Eq. (26), as in every override
+(:meth:`bench.cases.Params.with_overrides`). Each point gives one row (:data:`COLUMNS`): the varied
+parameters, ``k_a`` and ``rod_length``, the orbit radii at A and B [m], the ring's radius, the rod stress,
+the reductions against the mistuned machine at the same unbalance and spin, and a status.
 
 The grid is cut into chunks of contiguous points; a chunk is one task (in-process, or on Dask workers via
 :func:`evaluate_chunk`), so that the per-task overhead stays small. With an output file every finished chunk

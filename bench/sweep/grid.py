@@ -2,8 +2,8 @@
 
 A :class:`SweepSpec` is a case, one or more axes ``KEY = values`` (:func:`parse_vary`) over any
 :data:`bench.cases.PARAMETER_KEYS` and the evaluation settings. Point ``i`` is the ``i``-th combination in
-C order (the last axis varies fastest); ``k_a`` and the rods stay tied by Eq. (26) as in
-:func:`bench.design.apply_design`. The grid is cut into chunks of contiguous points, and
+C order (the last axis varies fastest); ``k_a`` and the rods stay tied by Eq. (26), as in every
+override (:meth:`bench.cases.Params.with_overrides`). The grid is cut into chunks of contiguous points, and
 :func:`evaluate_chunk` turns one chunk into columns: ``point``, the varied keys, then :data:`COLUMNS`.
 
 References
@@ -21,12 +21,11 @@ from typing import Any, Final
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.cases import PARAMETER_KEYS, UNITS, Params, load_case
-from bench.design import apply_design, evaluate, parse_values
+from bench.cases import KINDS, PARAMETER_KEYS, Params, load_case
+from bench.design import evaluate, parse_values
 from bench.errors import BenchError, ParameterError
 from bench.model.absorber import DEFAULT_YIELD
 from bench.model.eom import Formulation, check_formulation
-from bench.units import SI_UNITS, Kind
 
 __all__ = ["COLUMNS", "SweepSpec", "default_spec", "evaluate_chunk", "parse_vary"]
 
@@ -44,19 +43,14 @@ COLUMNS: Final = (
     "reduction_B",
     "status",
 )
-#: output formats by file suffix
-_KIND_OF_UNIT: Final[dict[str, Kind]] = {
-    unit: kind  # type: ignore[misc]
-    for kind, unit in SI_UNITS.items()
-    if kind in ("mass", "length", "frequency", "stress", "stiffness", "damping")
-}
 
 
 def parse_vary(text: str, *, count: int = 11) -> tuple[str, tuple[float, ...]]:
     """Parse one ``--vary KEY=START:STOP:COUNT`` (or ``KEY=V1,V2,...``) axis.
 
-    Values take the unit of the key's kind (``rod_length=90mm:110mm:21``, ``m_D=250g,500g``); keys
-    without one (``I_P``, ``k_t``, ...) take plain SI numbers.
+    Values take a unit of the key's kind (:data:`bench.cases.KINDS`: ``rod_length=90mm:110mm:21``,
+    ``m_D=250g,500g``) or are plain SI numbers (``k_a=30000:60000:200``); ``I_P``, ``k_t``, ``d_t`` have
+    only their SI spelling.
 
     Raises
     ------
@@ -80,9 +74,8 @@ def parse_vary(text: str, *, count: int = 11) -> tuple[str, tuple[float, ...]]:
         raise ParameterError(
             f"bad --vary {text!r}: unknown key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}"
         )
-    kind: Kind = _KIND_OF_UNIT.get(UNITS[key], "dimensionless")
     try:
-        values = parse_values(raw, kind, count=count, integer=key == "n_rods")
+        values = parse_values(raw, KINDS[key], count=count, integer=key == "n_rods")
     except BenchError as err:
         raise ParameterError(f"bad --vary {text!r}: {err}") from err
     return key, values
@@ -118,7 +111,7 @@ class SweepSpec:
             raise ParameterError(f"sweep keys repeat: {', '.join(keys)}")
         if "k_a" in keys and "rod_length" in keys:
             raise ParameterError("vary k_a or rod_length, not both: Eq. 26 ties them")
-        apply_design(self.params, {key: values[0] for key, values in self.axes})  # validates early
+        self.params.with_overrides(**{key: values[0] for key, values in self.axes})  # validates early
 
     @property
     def keys(self) -> tuple[str, ...]:
@@ -143,7 +136,7 @@ class SweepSpec:
     def point(self, index: int) -> Params:
         """Parameters of grid point ``index`` (k_a and the rods tied by Eq. 26)."""
         where = np.unravel_index(index, self.shape)
-        return apply_design(self.params, {k: v[i] for (k, v), i in zip(self.axes, where, strict=True)})
+        return self.params.with_overrides(**{k: v[i] for (k, v), i in zip(self.axes, where, strict=True)})
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-safe dict; equal dicts mean equal sweeps (the resume check)."""
