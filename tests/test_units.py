@@ -1,11 +1,25 @@
 """Tests of bench.units: quantity and range parsing at the edges."""
 
 import math
+import re
 
 import pytest
 
 from bench.errors import BenchError, UnitError
-from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity, parse_range
+from bench.units import (
+    ACCELERATION_UNITS,
+    BARE_UNITS,
+    COLUMN_ACCELERATION_UNITS,
+    COLUMN_UNITS,
+    G_N,
+    SI_UNITS,
+    UNIT_FACTORS,
+    UNIT_LABELS,
+    VOLTAGE_UNITS,
+    Kind,
+    parse_quantity,
+    parse_range,
+)
 
 
 @pytest.mark.parametrize(
@@ -127,3 +141,60 @@ def test_parse_range(text: str, kind: Kind, expected: tuple[float, float, int]) 
 def test_parse_range_rejects(text: str, match: str) -> None:
     with pytest.raises(UnitError, match=match):
         parse_range(text, "frequency")
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "expected"),
+    [
+        ("13", "frequency", 13.0),  # Hz is obvious for speeds and frequencies
+        ("8", "dimensionless", 8.0),
+        ("0", "time", 0.0),  # zero needs no unit
+        ("0.0", "mass", 0.0),
+        ("250g", "mass", 0.25),
+        (0.25, "mass", 0.25),  # numbers from code are SI
+    ],
+)
+def test_require_unit_accepts(text: str | float, kind: Kind, expected: float) -> None:
+    assert parse_quantity(text, kind, require_unit=True) == expected
+
+
+@pytest.mark.parametrize(
+    ("text", "kind", "hint"),
+    [
+        ("250", "mass", "250g"),
+        ("0.5", "mass", "0.5kg"),
+        ("95", "length", "95mm"),
+        ("0.25", "length", "0.25m"),
+        ("1.5", "stress", "1.5GPa"),
+        ("250", "stress", "250MPa"),
+        ("3", "time", "3s"),
+        ("2", "voltage", "2V"),
+        ("100", "sensitivity", "100mV/g"),
+        ("10", "noise_density", "10ug/rtHz"),
+        ("40000", "stiffness", "40000N/m"),
+        ("0.6", "inertia", "0.6kg m^2"),
+    ],
+)
+def test_require_unit_refuses_bare_numbers_with_a_hint(text: str, kind: Kind, hint: str) -> None:
+    match = (
+        rf"^'{re.escape(text)}' needs a unit \(a bare number is taken as Hz only for speeds and "
+        rf"frequencies\): did you mean {re.escape(hint)}\?$"
+    )
+    with pytest.raises(UnitError, match=match):
+        parse_quantity(text, kind, require_unit=True)
+
+
+def test_bare_numbers_are_si_by_default() -> None:
+    assert parse_quantity("250", "mass") == 250.0
+    assert set(BARE_UNITS) <= set(SI_UNITS)
+
+
+def test_sample_and_label_tables() -> None:
+    """The unit tables the importer and calibration use, owned here (gravity once)."""
+    assert ACCELERATION_UNITS["g"] == G_N == 9.80665
+    assert ACCELERATION_UNITS["m/s2"] == ACCELERATION_UNITS["m/s^2"] == 1.0
+    assert VOLTAGE_UNITS["\u00b5V"] == VOLTAGE_UNITS["\u03bcV"] == VOLTAGE_UNITS["uV"] == 1e-6
+    assert set(UNIT_LABELS.values()) <= {*COLUMN_UNITS, ""}
+    assert set(COLUMN_ACCELERATION_UNITS) < set(COLUMN_UNITS)
+    assert all(unit in ACCELERATION_UNITS for unit in COLUMN_ACCELERATION_UNITS)
+    assert all(label == label.lower() for label in UNIT_LABELS)

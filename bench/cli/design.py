@@ -37,15 +37,22 @@ RANGE_COUNTS = {"rod_length": 501, "rod_diameter": 5, "m_a": 5, "d_a": 20}
 
 
 class Values(click.ParamType):
-    """One value, a comma list or ``START:STOP[:COUNT]`` (:func:`bench.design.parse_values`)."""
+    """One value, a comma list or ``START:STOP[:COUNT]`` (:func:`bench.design.parse_values`).
+
+    Values need their unit as for :class:`~bench.cli.options.Quantity` (a bare number is refused with a
+    hint, except counts and zero), unless ``bare_si=True``.
+    """
 
     name = "values"
 
-    def __init__(self, kind: Kind, *, count: int, integer: bool = False, positive: bool = True) -> None:
+    def __init__(
+        self, kind: Kind, *, count: int, integer: bool = False, positive: bool = True, bare_si: bool = False
+    ) -> None:
         self.kind: Kind = kind
         self.count = count
         self.integer = integer
         self.positive = positive
+        self.bare_si = bare_si
 
     def convert(
         self, value: Any, param: click.Parameter | None, ctx: click.Context | None
@@ -54,7 +61,9 @@ class Values(click.ParamType):
         if isinstance(value, tuple):
             return value
         try:
-            values = parse_values(str(value), self.kind, count=self.count, integer=self.integer)
+            values = parse_values(
+                str(value), self.kind, count=self.count, integer=self.integer, require_unit=not self.bare_si
+            )
         except BenchError as err:
             self.fail(str(err), param, ctx)
         low = min(values)
@@ -137,7 +146,7 @@ class Values(click.ParamType):
 @click.option(
     "--damping",
     "dampings",
-    type=Values("damping", count=RANGE_COUNTS["d_a"], positive=False),
+    type=Values("damping", count=RANGE_COUNTS["d_a"], positive=False, bare_si=True),
     default=None,
     metavar="VALUES",
     help=f"Absorber damping d_a [N s/m], e.g. 10 or 5:200 (COUNT default {RANGE_COUNTS['d_a']}).",

@@ -1,6 +1,10 @@
 """Options shared by the commands, defined once: ``--case``, ``--set``, ``--unbalance``,
 ``--formulation``, ``--json``, ``--overwrite``, ``-v/-q``; and the click types that parse quantities
 with units ("250g", "13Hz", "1.5GPa") and ranges ("0.1Hz:30Hz:300") at the edge.
+
+A quantity option needs its unit: a bare number is accepted only for speeds and frequencies (Hz), for
+zero, and where an option's help says it is SI (``--damping``; ``--set`` and ``--vary`` values);
+otherwise it is refused with a hint (``--unbalance 250``: "did you mean 250g?").
 """
 
 from collections.abc import Callable
@@ -35,20 +39,26 @@ _VERBOSITY_KEY = "bench.verbosity"
 
 
 class Quantity(click.ParamType):
-    """A quantity with an optional unit, converted to SI by :func:`bench.units.parse_quantity`."""
+    """A quantity with its unit, converted to SI by :func:`bench.units.parse_quantity`.
+
+    A bare number is refused with a hint unless the kind's unit is obvious (Hz for frequencies,
+    :data:`bench.units.BARE_UNITS`) or the number is zero; ``bare_si=True`` accepts it as SI (say so in
+    the option's help).
+    """
 
     name = "quantity"
 
-    def __init__(self, kind: Kind, *, positive: bool = False) -> None:
+    def __init__(self, kind: Kind, *, positive: bool = False, bare_si: bool = False) -> None:
         self.kind: Kind = kind
         self.positive = positive
+        self.bare_si = bare_si
 
     def convert(self, value: Any, param: click.Parameter | None, ctx: click.Context | None) -> float:
-        """Parse ``value``; a bad one fails with the accepted units listed."""
+        """Parse ``value``; a bad one fails with the accepted units listed, a bare one with a hint."""
         if isinstance(value, float):
             return value
         try:
-            number = parse_quantity(value, self.kind)
+            number = parse_quantity(value, self.kind, require_unit=not self.bare_si)
         except UnitError as err:
             self.fail(str(err), param, ctx)
         if self.positive and not number > 0:
@@ -92,7 +102,8 @@ set_option = click.option(
     "overrides",
     multiple=True,
     metavar="KEY=VALUE",
-    help="Override a case parameter, plain SI number (repeatable), e.g. --set k_a=40000.",
+    help="Override a case parameter (repeatable): a unit of the key's kind or a plain SI number, e.g. "
+    "--set rod_length=100mm, --set k_a=40kN/m, --set spin_hz=780rpm. k_a and the rods stay tied by Eq. 26.",
 )
 unbalance_option = click.option(
     "--unbalance",

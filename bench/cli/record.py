@@ -17,7 +17,7 @@ from bench.cli.options import (
     unbalance_option,
     verbosity_option,
 )
-from bench.errors import ParameterError
+from bench.errors import ParameterError, UnitError
 
 
 def _range(text: str) -> float | None:
@@ -26,7 +26,11 @@ def _range(text: str) -> float | None:
 
     if text.strip() == "auto":
         return None
-    return check_range(parse_quantity(text, "voltage"))
+    try:
+        volts = parse_quantity(text, "voltage", require_unit=True)
+    except UnitError as err:
+        raise UnitError(f"invalid --range: {err}") from err
+    return check_range(volts)
 
 
 @click.command("record")
