@@ -26,3 +26,8 @@ demo: $(STAMP)
 clean:
 	rm -rf $(VENV) build dist *.egg-info .mypy_cache .ruff_cache .pytest_cache demo reproduction
 	find . -name __pycache__ -type d -prune -exec rm -rf {} +
+
+# Regenerate the golden values (tests/golden/*.json, see tools/golden.py); review the diff before committing.
+.PHONY: golden
+golden: $(STAMP)
+	$(BIN)/python -m tools.golden --write
