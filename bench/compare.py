@@ -132,7 +132,7 @@ class Comparison:
         return out
 
 
-def summarize(orbits: Orbits, record: Record, label: str) -> RunSummary:
+def describe_run(orbits: Orbits, record: Record, label: str) -> RunSummary:
     """The facts of one processed run that the comparison uses."""
     unbalance = record.metadata.get("unbalance_kg")
     if unbalance is None and isinstance(record.metadata.get("import"), Mapping):
@@ -210,8 +210,8 @@ def compare_runs(
         If the runs' 1X speeds differ by more than ``speed_tolerance`` (unless ``force``), or they share
         no plane.
     """
-    base = summarize(*baseline)
-    cand = summarize(*candidate)
+    base = describe_run(*baseline)
+    cand = describe_run(*candidate)
     rel = abs(cand.speed_hz - base.speed_hz) / base.speed_hz
     warnings = _differences(base, cand, baseline[1], candidate[1])
     if rel > speed_tolerance:

@@ -141,7 +141,7 @@ def _row(values: Mapping[str, Any], key: str, bench: Any, note: str = "", errata
     return row
 
 
-def summarize(
+def paper_comparison(
     runs: Mapping[tuple[str, float], Run],
     comparisons: Mapping[float, Comparison],
     values: Mapping[str, Any],
@@ -363,7 +363,7 @@ def reproduce(
     tick("compared tuned against mistuned")
     written = [run.path for run in runs.values()]
     written += _figures(out, runs, yield_strength, overwrite=overwrite, tick=tick)
-    summary = summarize(runs, comparisons, values, yield_strength=yield_strength)
+    summary = paper_comparison(runs, comparisons, values, yield_strength=yield_strength)
     written.append(write_text_atomic(out / "summary.json", json_dumps(summary), overwrite=overwrite))
     written.append(write_text_atomic(out / "summary.md", summary_markdown(summary), overwrite=overwrite))
     tick("wrote summary.md and summary.json")

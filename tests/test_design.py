@@ -20,8 +20,8 @@ from bench.design import (
 from bench.design import evaluation as evaluation_module
 from bench.errors import ParameterError, SimulationError, UnitError
 from bench.model.absorber import DEFAULT_YIELD, rod_stiffness, tuning_stiffness
+from bench.operating import operating_point
 from bench.plots.design import plot_design
-from bench.summary import operating_point
 
 matplotlib.use("Agg")
 

@@ -71,15 +71,14 @@ from bench.design import DesignSpace, design_absorber, parse_values
 from bench.model.absorber import DEFAULT_YIELD
 from bench.model.eom import FORMULATIONS, Formulation
 from bench.model.response import campbell, landmarks, unbalance_response
+from bench.operating import nonlinear_check, operating_point
 from bench.outputs import json_dumps, jsonable
 from bench.reproduce import CASES as REPRODUCE_CASES
 from bench.reproduce import UNBALANCES_KG as REPRODUCE_UNBALANCES_KG
-from bench.reproduce import Run, load_paper_values
-from bench.reproduce import summarize as reproduction_summary
+from bench.reproduce import Run, load_paper_values, paper_comparison
 from bench.signal.orbits import Orbits
 from bench.signal.pipeline import record_orbits
 from bench.simulate import default_output_name, simulate_record
-from bench.summary import nonlinear_check, operating_point
 
 # --------------------------------------------------------------------------------------------------------
 
@@ -222,7 +221,7 @@ def _reproduce() -> dict[str, Any]:
         return r.orbits, r.record, r.path.name
 
     comparisons = {m: compare_runs(run("mistuned", m), run("tuned", m)) for m in REPRODUCE_UNBALANCES_KG}
-    summary = reproduction_summary(runs, comparisons, load_paper_values(), yield_strength=DEFAULT_YIELD)
+    summary = paper_comparison(runs, comparisons, load_paper_values(), yield_strength=DEFAULT_YIELD)
     summary.pop("bench_version")
     return summary
 

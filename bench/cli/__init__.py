@@ -46,7 +46,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "Parameter grids, linear or nonlinear, in-process or on Dask, resumable.",
     ),
     "import": (
-        "bench.cli.imports",
+        "bench.cli.import_cmd",
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),

@@ -24,7 +24,7 @@ from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import Formulation, absorber_values
 from bench.model.linear import check_stability
 from bench.model.response import DEFAULT_SWEEP, Landmarks, campbell, landmarks, unbalance_response
-from bench.summary import NonlinearCheck, OperatingPoint, nonlinear_check, operating_point
+from bench.operating import NonlinearCheck, OperatingPoint, nonlinear_check, operating_point
 
 #: spins of the Campbell data behind the critical speeds (at most)
 CAMPBELL_POINTS = 600

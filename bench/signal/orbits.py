@@ -183,7 +183,7 @@ class WhirlThresholds:
 
     #: top/bottom forward phases further apart than this [deg] are ``bi-conical`` (opposite phase)
     opposite_phase_deg: float = 90.0
-    #: sizes within this fraction of the larger are ``cylindrical`` [-] (``bench.summary`` uses 5 %)
+    #: sizes within this fraction of the larger are ``cylindrical`` [-] (``bench.operating`` uses the default)
     cylindrical_tolerance: float = 0.05
 
     def __post_init__(self) -> None:

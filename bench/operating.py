@@ -1,4 +1,4 @@
-"""Operating-point summary of a case: orbit sizes, phases, whirl mode, rod stress, linear vs nonlinear.
+"""Operating point of a case: orbit sizes, phases, whirl mode, rod stress, linear vs nonlinear.
 
 What the paper reads off its figures at the operating spin (13 Hz): the orbit radius at the bottom
 (A) and top (B) planes of the basket and of the absorber ring for the case's unbalance, the phase
