@@ -1,8 +1,8 @@
 """One entry point for every file the analysis commands accept: a bench record or a lab export.
 
 ``open_input`` returns a :class:`~bench.records.Record` for a bench HDF5 record; other files are lab
-exports, read by :mod:`bench.replay` when it is present (the replay issue), with an optional channel
-map naming which column is which sensor.
+exports, read by :mod:`bench.replay` (imported only then), with an optional channel map naming which
+column is which sensor.
 """
 
 from __future__ import annotations
@@ -55,11 +55,6 @@ def open_input(
         raise InputFormatError(f"{path}: no such file")
     if fmt is None and is_hdf5(path):
         return read_record(path)
-    try:
-        from bench.replay import import_file  # type: ignore[import-not-found,unused-ignore]
-    except ImportError:
-        raise InputFormatError(
-            f"{path}: not a bench record (HDF5), and lab-export import is not available"
-        ) from None
-    record: Record = import_file(path, channel_map=channels, fmt=fmt, rate=rate)
-    return record
+    from bench.replay import import_file
+
+    return import_file(path, channel_map=channels, fmt=fmt, rate=rate)

@@ -24,7 +24,7 @@ from bench.model.eom import Formulation
 from bench.model.linear import output_rows, output_rows_y
 from bench.model.response import unbalance_response
 from bench.model.steady import SteadyState, periodic_steady_state
-from bench.signal.orbits import ellipse, whirl_mode
+from bench.signal.orbits import ellipse, whirl_mode, wrap_deg
 
 __all__ = [
     "NonlinearCheck",
@@ -58,12 +58,6 @@ class PointOrbit:
             "phase_deg": self.phase_deg,
             "whirl": self.whirl,
         }
-
-
-def _wrap_deg(angle: float) -> float:
-    """Wrap an angle to (-180, 180] [deg]."""
-    wrapped = (angle + 180.0) % 360.0 - 180.0
-    return 180.0 if wrapped == -180.0 else wrapped
 
 
 @dataclass(frozen=True)
@@ -128,7 +122,7 @@ def operating_point(
             point=name,
             amplitude=float(response.amplitude(name)[0]),
             radius=float(response.amplitude(name)[0]) * unbalance,
-            phase_deg=_wrap_deg(float(response.phase_deg(name)[0])),
+            phase_deg=wrap_deg(float(response.phase_deg(name)[0])),
             whirl=str(response.whirl(name)[0]),
         )
         for name in response.points

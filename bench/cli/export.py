@@ -4,12 +4,14 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
+from typing import get_args
 
 import click
 
 from bench.cli.helpers import echo, echo_json
 from bench.cli.options import json_option, overwrite_option, verbosity, verbosity_option
 from bench.outputs import check_output
+from bench.replay.writers import ExportFormat
 
 #: rows above which a progress bar is shown (about 8 MB of text for four channels)
 PROGRESS_ROWS = 100_000
@@ -20,7 +22,7 @@ PROGRESS_ROWS = 100_000
 @click.option(
     "--format",
     "fmt",
-    type=click.Choice(["csv", "lvm"]),
+    type=click.Choice(get_args(ExportFormat)),
     required=True,
     help="csv: time + one column per channel; lvm: LabVIEW Measurement File.",
 )
@@ -35,7 +37,9 @@ PROGRESS_ROWS = 100_000
 @overwrite_option
 @json_option
 @verbosity_option
-def export_command(record_path: str, fmt: str, output: str | None, overwrite: bool, as_json: bool) -> None:
+def export_command(
+    record_path: str, fmt: ExportFormat, output: str | None, overwrite: bool, as_json: bool
+) -> None:
     """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision."""
     from bench.inputs import open_input
     from bench.replay.timeaxis import analyse_time, print_resolution
@@ -64,9 +68,9 @@ def export_command(record_path: str, fmt: str, output: str | None, overwrite: bo
             def progress(done: int, total: int) -> None:
                 bar.update(done - bar.pos)
 
-            export_record(record, target, fmt=fmt, overwrite=overwrite, progress=progress)  # type: ignore[arg-type]
+            export_record(record, target, fmt=fmt, overwrite=overwrite, progress=progress)
     else:
-        export_record(record, target, fmt=fmt, overwrite=overwrite)  # type: ignore[arg-type]
+        export_record(record, target, fmt=fmt, overwrite=overwrite)
     if as_json:
         echo_json(
             {

@@ -11,20 +11,10 @@ import click
 from bench.cli.helpers import echo, echo_json, format_table
 from bench.cli.options import Quantity, json_option, overwrite_option, verbosity, verbosity_option
 from bench.outputs import check_output
+from bench.replay.detect import FORMATS
 
 #: files this large get a progress bar (they are read in chunks: bench.replay.text.STREAM_BYTES)
 PROGRESS_BYTES = 8 * 1024 * 1024
-
-#: format names for --format (kept here so that `bench import --help` does not import the readers)
-FORMAT_NAMES = (
-    "lvm",
-    "lvm-noheader",
-    "signalexpress-csv",
-    "signalexpress-text",
-    "nicsv",
-    "delimited",
-    "tdms",
-)
 
 
 @click.command("import")
@@ -45,7 +35,7 @@ FORMAT_NAMES = (
     metavar="MAP.toml",
     help="Channel map: which column is which sensor, sensitivities, plane heights.",
 )
-@click.option("--format", "fmt", type=click.Choice(FORMAT_NAMES), default=None, help="Skip detection.")
+@click.option("--format", "fmt", type=click.Choice(list(FORMATS)), default=None, help="Skip detection.")
 @click.option(
     "--rate",
     type=Quantity("frequency", positive=True),

@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 from pathlib import Path
-from typing import Any
+from typing import Any, get_args
 
 import click
 
@@ -17,6 +17,7 @@ from bench.cli.options import (
     verbosity_option,
 )
 from bench.outputs import check_output, write_atomic
+from bench.signal.integrate import Method
 
 CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
 
@@ -31,7 +32,7 @@ CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
 )
 @click.option(
     "--method",
-    type=click.Choice(["frequency", "time"]),
+    type=click.Choice(get_args(Method)),
     default="frequency",
     show_default=True,
     help="Double integration: omega arithmetic, or cumulative trapezoids with a high-pass per stage.",
@@ -65,7 +66,7 @@ CSV_COLUMNS = ("time_s", "bottom_x_mm", "bottom_y_mm", "top_x_mm", "top_y_mm")
 def orbits_command(
     input_path: str,
     highpass: float | None,
-    method: str,
+    method: Method,
     speed: float | None,
     channel_map: str | None,
     fmt: str | None,
@@ -90,7 +91,7 @@ def orbits_command(
     record = open_input(input_path, channels=channel_map, fmt=fmt)
     orbits = record_orbits(
         record,
-        method=method,  # type: ignore[arg-type]
+        method=method,
         highpass=highpass,
         speed=speed,
         correct_tilt=not no_tilt,

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, get_args
 
 import click
 
@@ -17,6 +17,7 @@ from bench.cli.options import (
     unbalance_option,
     verbosity_option,
 )
+from bench.daq.usb6009 import MuxMode
 from bench.errors import ParameterError
 
 
@@ -96,7 +97,7 @@ def _range(text: str) -> float | None:
 )
 @click.option(
     "--mux",
-    type=click.Choice(["burst", "round-robin"]),
+    type=click.Choice(get_args(MuxMode)),
     default="burst",
     show_default=True,
     help="Multiplexer timing between channels.",
@@ -144,7 +145,7 @@ def record_command(
     filter_text: str,
     sensitivity: float,
     iepe_tau: float,
-    mux: Any,
+    mux: MuxMode,
     transverse: float,
     gain_tolerance: float,
     phase_tolerance: float,

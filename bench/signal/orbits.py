@@ -171,8 +171,14 @@ def peak_to_peak(x: NDArray) -> float:
     return float(np.max(x) - np.min(x))
 
 
-def _wrap(angle_deg: float) -> float:
-    """Wrap to (-180, 180] [deg]."""
+def wrap_deg(angle_deg: float) -> float:
+    """Wrap an angle to (-180, 180] [deg].
+
+    Examples
+    --------
+    >>> wrap_deg(190.0), wrap_deg(-180.0), wrap_deg(540.0)
+    (-170.0, 180.0, 180.0)
+    """
     w = (angle_deg + 180.0) % 360.0 - 180.0
     return 180.0 if w == -180.0 else float(w)
 
@@ -225,7 +231,7 @@ def whirl_mode(bottom: complex, top: complex, thresholds: WhirlThresholds | None
     th = WhirlThresholds() if thresholds is None else thresholds
     if bottom == 0 or top == 0:
         return "inverse-cone" if abs(top) > abs(bottom) else "upside-cone"
-    if abs(_wrap(float(np.degrees(np.angle(top / bottom))))) > th.opposite_phase_deg:
+    if abs(wrap_deg(float(np.degrees(np.angle(top / bottom))))) > th.opposite_phase_deg:
         return "bi-conical"
     small, large = sorted((abs(bottom), abs(top)))
     if large - small <= th.cylindrical_tolerance * large:

@@ -185,13 +185,6 @@ def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray]
     return columns
 
 
-def _chunks(n_points: int, chunk_size: int) -> list[tuple[int, int, int]]:
-    return [
-        (i, start, min(start + chunk_size, n_points))
-        for i, start in enumerate(range(0, n_points, chunk_size))
-    ]
-
-
 def default_spec(case: str = "tuned", **axes: Sequence[float]) -> SweepSpec:
     """A sweep of a built-in case over ``axes`` (a convenience for scripts and benchmarks).
 

@@ -22,15 +22,15 @@ from numpy.typing import NDArray
 
 from bench.errors import BenchError, ParameterError
 from bench.outputs import check_output
-from bench.sweep.grid import SweepSpec, _chunks, evaluate_chunk
+from bench.sweep.grid import SweepSpec, evaluate_chunk
 from bench.sweep.store import (
     OUTPUT_SUFFIXES,
-    _parts_dir,
-    _prepare_parts,
-    _read_part,
-    _table,
-    _write_part,
-    _write_table,
+    build_table,
+    parts_dir,
+    prepare_parts,
+    read_part,
+    write_part,
+    write_table,
 )
 
 if TYPE_CHECKING:
@@ -84,6 +84,14 @@ class SweepResult:
 
 
 Progress = Callable[[int, int], None]
+
+
+def _chunks(n_points: int, chunk_size: int) -> list[tuple[int, int, int]]:
+    """``(index, start, stop)`` of every chunk of ``chunk_size`` points (the last may be shorter)."""
+    return [
+        (i, start, min(start + chunk_size, n_points))
+        for i, start in enumerate(range(0, n_points, chunk_size))
+    ]
 
 
 def _backend_for(workers: int | None, scheduler: str | None, n_tasks: int) -> tuple[str, int, str]:
@@ -165,8 +173,8 @@ def run_sweep(
             )
         check_output(out_path, overwrite=overwrite)
         manifest = {"spec": spec.to_dict(), "chunk_size": size, "n_points": spec.n_points}
-        found = _prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
-        parts = {i: _read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
+        found = prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
+        parts = {i: read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
         done = {i: part for i, part in parts.items() if part is not None}  # damaged parts are redone
     elif resume:
         raise ParameterError("--resume needs the output file (-o) of the interrupted sweep")
@@ -181,7 +189,7 @@ def run_sweep(
     def finish(index: int, columns: dict[str, NDArray]) -> None:
         nonlocal count
         if out_path is not None:
-            _write_part(_parts_dir(out_path), index, columns)
+            write_part(parts_dir(out_path), index, columns)
         done[index] = columns
         count += len(columns["point"])
         if progress is not None:
@@ -193,10 +201,10 @@ def run_sweep(
             finish(index, evaluate_chunk(spec, start, stop))
     else:
         backend = _run_dask(spec, todo, finish, n_workers=n_workers, scheduler=scheduler)
-    table = _table(spec, [done[i] for i in sorted(done)])
+    table = build_table(spec, [done[i] for i in sorted(done)])
     if out_path is not None:
-        _write_table(table, out_path, overwrite=overwrite)
-        shutil.rmtree(_parts_dir(out_path), ignore_errors=True)
+        write_table(table, out_path, overwrite=overwrite)
+        shutil.rmtree(parts_dir(out_path), ignore_errors=True)
     return SweepResult(
         spec=spec,
         table=table,

@@ -1,9 +1,9 @@
 """Where a sweep's rows go: chunk parts and their manifest (resume), the result table, writers, reader.
 
 With an output file every finished chunk is written at once, atomically, to
-``<output>.parts/chunk-NNNNNN.npz`` beside a ``manifest.json`` of the sweep (:func:`_prepare_parts` checks
+``<output>.parts/chunk-NNNNNN.npz`` beside a ``manifest.json`` of the sweep (:func:`prepare_parts` checks
 it when a run is resumed and lists the chunks already done); when all are done they are combined into
-one table (:func:`_table`, the spec as JSON in ``attrs``) and written to the output (Parquet, HDF5 or
+one table (:func:`build_table`, the spec as JSON in ``attrs``) and written to the output (Parquet, HDF5 or
 CSV, by suffix, :data:`OUTPUT_SUFFIXES`) atomically. :func:`read_sweep` reads any of the three back;
 :func:`best_rows` picks the best rows of a table.
 """
@@ -31,7 +31,17 @@ from bench.sweep.grid import COLUMNS, SweepSpec
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["OUTPUT_SUFFIXES", "best_rows", "read_sweep"]
+__all__ = [
+    "OUTPUT_SUFFIXES",
+    "best_rows",
+    "build_table",
+    "parts_dir",
+    "prepare_parts",
+    "read_part",
+    "read_sweep",
+    "write_part",
+    "write_table",
+]
 
 #: output formats by file suffix
 OUTPUT_SUFFIXES: Final = {".parquet": "parquet", ".h5": "hdf5", ".hdf5": "hdf5", ".csv": "csv"}
@@ -40,11 +50,30 @@ _MANIFEST = "manifest.json"
 _META_KEY = "bench.sweep"
 
 
-def _parts_dir(output: Path) -> Path:
+def parts_dir(output: Path) -> Path:
+    """The parts directory of the sweep written to ``output``: ``<output>.parts``.
+
+    Examples
+    --------
+    >>> parts_dir(Path("runs/results.parquet")).name
+    'results.parquet.parts'
+    """
     return output.with_name(output.name + ".parts")
 
 
-def _write_part(parts: Path, index: int, columns: Mapping[str, NDArray]) -> None:
+def write_part(parts: Path, index: int, columns: Mapping[str, NDArray]) -> None:
+    """Write finished chunk ``index`` atomically to ``parts/chunk-NNNNNN.npz``.
+
+    Parameters
+    ----------
+    parts : pathlib.Path
+        The parts directory (:func:`parts_dir`).
+    index : int
+        Chunk number, from 0.
+    columns : mapping of str to ndarray
+        The chunk's result columns (:data:`bench.sweep.grid.COLUMNS`, SI units), each of shape (n_rows,).
+    """
+
     def write(tmp: Path) -> None:
         with tmp.open("wb") as fh:
             np.savez(fh, **dict(columns))  # type: ignore[arg-type]
@@ -52,8 +81,19 @@ def _write_part(parts: Path, index: int, columns: Mapping[str, NDArray]) -> None
     write_atomic(parts / f"chunk-{index:06d}.npz", write, overwrite=True)
 
 
-def _read_part(path: Path) -> dict[str, NDArray] | None:
-    """A finished chunk, or None when its file is damaged (cut short by a full disk, say): redo it."""
+def read_part(path: Path) -> dict[str, NDArray] | None:
+    """A finished chunk written by :func:`write_part`, or None when its file is damaged: redo it.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The chunk file (cut short by a full disk, say, it reads as None).
+
+    Returns
+    -------
+    dict of str to ndarray or None
+        The chunk's columns, as written.
+    """
     try:
         with path.open("rb") as fh, np.load(fh, allow_pickle=False) as data:
             return {name: data[name] for name in data.files}
@@ -61,11 +101,34 @@ def _read_part(path: Path) -> dict[str, NDArray] | None:
         return None
 
 
-def _prepare_parts(
+def prepare_parts(
     output: Path, manifest: dict[str, Any], *, resume: bool, overwrite: bool
 ) -> dict[int, Path]:
-    """Create or check ``<output>.parts``; return the finished chunks found there (resume)."""
-    parts = _parts_dir(output)
+    """Create or check ``<output>.parts``; return the finished chunks found there (resume).
+
+    Parameters
+    ----------
+    output : pathlib.Path
+        The sweep's output file.
+    manifest : dict
+        JSON-safe description of the sweep; a resumed run must have the same.
+    resume : bool
+        Continue from the chunks found; otherwise existing parts are refused (or removed with
+        ``overwrite``).
+    overwrite : bool
+        Remove the parts of an earlier, unfinished sweep.
+
+    Returns
+    -------
+    dict of int to pathlib.Path
+        Chunk number -> its file, for the chunks already done (empty for a new sweep).
+
+    Raises
+    ------
+    ParameterError
+        If parts exist and neither ``resume`` nor ``overwrite`` is given, or they belong to another sweep.
+    """
+    parts = parts_dir(output)
     if parts.exists() and not resume:
         if not overwrite:
             raise ParameterError(
@@ -90,7 +153,21 @@ def _prepare_parts(
     return {int(m.group(1)): p for p in parts.iterdir() if (m := _PART.fullmatch(p.name))}
 
 
-def _table(spec: SweepSpec, columns: Sequence[Mapping[str, NDArray]]) -> pd.DataFrame:
+def build_table(spec: SweepSpec, columns: Sequence[Mapping[str, NDArray]]) -> pd.DataFrame:
+    """The result table of a sweep from its chunks' columns, ordered by point, with the spec in ``attrs``.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep (its axes name the parameter columns).
+    columns : sequence of mappings of str to ndarray
+        Every chunk's columns (SI units), in any order.
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per point: ``point``, the axes, :data:`bench.sweep.grid.COLUMNS`.
+    """
     import pandas as pd
 
     names = ["point", *spec.keys, *COLUMNS]
@@ -101,7 +178,23 @@ def _table(spec: SweepSpec, columns: Sequence[Mapping[str, NDArray]]) -> pd.Data
     return table
 
 
-def _write_table(table: pd.DataFrame, path: Path, *, overwrite: bool) -> None:
+def write_table(table: pd.DataFrame, path: Path, *, overwrite: bool) -> None:
+    """Write a table of :func:`build_table` atomically as Parquet, HDF5 or CSV, chosen by ``path``'s suffix.
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        The result table (its ``attrs`` carry the spec, kept in the file).
+    path : pathlib.Path
+        Output file; its suffix is a key of :data:`OUTPUT_SUFFIXES`.
+    overwrite : bool
+        Replace an existing file.
+
+    Raises
+    ------
+    BenchError
+        If Parquet is asked for without pyarrow, or the file cannot be written.
+    """
     fmt = OUTPUT_SUFFIXES[path.suffix.lower()]
     meta = table.attrs[_META_KEY]
     if fmt == "parquet":
