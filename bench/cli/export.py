@@ -9,7 +9,7 @@ from typing import get_args
 import click
 
 from bench.cli.helpers import echo, echo_json
-from bench.cli.options import json_option, overwrite_option, verbosity, verbosity_option
+from bench.cli.options import json_option, output_option, overwrite_option, verbosity, verbosity_option
 from bench.outputs import check_output
 from bench.replay.writers import ExportFormat
 
@@ -26,14 +26,7 @@ PROGRESS_ROWS = 100_000
     required=True,
     help="csv: time + one column per channel; lvm: LabVIEW Measurement File.",
 )
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="FILE",
-    help="File to write [default: RECORD's stem + .csv or .lvm in the current directory].",
-)
+@output_option("File to write [default: RECORD's stem + .csv or .lvm in the current directory].")
 @overwrite_option
 @json_option
 @verbosity_option

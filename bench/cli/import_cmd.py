@@ -9,7 +9,14 @@ from typing import Any
 import click
 
 from bench.cli.helpers import echo, echo_json, format_table
-from bench.cli.options import Quantity, json_option, overwrite_option, verbosity, verbosity_option
+from bench.cli.options import (
+    Quantity,
+    json_option,
+    output_option,
+    overwrite_option,
+    verbosity,
+    verbosity_option,
+)
 from bench.outputs import check_output
 from bench.replay.detect import FORMATS
 
@@ -19,14 +26,7 @@ PROGRESS_BYTES = 8 * 1024 * 1024
 
 @click.command("import")
 @click.argument("input_path", metavar="INPUT", type=click.Path(dir_okay=False))
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="FILE.h5",
-    help="Record to write [default: INPUT's stem + .h5 in the current directory].",
-)
+@output_option("Record to write [default: INPUT's stem + .h5 in the current directory].", metavar="FILE.h5")
 @click.option(
     "--channels",
     "channel_map",

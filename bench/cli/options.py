@@ -183,3 +183,23 @@ def verbosity() -> int:
     """The net verbosity of the current invocation: ``#-v - #-q`` (0 by default)."""
     ctx = click.get_current_context(silent=True)
     return 0 if ctx is None else int(ctx.find_root().meta.get(_VERBOSITY_KEY, 0))
+
+
+def output_option(help_text: str, *, metavar: str | None = "FILE") -> Callable[[F], F]:
+    """``-o/--output``: the file a command writes (never a directory), None when not given.
+
+    Parameters
+    ----------
+    help_text : str
+        The option's help, with the command's default file name.
+    metavar : str or None
+        Shown for the value in ``--help`` (None: click's default for a path).
+    """
+    return click.option(
+        "-o",
+        "--output",
+        type=click.Path(dir_okay=False),
+        default=None,
+        metavar=metavar,
+        help=help_text,
+    )

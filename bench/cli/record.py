@@ -12,6 +12,7 @@ from bench.cli.options import (
     case_option,
     formulation_option,
     json_option,
+    output_option,
     overwrite_option,
     set_option,
     unbalance_option,
@@ -35,13 +36,7 @@ def _range(text: str) -> float | None:
 @set_option
 @unbalance_option
 @formulation_option
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    help="Output record (HDF5); default CASE-UNBALANCE.h5.",
-)
+@output_option("Output record (HDF5); default CASE-UNBALANCE.h5.", metavar=None)
 @click.option(
     "--seed",
     type=click.IntRange(min=0),

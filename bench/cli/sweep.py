@@ -15,6 +15,7 @@ from bench.cli.options import (
     case_option,
     formulation_option,
     json_option,
+    output_option,
     overwrite_option,
     reference_option,
     set_option,
@@ -50,13 +51,8 @@ BEST_ROWS = 3
 @click.option(
     "--nonlinear", is_flag=True, help="Nonlinear periodic steady state instead of the linear response."
 )
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="FILE",
-    help=f"Write the rows to FILE ({', '.join(OUTPUT_SUFFIXES)}); finished chunks are kept in FILE.parts.",
+@output_option(
+    f"Write the rows to FILE ({', '.join(OUTPUT_SUFFIXES)}); finished chunks are kept in FILE.parts."
 )
 @click.option("--resume", is_flag=True, help="Continue an interrupted sweep from FILE.parts.")
 @click.option(
