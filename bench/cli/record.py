@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from typing import Any
+from typing import Any, get_args
 
 import click
 
@@ -12,11 +12,13 @@ from bench.cli.options import (
     case_option,
     formulation_option,
     json_option,
+    output_option,
     overwrite_option,
     set_option,
     unbalance_option,
     verbosity_option,
 )
+from bench.daq.usb6009 import MuxMode
 from bench.errors import ParameterError, UnitError
 
 
@@ -38,13 +40,7 @@ def _range(text: str) -> float | None:
 @set_option
 @unbalance_option
 @formulation_option
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    help="Output record (HDF5); default CASE-UNBALANCE.h5.",
-)
+@output_option("Output record (HDF5); default CASE-UNBALANCE.h5.", metavar=None)
 @click.option(
     "--seed",
     type=click.IntRange(min=0),
@@ -100,7 +96,7 @@ def _range(text: str) -> float | None:
 )
 @click.option(
     "--mux",
-    type=click.Choice(["burst", "round-robin"]),
+    type=click.Choice(get_args(MuxMode)),
     default="burst",
     show_default=True,
     help="Multiplexer timing between channels.",
@@ -148,7 +144,7 @@ def record_command(
     filter_text: str,
     sensitivity: float,
     iepe_tau: float,
-    mux: Any,
+    mux: MuxMode,
     transverse: float,
     gain_tolerance: float,
     phase_tolerance: float,

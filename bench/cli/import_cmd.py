@@ -9,34 +9,24 @@ from typing import Any
 import click
 
 from bench.cli.helpers import echo, echo_json, format_table
-from bench.cli.options import Quantity, json_option, overwrite_option, verbosity, verbosity_option
+from bench.cli.options import (
+    Quantity,
+    json_option,
+    output_option,
+    overwrite_option,
+    verbosity,
+    verbosity_option,
+)
 from bench.outputs import check_output
+from bench.replay.detect import FORMATS
 
 #: files this large get a progress bar (they are read in chunks: bench.replay.text.STREAM_BYTES)
 PROGRESS_BYTES = 8 * 1024 * 1024
 
-#: format names for --format (kept here so that `bench import --help` does not import the readers)
-FORMAT_NAMES = (
-    "lvm",
-    "lvm-noheader",
-    "signalexpress-csv",
-    "signalexpress-text",
-    "nicsv",
-    "delimited",
-    "tdms",
-)
-
 
 @click.command("import")
 @click.argument("input_path", metavar="INPUT", type=click.Path(dir_okay=False))
-@click.option(
-    "-o",
-    "--output",
-    type=click.Path(dir_okay=False),
-    default=None,
-    metavar="FILE.h5",
-    help="Record to write [default: INPUT's stem + .h5 in the current directory].",
-)
+@output_option("Record to write [default: INPUT's stem + .h5 in the current directory].", metavar="FILE.h5")
 @click.option(
     "--channels",
     "channel_map",
@@ -45,7 +35,7 @@ FORMAT_NAMES = (
     metavar="MAP.toml",
     help="Channel map: which column is which sensor, sensitivities, plane heights.",
 )
-@click.option("--format", "fmt", type=click.Choice(FORMAT_NAMES), default=None, help="Skip detection.")
+@click.option("--format", "fmt", type=click.Choice(list(FORMATS)), default=None, help="Skip detection.")
 @click.option(
     "--rate",
     type=Quantity("frequency", positive=True),
