@@ -34,7 +34,7 @@ __all__ = [
     "WhirlMode",
     "WhirlThresholds",
     "ellipse",
-    "fit_harmonics",
+    "ellipse_stderr",
     "node_height",
     "peak_to_peak",
     "smax_pk",
@@ -43,63 +43,8 @@ __all__ = [
 
 #: harmonics fitted: 1X, 2X, 3X
 DEFAULT_HARMONICS = 3
-#: fitting chunk [samples] (bounded memory on long records)
-_CHUNK = 2**16
 
 WhirlMode = Literal["cylindrical", "inverse-cone", "upside-cone", "bi-conical"]
-
-
-def fit_harmonics(
-    x: NDArray, sample_rate: float, speed_hz: float, *, start_time: float = 0.0, harmonics: int = 3
-) -> NDArray:
-    """Least-squares complex amplitudes of the synchronous harmonics of each column.
-
-    Parameters
-    ----------
-    x : numpy.ndarray, shape (n_samples, n_channels)
-        Samples (displacement [m] in the pipeline).
-    sample_rate : float
-        [Hz].
-    speed_hz : float
-        1X frequency [Hz].
-    start_time : float
-        Time of the first sample [s]; the phases refer to ``t = 0``.
-    harmonics : int
-        Number of harmonics ``h = 1 ... harmonics``.
-
-    Returns
-    -------
-    numpy.ndarray, complex, shape (harmonics, n_channels)
-        ``C[h - 1, c]`` with ``x_c(t) ~ mean + Re(sum_h C[h-1, c] exp(j 2 pi h f t))`` [unit of x].
-
-    Notes
-    -----
-    The model also holds a constant and a linear trend. The normal equations are accumulated in chunks
-    (bounded memory for an hour of data); the columns are evaluated at the chunk's instants from one
-    complex exponential per harmonic.
-    """
-    n, n_ch = x.shape
-    p = 2 + 2 * harmonics
-    ata = np.zeros((p, p))
-    aty = np.zeros((p, n_ch))
-    w = 2.0 * np.pi * speed_hz
-    mid = (n - 1) / 2.0
-    chunk = min(n, _CHUNK)
-    within = np.exp(1j * w * np.arange(chunk) / sample_rate)  # one table, rotated per chunk
-    for lo in range(0, n, chunk):
-        hi = min(n, lo + chunk)
-        e1 = within[: hi - lo] * np.exp(1j * w * (start_time + lo / sample_rate))
-        cols = [np.ones(hi - lo), (np.arange(lo, hi) - mid) / max(n, 1)]
-        e = e1
-        for _ in range(harmonics):
-            cols += [e.real, e.imag]
-            e = e * e1
-        a = np.stack(cols, axis=1)
-        ata += a.T @ a
-        aty += a.T @ x[lo:hi]
-    beta = np.linalg.solve(ata, aty)
-    cos, sin = beta[2::2], beta[3::2]  # x = a cos + b sin = Re((a - j b) e^{jwt})
-    return np.asarray(cos - 1j * sin)
 
 
 @dataclass(frozen=True)
@@ -158,6 +103,48 @@ def ellipse(cx: complex, cy: complex) -> Ellipse:
     rf = (cx + 1j * cy) / 2.0
     rb = np.conj(cx - 1j * cy) / 2.0
     return Ellipse(forward=complex(rf), backward=complex(rb))
+
+
+def ellipse_stderr(cx: complex, cy: complex, sx: float, sy: float) -> tuple[float, float]:
+    """Standard errors of the 1X semi-major and semi-minor axes [m], to first order.
+
+    Parameters
+    ----------
+    cx, cy : complex
+        1X amplitudes of x and y [m].
+    sx, sy : float
+        Standard error of the real and of the imaginary part of ``cx`` and of ``cy`` [m] (independent).
+
+    Notes
+    -----
+    The gradient of each semi-axis with respect to ``(Re cx, Im cx, Re cy, Im cy)`` is taken by central
+    differences. First order: where the backward (or forward) component is within a few standard errors
+    of zero, a nearly circular orbit like the axisymmetric machine's, its magnitude is Rayleigh- rather
+    than Gaussian-distributed and these errors are conservative (up to 1.5x the scatter,
+    ``tests/signal/test_simulated.py``); the components' own errors stay exact.
+
+    Examples
+    --------
+    >>> a, b = ellipse_stderr(1.0, -0.5j, 0.01, 0.01)
+    >>> round(a, 4), round(b, 4)
+    (0.01, 0.01)
+    """
+    step = 1e-6 * max(abs(cx), abs(cy), sx, sy, 1e-300)
+    base = np.array([cx.real, cx.imag, cy.real, cy.imag])
+    sigma = np.array([sx, sx, sy, sy])
+    grads = np.zeros((2, 4))
+    for i in range(4):
+        hi, lo = base.copy(), base.copy()
+        hi[i] += step
+        lo[i] -= step
+        e_hi, e_lo = (
+            ellipse(complex(hi[0], hi[1]), complex(hi[2], hi[3])),
+            ellipse(complex(lo[0], lo[1]), complex(lo[2], lo[3])),
+        )
+        grads[0, i] = (e_hi.semi_major - e_lo.semi_major) / (2 * step)
+        grads[1, i] = (e_hi.semi_minor - e_lo.semi_minor) / (2 * step)
+    se = np.sqrt((grads**2) @ (sigma**2))
+    return float(se[0]), float(se[1])
 
 
 def smax_pk(x: NDArray, y: NDArray) -> float:
@@ -280,10 +267,27 @@ class PlaneOrbit:
     direct: NDArray = field(repr=False)
     #: height of the plane [m], None if not known
     z: float | None = None
+    #: standard error of the real and of the imaginary part of each ``cx`` [m], shape (harmonics,)
+    cx_stderr: NDArray | None = None
+    #: standard error of the real and of the imaginary part of each ``cy`` [m], shape (harmonics,)
+    cy_stderr: NDArray | None = None
 
     def __post_init__(self) -> None:
         if self.cx.shape != self.cy.shape or self.cx.ndim != 1:
             raise ValueError("cx and cy must have the same shape (harmonics,)")
+        for key in ("cx_stderr", "cy_stderr"):
+            value = getattr(self, key)
+            if value is not None and value.shape != self.cx.shape:
+                raise ValueError(f"{key} must have the shape of cx {self.cx.shape}")
+
+    @property
+    def semi_axes_stderr(self) -> tuple[float, float] | None:
+        """Standard errors of the 1X semi-major and semi-minor axes [m], None when unknown."""
+        if self.cx_stderr is None or self.cy_stderr is None:
+            return None
+        return ellipse_stderr(
+            complex(self.cx[0]), complex(self.cy[0]), float(self.cx_stderr[0]), float(self.cy_stderr[0])
+        )
         if self.direct.ndim != 2 or self.direct.shape[1] != 2:
             raise ValueError("direct must have shape (n_kept, 2)")
 
@@ -300,9 +304,16 @@ class PlaneOrbit:
     def to_dict(self) -> dict[str, Any]:
         """JSON-safe dict in mm and degrees (the ``bench orbits --json`` plane entry)."""
         e = self.ellipse
+        se = self.semi_axes_stderr
+
+        def mm(values: NDArray | None, h: int) -> float | None:
+            return None if values is None else 1e3 * float(values[h])
+
         return {
             "semi_major_mm": 1e3 * e.semi_major,
             "semi_minor_mm": 1e3 * e.semi_minor,
+            "semi_major_stderr_mm": None if se is None else 1e3 * se[0],
+            "semi_minor_stderr_mm": None if se is None else 1e3 * se[1],
             "precession": e.precession,
             "smax_mm": 1e3 * self.smax,
             "phase_deg": self.phase_deg,
@@ -320,6 +331,12 @@ class PlaneOrbit:
                     "x_phase_deg": float(np.degrees(np.angle(self.cx[h]))),
                     "y_mm": 1e3 * abs(self.cy[h]),
                     "y_phase_deg": float(np.degrees(np.angle(self.cy[h]))),
+                    "x_re_mm": 1e3 * float(self.cx[h].real),
+                    "x_im_mm": 1e3 * float(self.cx[h].imag),
+                    "y_re_mm": 1e3 * float(self.cy[h].real),
+                    "y_im_mm": 1e3 * float(self.cy[h].imag),
+                    "x_stderr_mm": mm(self.cx_stderr, h),
+                    "y_stderr_mm": mm(self.cy_stderr, h),
                 }
                 for h in range(len(self.cx))
             ],

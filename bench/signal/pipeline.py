@@ -7,7 +7,10 @@ nothing of the machine model: it reads only the record (samples, channel names, 
 axes, positions, delays, and its typed chain and geometry), so a lab export is processed exactly like a
 simulation. Each stage is a short function returning a small result (:func:`select_planes`,
 :func:`calibrated_acceleration`, :func:`one_times_speed`, :func:`highpass_corner`,
-:func:`chain_correction`, :func:`displacement`, :func:`plane_orbits`, :func:`two_plane_whirl`).
+:func:`chain_correction`, :func:`harmonic_displacement`, :func:`displacement`, :func:`plane_orbits`,
+:func:`two_plane_whirl`). The harmonics (the 1X ellipse, phases, whirl mode) are fitted on the calibrated
+acceleration over the whole record, with standard errors; the double integration gives the direct orbit
+and Smax on the kept window.
 
 References
 ----------
@@ -35,23 +38,26 @@ from bench.signal.orbits import (
     WhirlMode,
     WhirlThresholds,
     ellipse,
-    fit_harmonics,
     node_height,
     peak_to_peak,
     smax_pk,
     whirl_mode,
 )
 from bench.signal.speed import DEFAULT_BAND, SpeedEstimate, estimate_speed
+from bench.signal.synchronous import fit_synchronous
+from bench.units import G_N
 
 __all__ = [
     "HIGHPASS_RATIO",
     "PLANES",
     "ChainCorrection",
+    "OneTimes",
     "PlaneSelection",
     "TwoPlaneWhirl",
     "calibrated_acceleration",
     "chain_correction",
     "displacement",
+    "harmonic_displacement",
     "highpass_corner",
     "one_times_speed",
     "plane_orbits",
@@ -253,6 +259,57 @@ def displacement(
     return disp
 
 
+@dataclass(frozen=True)
+class OneTimes:
+    """The synchronous harmonics of each plane channel as displacement, with standard errors."""
+
+    #: complex displacement amplitudes [m], shape (harmonics, channels in processing order)
+    amplitudes: NDArray
+    #: standard error of the real and of the imaginary part of each amplitude [m], same shape
+    stderr: NDArray
+
+
+def harmonic_displacement(
+    acc: NDArray,
+    sample_rate: float,
+    speed_hz: float,
+    *,
+    start_time: float,
+    harmonics: int,
+    correction: ChainCorrection,
+    tilt_spacing: float | None,
+) -> OneTimes:
+    """Stage 6b: the harmonics fitted on the calibrated acceleration, turned into displacement exactly.
+
+    The fit (:func:`~bench.signal.synchronous.fit_synchronous`, whole record, no high-pass) gives each
+    harmonic ``A_h`` of the acceleration; the displacement is ``D_h = -A_h / (h omega)^2`` (the double
+    integral of ``exp(j h omega t)``), with the chain's response and the channel's delay divided out at
+    ``h f`` and the gravity tilt removed per harmonic, ``d = D - g / (L (h omega)^2) (D_top - D_bottom)``
+    (:func:`~bench.signal.calibrate.correct_gravity_tilt` in closed form). Errors follow linearly.
+    """
+    fit = fit_synchronous(acc, sample_rate, speed_hz, start_time=start_time, harmonics=harmonics)
+    f = speed_hz * np.arange(1, harmonics + 1)
+    factor = (-1.0 / (2.0 * np.pi * f) ** 2).astype(complex)
+    if correction.response is not None:
+        factor = factor * correction.response(f)
+    per_channel = np.repeat(factor[:, None], acc.shape[1], axis=1)
+    if correction.delays is not None:
+        for c, delay in enumerate(correction.delays):
+            if delay:
+                per_channel[:, c] *= calibrate.delay_correction(f, delay)
+    amps = fit.amplitudes * per_channel
+    var = (fit.stderr * np.abs(per_channel)) ** 2
+    if tilt_spacing is not None:
+        k = -G_N / (tilt_spacing * (2.0 * np.pi * f) ** 2)  # Eq. of correct_gravity_tilt, per harmonic
+        for axis in (0, 1):
+            b, t = amps[:, axis].copy(), amps[:, 2 + axis].copy()
+            vb, vt = var[:, axis].copy(), var[:, 2 + axis].copy()
+            amps[:, axis], amps[:, 2 + axis] = b + k * (t - b), t + k * (t - b)
+            var[:, axis] = (1 - k) ** 2 * vb + k**2 * vt
+            var[:, 2 + axis] = k**2 * vb + (1 + k) ** 2 * vt
+    return OneTimes(amplitudes=amps, stderr=np.sqrt(var))
+
+
 def window_warnings(
     n_samples: int, sample_rate: float, window: slice, *, highpass: float, taper: float, speed: SpeedEstimate
 ) -> list[str]:
@@ -264,8 +321,9 @@ def window_warnings(
     if window.start < wanted_edge:
         warnings.append(
             f"record too short for the high-pass at {highpass:.3g} Hz: only {window.start} of the "
-            f"{wanted_edge} edge samples could be dropped, so its transient reaches the kept window "
-            "(accuracy below the stated 1 %); record longer or raise --highpass"
+            f"{wanted_edge} edge samples could be dropped, so its transient reaches the kept window: Smax "
+            "and the direct orbit are below the stated 1 % (the 1X ellipse, fitted on the acceleration, is "
+            "not affected); record longer or raise --highpass"
         )
     if revolutions < MIN_REVOLUTIONS:
         warnings.append(
@@ -279,12 +337,12 @@ def window_warnings(
     return warnings
 
 
-def plane_orbits(kept: NDArray, amps: NDArray, selection: PlaneSelection) -> dict[str, PlaneOrbit]:
-    """Stage 8: each plane's orbit from the kept displacement and its corrected harmonic amplitudes.
+def plane_orbits(kept: NDArray, one_times: OneTimes, selection: PlaneSelection) -> dict[str, PlaneOrbit]:
+    """Stage 8: each plane's orbit from the kept displacement and its harmonic amplitudes.
 
-    ``amps`` has shape (harmonics, 2 x planes); phases are relative to bottom-x 1X (NaN without the bottom
-    plane, the JSON contract's reference).
+    Phases are relative to bottom-x 1X (NaN without the bottom plane, the JSON contract's reference).
     """
+    amps, se = one_times.amplitudes, one_times.stderr
     reference = amps[0, 0]
     known = reference != 0 and "bottom" in selection.planes
     result: dict[str, PlaneOrbit] = {}
@@ -303,6 +361,8 @@ def plane_orbits(kept: NDArray, amps: NDArray, selection: PlaneSelection) -> dic
             phase_deg=float(np.degrees(np.angle(e.forward / reference))) if known else float("nan"),
             direct=kept[:, 2 * i : 2 * i + 2],
             z=selection.heights.get(plane),
+            cx_stderr=se[:, 2 * i],
+            cy_stderr=se[:, 2 * i + 1],
         )
     return result
 
@@ -409,6 +469,15 @@ def record_orbits(
     fc = highpass_corner(f1, highpass)
     correction = chain_correction(record, selection, enabled=correct_response)
     tilt = selection.spacing if correct_tilt and len(selection.planes) == 2 else None
+    one_times = harmonic_displacement(
+        acc,
+        fs,
+        f1,
+        start_time=record.start_time,
+        harmonics=harmonics,
+        correction=correction,
+        tilt_spacing=tilt,
+    )
     disp = displacement(
         acc,
         fs,
@@ -422,19 +491,14 @@ def record_orbits(
     del acc
     window = integrate.kept_window(record.n_samples, fs, fc, taper)
     kept = disp[window]
-    gains = integrate.processing_gain(
-        f1 * np.arange(1, harmonics + 1), method=method, highpass=fc, sample_rate=fs, order=order
-    )
-    t0 = record.start_time + window.start / fs
-    amps = fit_harmonics(kept, fs, f1, start_time=t0, harmonics=harmonics) / gains[:, None]
-    planes = plane_orbits(kept, amps, selection)
+    planes = plane_orbits(kept, one_times, selection)
     whirl = two_plane_whirl(planes, selection.heights, thresholds)
     truth = None
     if record.truth is not None:
         truth = {plane: record.truth.plane_displacement[window, PLANES.index(plane), :2] for plane in planes}
     settings = _settings(
         method=method, highpass=highpass, fc=fc, order=order, taper=taper, window=window, harmonics=harmonics,
-        gains=gains, correction=correction, tilt=tilt, selection=selection, thresholds=thresholds,
+        correction=correction, tilt=tilt, selection=selection, thresholds=thresholds,
         estimate=estimate, record=record,
         warnings=window_warnings(record.n_samples, fs, window, highpass=fc, taper=taper, speed=estimate),
     )  # fmt: skip
@@ -460,7 +524,6 @@ def _settings(
     taper: float,
     window: slice,
     harmonics: int,
-    gains: NDArray,
     correction: ChainCorrection,
     tilt: float | None,
     selection: PlaneSelection,
@@ -484,7 +547,9 @@ def _settings(
         "pad_samples_each_end": integrate.pad_samples(fc, record.sample_rate, order),
         "kept_window_samples": [window.start, window.stop],
         "harmonics": harmonics,
-        "gain_correction": [float(g) for g in gains],
+        "harmonic_fit": "least squares on the calibrated acceleration over the whole record (constant, "
+        "trend, 1X..HX), divided by -(h omega)^2 with the chain, delays and tilt undone per harmonic; "
+        "standard errors from the residual's density at each harmonic",
         "response_correction": None if correction.chain is None else correction.chain.to_dict(),
         "delay_correction_s": correction.delays,
         "gravity_tilt_correction": tilt is not None,

@@ -13,8 +13,9 @@ import pytest
 import scipy.integrate
 from synthetic import CASES, FS, Ellipse1X, Synthetic, make_synthetic
 
-from bench.signal.orbits import ellipse, fit_harmonics
+from bench.signal.orbits import ellipse
 from bench.signal.pipeline import record_orbits
+from bench.signal.synchronous import fit_harmonics
 
 SEEDS = (0, 1)
 
@@ -95,8 +96,8 @@ def test_the_naive_route_is_wrong() -> None:
     """Cumulative trapezoids without detrend, taper, pads or high-pass: the reason the pipeline exists.
 
     On the same record the naive displacement drifts by tens of millimetres (p-p over 50x the orbit) and
-    even its least-squares 1X, fitted at the true speed over the same window, is off by more than 20 %,
-    while the pipeline is within 1 %.
+    even its least-squares 1X, fitted with a quadratic trend at the true speed over the same window, is off
+    by more than 5 % (7.6 %), while the pipeline is within 1 %.
     """
     speed, bottom, top, _ = CASES["inverse-cone 12.9 Hz"]
     s = make_synthetic(speed, bottom, top, seed=0)
@@ -107,7 +108,7 @@ def test_the_naive_route_is_wrong() -> None:
     window = slice(*orbits.settings["kept_window_samples"])
     c = fit_harmonics(naive[window], FS, speed, start_time=window.start / FS)
     naive_major = ellipse(complex(c[0, 0]), complex(c[0, 1])).semi_major
-    assert abs(naive_major / bottom.a - 1) > 0.2
+    assert abs(naive_major / bottom.a - 1) > 0.05
     assert np.ptp(naive[window, 0]) > 50 * 2 * bottom.a
     assert orbits.planes["bottom"].semi_major == pytest.approx(bottom.a, rel=0.01)
 

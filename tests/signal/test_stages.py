@@ -15,12 +15,12 @@ from bench.signal import calibrate, integrate, speed
 from bench.signal.orbits import (
     WhirlThresholds,
     ellipse,
-    fit_harmonics,
     node_height,
     smax_pk,
     whirl_mode,
 )
 from bench.signal.pipeline import record_orbits
+from bench.signal.synchronous import fit_harmonics
 from bench.units import G_N
 
 FS = 1000.0
