@@ -3,10 +3,11 @@
 With Gaussian errors of known standard deviation, ``-2 ln L = chi2 + const``; the profile
 ``chi2_p(theta_i) = min over the others of chi2`` exceeds its minimum by 3.84 (the 95 % quantile of
 chi-square with one degree of freedom) at the ends of the 95 % interval (Wilks). The grid walks out of
-the estimate on each side in growing steps (starting at half the linearized standard error) until the
-rise passes the threshold, and the crossing is refined by Brent's method on the profile itself. A side
-that does not rise by the threshold within a decade of the estimate (log-scaled parameters) or within
-the physical bounds (linear ones) is *flat*: the data do not bound the parameter there.
+the estimate on each side (first to where a quadratic profile with the linearized standard error would
+cross, then by quadratic extrapolation of the rise) until it passes the threshold, and the crossing is
+refined by Brent's method on the profile itself. A side that does not rise by the threshold within a
+decade of the estimate (log-scaled parameters) or within the physical bounds (linear ones) is *flat*:
+the data do not bound the parameter there.
 
 References
 ----------
@@ -103,21 +104,30 @@ class _Profiler:
         return chi2
 
 
-def _walk(prof: _Profiler, sign: float, h0: float, limit: float, level: float) -> float | None:
-    """Walk from the estimate towards ``limit`` until chi2 passes ``level``; return the crossing or None."""
+def _walk(
+    prof: _Profiler, sign: float, first: float, reach: float, chi2_min: float, threshold: float
+) -> float | None:
+    """Walk from the estimate until the rise passes ``threshold``; return the crossing [u] or None.
+
+    Steps: ``first`` (the crossing of a quadratic profile), then quadratic extrapolation of the rise seen
+    so far (between 1.5 and 4 times the last distance), at most ``reach`` away; then Brent's method
+    in the last bracket.
+    """
     u0 = float(prof.u_hat[prof.i])
-    prev, h = u0, h0
+    inside, t = 0.0, min(first, reach)
     for _ in range(_MAX_STEPS):
-        u = u0 + sign * (abs(prev - u0) + h)
-        if sign * (u - limit) >= 0:
-            u = limit
-        if prof(u) >= level:
+        rise = prof(u0 + sign * t) - chi2_min
+        if rise >= threshold:
+            ends = sorted((u0 + sign * inside, u0 + sign * t))
             return float(
-                scipy.optimize.brentq(lambda v: prof(v) - level, min(prev, u), max(prev, u), xtol=1e-6 * h0)
+                scipy.optimize.brentq(
+                    lambda v: prof(v) - chi2_min - threshold, ends[0], ends[1], xtol=1e-4 * first
+                )
             )
-        if u == limit:
+        if t >= reach:
             return None
-        prev, h = u, 1.5 * h
+        growth = math.sqrt(threshold / rise) * 1.05 if rise > 0 else 4.0
+        inside, t = t, min(reach, t * min(max(growth, 1.5), 4.0))
     return None
 
 
@@ -170,12 +180,11 @@ def profile_parameter(
     prof = _Profiler(fun, i, u_hat, bounds)
     u0 = float(u_hat[i])
     prof.points[u0] = (chi2_min, u_hat.copy())
-    h0 = 0.5 * sigma_u if math.isfinite(sigma_u) and 0 < sigma_u < span else 0.02 * span
-    level = chi2_min + threshold
-    lo_limit = max(u0 - span, float(bounds[0][i]))
-    hi_limit = min(u0 + span, float(bounds[1][i]))
-    lo = _walk(prof, -1.0, h0, lo_limit, level) if lo_limit < u0 else None
-    hi = _walk(prof, 1.0, h0, hi_limit, level) if hi_limit > u0 else None
+    first = math.sqrt(threshold) * sigma_u if math.isfinite(sigma_u) and 0 < sigma_u < span else 0.02 * span
+    reach_lo = min(span, u0 - float(bounds[0][i]))
+    reach_hi = min(span, float(bounds[1][i]) - u0)
+    lo = _walk(prof, -1.0, first, reach_lo, chi2_min, threshold) if reach_lo > 0 else None
+    hi = _walk(prof, 1.0, first, reach_hi, chi2_min, threshold) if reach_hi > 0 else None
     grid = np.array(sorted(prof.points))
     chi2 = np.array([prof.points[u][0] for u in grid])
     scaled = None if lo is None or hi is None else (lo, hi)

@@ -178,6 +178,15 @@ _RATIO_PAIRS: Final = ((2, 0), (1, 0), (3, 2))  # x_B/x_A, y_A/x_A, y_B/x_B in z
 _RATIO_NAMES: Final = ("ratio_top_bottom_x", "ratio_y_x_bottom", "ratio_y_x_top")
 
 
+def _complex_values(z: NDArray, known: bool) -> NDArray:
+    """Values of the complex form's observables (see :func:`_complex_terms`), without the Jacobian."""
+    r = z[[2, 1, 3]] / z[[0, 0, 2]]  # _RATIO_PAIRS
+    values = np.stack([r.real, r.imag], axis=-1).ravel()
+    if known:
+        values = np.append(values, np.sqrt(np.sum(np.abs(z) ** 2) / 4.0))
+    return values
+
+
 def _complex_terms(z: NDArray, known: bool) -> tuple[list[str], NDArray, NDArray]:
     """Observable names, values and Jacobian wrt (Re z, Im z) for the complex form."""
     values, jac = _ratio_rows(z, _RATIO_PAIRS)
@@ -207,8 +216,8 @@ class RunTerms:
     measured: NDArray
     #: first-order propagated standard errors, shape (n,)
     stderr: NDArray
-    #: lower Cholesky factor of the propagated covariance, shape (n, n)
-    chol: NDArray = field(repr=False)
+    #: inverse of the lower Cholesky factor ``L`` of the propagated covariance ``S = L L^T``, shape (n, n)
+    whitener: NDArray = field(repr=False)
     #: ``predict(z_unit, scale, baseline)`` -> predicted values: ``z_unit`` complex (x_A, y_A, x_B, y_B)
     #: per unit unbalance [m/(kg m)], ``scale`` the unbalance m_D e_D [kg m] (or None), ``baseline``
     #: the baseline's semi-major axes per unit unbalance (bottom, top) or None
@@ -218,7 +227,7 @@ class RunTerms:
 
     def whitened(self, predicted: NDArray) -> NDArray:
         """Residual ``L^-1 (measured - predicted)`` (sum of squares = chi-square) [1]."""
-        return np.asarray(scipy.linalg.solve_triangular(self.chol, self.measured - predicted, lower=True))
+        return np.asarray(self.whitener @ (self.measured - predicted))
 
 
 _Terms = tuple[list[str], NDArray, NDArray, Callable[[NDArray, float | None, NDArray | None], NDArray]]
@@ -238,7 +247,7 @@ def _complex_form(obs: Observation, known: bool) -> _Terms:
     cov = jac @ np.diag(np.concatenate([se, se]) ** 2) @ jac.T  # first-order propagation
 
     def predict(zu: NDArray, scale: float | None, base: NDArray | None) -> NDArray:
-        return _complex_terms(zu * (scale or 1.0), known)[1]
+        return _complex_values(zu * (scale or 1.0), known)
 
     return names, values, cov, predict
 
@@ -321,7 +330,7 @@ def run_terms(obs: Observation, *, known_unbalance: bool) -> RunTerms:
         names=tuple(names),
         measured=values,
         stderr=np.sqrt(np.diag(cov)),
-        chol=chol,
+        whitener=scipy.linalg.solve_triangular(chol, np.eye(len(names)), lower=True),
         predict=predict,
         known_unbalance=known_unbalance,
     )
