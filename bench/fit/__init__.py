@@ -18,7 +18,7 @@ from bench.fit.confirm import confirm_nonlinear
 from bench.fit.estimate import CORRELATION_LIMIT, fit
 from bench.fit.observations import PLANES, Observation, read_observations
 from bench.fit.profile import CHI2_95, Profile
-from bench.fit.residuals import FREE_KEYS, VALID_SPIN_HZ, apply_free, build_problem, check_free
+from bench.fit.residuals import FREE_KEYS, VALID_SPIN_HZ, build_problem, check_free
 from bench.fit.result import FitResult, NonlinearCheck, ParameterEstimate, RunResiduals
 
 __all__ = [
@@ -33,7 +33,6 @@ __all__ = [
     "ParameterEstimate",
     "Profile",
     "RunResiduals",
-    "apply_free",
     "build_problem",
     "check_free",
     "confirm_nonlinear",

@@ -39,7 +39,7 @@ from bench.errors import BenchError
 from bench.fit.confirm import confirm_nonlinear
 from bench.fit.observations import Observation
 from bench.fit.profile import CHI2_95, Profile, profile_parameter
-from bench.fit.residuals import Problem, apply_free, build_problem
+from bench.fit.residuals import Problem, build_problem
 from bench.fit.result import FitResult, ParameterEstimate, RunResiduals
 from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import Formulation
@@ -186,13 +186,13 @@ def _omega_a(
     if not all(est.identifiable for est in chosen):
         return {"estimate": estimate, "ci95": None}
     if len(chosen) == 1 and chosen[0].ci95 is not None:
-        ends = sorted(_omega_of(apply_free(fitted, {chosen[0].key: v})) for v in chosen[0].ci95)
+        ends = sorted(_omega_of(fitted.with_overrides(**{chosen[0].key: v})) for v in chosen[0].ci95)
         return {"estimate": estimate, "ci95": (ends[0], ends[1])}
     grad = np.zeros(len(scales))
     for i in drivers:  # d ln omega_a / d u_i by central differences through the Eq. 26 tie
         h = 1e-6
         vals = [_values(scales, u_hat + sign * h * np.eye(len(scales))[i]) for sign in (1.0, -1.0)]
-        w = [math.log(_omega_of(apply_free(fitted, v))) for v in vals]
+        w = [math.log(_omega_of(fitted.with_overrides(**v))) for v in vals]
         grad[i] = (w[0] - w[1]) / (2 * h)
     sd = math.sqrt(float(grad @ cov @ grad))
     return {"estimate": estimate, "ci95": (estimate * math.exp(-1.96 * sd), estimate * math.exp(1.96 * sd))}
@@ -288,7 +288,7 @@ def fit(
     profs = _profiles(problem, scales, res.x, chi2, cov, CHI2_95 * s2) if profiles else {}
     estimates = _estimates(scales, res.x, cov, corr, full_rank, profs)
     values = _values(scales, res.x)
-    fitted = apply_free(params, values)
+    fitted = params.with_overrides(**values)
     converged = bool(res.success) and not any(p.lower_minimum for p in profs.values())
     message = str(res.message)
     if any(p.lower_minimum for p in profs.values()):

@@ -38,7 +38,6 @@ from numpy.typing import NDArray
 from bench.cases import PARAMETER_KEYS, Params, load_case
 from bench.errors import ParameterError
 from bench.fit.observations import PLANES, Observation
-from bench.model.absorber import rod_length, rod_stiffness
 from bench.model.eom import Formulation
 from bench.model.response import DEFAULT_SWEEP, unbalance_response
 
@@ -47,7 +46,6 @@ __all__ = [
     "VALID_SPIN_HZ",
     "Problem",
     "RunTerms",
-    "apply_free",
     "build_problem",
     "check_free",
 ]
@@ -111,44 +109,6 @@ def check_free(params: Params, free: Sequence[str]) -> tuple[str, ...]:
             "k_a and the rod keys are tied by Eq. 26 (k_a = n_rods 12 E I / l^3): free one of them"
         )
     return keys
-
-
-def apply_free(params: Params, values: Mapping[str, float]) -> Params:
-    """Override parameters keeping ``k_a`` and the rods tied by Eq. (26).
-
-    A fitted ``k_a`` re-derives ``rod_length`` (the rods that give it); a fitted rod key re-derives
-    ``k_a = n_rods 12 E I / l^3``. (The same rule as ``bench.design.apply_design``; it moves to
-    ``bench.cases`` with the architecture refactor.)
-
-    Parameters
-    ----------
-    params : Params
-        The case.
-    values : mapping of str to float
-        New values [SI], keyed by :data:`FREE_KEYS`.
-
-    Returns
-    -------
-    Params
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
-
-    Examples
-    --------
-    >>> round(1e3 * apply_free(load_case("tuned"), {"k_a": 33359.3}).rod_length, 2)
-    105.04
-    """
-    changes = dict(values)
-    if params.absorber and "k_a" in changes:
-        per_rod = changes["k_a"] / params.n_rods
-        changes["rod_length"] = rod_length(params.E_rod, params.rod_diameter, per_rod)  # Eq. (26)
-    elif params.absorber and set(changes) & set(_RODS):
-        merged = {key: changes.get(key, getattr(params, key)) for key in _RODS}
-        stiffness = rod_stiffness(merged["E_rod"], merged["rod_diameter"], merged["rod_length"])
-        changes["k_a"] = params.n_rods * stiffness  # Eq. (26)
-    return params.with_overrides(**changes)
 
 
 def check_spin(obs: Observation) -> None:
@@ -358,7 +318,7 @@ class Problem:
 
     def predictions(self, values: Mapping[str, float]) -> list[NDArray]:
         """Predicted observables per run for the free parameters ``values`` [SI]."""
-        p = apply_free(self.params, values)
+        p = self.params.with_overrides(**values)
         spins = np.array([run.observation.spin_hz for run in self.runs])
         r = unbalance_response(p, spins, formulation=self.formulation)
         zu = np.stack([r.x["A"], r.y["A"], r.x["B"], r.y["B"]], axis=1)

@@ -8,7 +8,7 @@ from fit_synthetic import synthetic_runs
 
 from bench.cases import load_case
 from bench.errors import InputFormatError, OutputExistsError, ParameterError
-from bench.fit import apply_free, fit, fitted_case_text, read_observations, write_fitted_case
+from bench.fit import fit, fitted_case_text, read_observations, write_fitted_case
 from bench.fit.residuals import _complex_terms, _ratio_rows
 from bench.model.response import unbalance_response
 
@@ -126,9 +126,9 @@ def test_fitted_case_round_trips_through_load_case(tmp_path, tuned, truth):
 
 
 def test_eq26_tie_both_ways(tuned):
-    p = apply_free(tuned, {"rod_length": 0.105})
+    p = tuned.with_overrides(rod_length=0.105)
     assert p.k_a == pytest.approx(33392.8, abs=0.1)
-    q = apply_free(tuned, {"k_a": p.k_a})
+    q = tuned.with_overrides(k_a=p.k_a)
     assert q.rod_length == pytest.approx(0.105, rel=1e-12)
 
 
