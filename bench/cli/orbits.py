@@ -132,6 +132,11 @@ def _write_csv(orbits: Any, path: str, *, overwrite: bool) -> None:
     )
 
 
+def _se(value: float | None) -> str:
+    """A standard error in mm for the table (two significant digits), or "-"."""
+    return "-" if value is None else f"{value:.2g}"
+
+
 def _print(orbits: Any, record: Any, input_path: str) -> None:
     st = orbits.settings
     sp = st["speed"]
@@ -155,10 +160,13 @@ def _print(orbits: Any, record: Any, input_path: str) -> None:
         if on
     ]
     echo(f"corrected   {', '.join(corrections) or 'nothing'}", level=1)
+    echo("errors      +- is one standard error of the 1X fit (noise only; docs/orbits.md)", level=1)
     headers = [
         "plane",
         "1X semi-major [mm]",
+        "+-",
         "semi-minor [mm]",
+        "+-",
         "angle [deg]",
         "precession",
         "Smax(pk) [mm]",
@@ -173,7 +181,9 @@ def _print(orbits: Any, record: Any, input_path: str) -> None:
             [
                 plane,
                 f"{d['semi_major_mm']:.4f}",
+                _se(d["semi_major_stderr_mm"]),
                 f"{d['semi_minor_mm']:.4f}",
+                _se(d["semi_minor_stderr_mm"]),
                 f"{d['major_axis_angle_deg']:.1f}",
                 d["precession"],
                 f"{d['smax_mm']:.4f}",
@@ -183,7 +193,7 @@ def _print(orbits: Any, record: Any, input_path: str) -> None:
             ]
         )
     echo()
-    for line in format_table(headers, rows, align="lrrrlrrrr"):
+    for line in format_table(headers, rows, align="lrrrrrlrrrr"):
         echo(line)
     if orbits.whirl_mode is not None:
         node = "" if orbits.node_height is None else f", node at z = {orbits.node_height:.3f} m"
