@@ -4,8 +4,8 @@ import json
 
 import pytest
 
-from bench.errors import OutputExistsError
-from bench.reproduce import FIGURES, load_paper_values, planned_files, reproduce
+from bench.errors import InputFormatError, OutputExistsError
+from bench.reproduce import FIGURES, PAPER_VALUES, load_paper_values, planned_files, reproduce
 from bench.simulate import DaqConfig
 
 
@@ -59,3 +59,20 @@ def test_existing_reproduction_is_not_overwritten(result):
     res, _ = result
     with pytest.raises(OutputExistsError, match="pass --overwrite"):
         reproduce(res.directory, config=DaqConfig(duration=1.0))
+
+
+def test_paper_values_are_package_data():
+    # read through importlib.resources from the installed package, not from the checkout's datasets/
+    assert PAPER_VALUES.name == "values.toml"
+    assert PAPER_VALUES.is_file()
+    assert load_paper_values() == load_paper_values(str(PAPER_VALUES))
+    assert load_paper_values()["first_resonance"]["value"] == 1.4
+
+
+def test_paper_values_errors(tmp_path):
+    with pytest.raises(InputFormatError, match=r"missing\.toml: the paper's values are missing"):
+        load_paper_values(tmp_path / "missing.toml")
+    bad = tmp_path / "bad.toml"
+    bad.write_text("value = \n", encoding="utf-8")
+    with pytest.raises(InputFormatError, match=r"bad\.toml: "):
+        load_paper_values(bad)
