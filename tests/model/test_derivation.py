@@ -7,8 +7,6 @@ by the rod force, which equal Lagrange's rows plus a combination of the absorber
 (ii) The paper's vector statements in sympy vs ``formulation="paper"``, row for row.
 """
 
-import importlib.util
-import sys
 from pathlib import Path
 
 import numpy as np
@@ -20,14 +18,10 @@ sp = pytest.importorskip("sympy")
 from bench.cases import load_case  # noqa: E402
 from bench.model import eom  # noqa: E402
 
-_TOOL = Path(__file__).resolve().parents[2] / "tools" / "derive_eom.py"
-_SPEC = importlib.util.spec_from_file_location("derive_eom", _TOOL)
-if "derive_eom" in sys.modules:  # --doctest-modules imports this file a second time
-    derive = sys.modules["derive_eom"]
-else:
-    derive = importlib.util.module_from_spec(_SPEC)
-    sys.modules["derive_eom"] = derive  # dataclasses look their module up there
-    _SPEC.loader.exec_module(derive)
+# tools/ is not installed: pytest puts the checkout on sys.path (pythonpath in pyproject.toml)
+from tools import derive_eom as derive  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[2]
 
 CASES = ("mistuned", "tuned")
 N_STATES = 20
@@ -130,7 +124,7 @@ def test_errata_statements_hold():
 
 def test_generated_report_is_up_to_date(capsys):
     derive.main()
-    report = _TOOL.parents[1] / "docs" / "errata-derivation.md"
+    report = ROOT / "docs" / "errata-derivation.md"
     assert report.read_text(encoding="utf-8") == capsys.readouterr().out, (
         "regenerate: python tools/derive_eom.py > docs/errata-derivation.md"
     )
