@@ -4,7 +4,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.stamp
 
-.PHONY: test demo clean
+.PHONY: test wheel-check demo clean
 
 # (Re)build the environment when it is missing or pyproject.toml changed since the last install.
 $(STAMP): pyproject.toml
@@ -18,6 +18,24 @@ test: $(STAMP)
 	$(BIN)/ruff format --check .
 	$(BIN)/mypy
 	$(BIN)/pytest
+
+# The package as users get it: build the wheel (no editable install, no checkout on the path), install it
+# into a fresh environment in a temporary directory, and run `bench reproduce` and `bench record` from
+# there. Fails if the wheel holds anything but bench, or if a command needs a file outside the package.
+wheel-check: $(STAMP)
+	@set -eu; tmp=$$(mktemp -d); trap 'rm -rf "$$tmp"' EXIT; \
+	rm -rf build; \
+	$(BIN)/pip wheel --quiet --no-deps --wheel-dir "$$tmp/dist" .; \
+	wheel=$$(ls "$$tmp"/dist/bench-*.whl); \
+	$(BIN)/python -c 'import sys, zipfile; top = {n.split("/")[0] for n in zipfile.ZipFile(sys.argv[1]).namelist()}; extra = sorted(t for t in top if t != "bench" and not t.startswith("bench-")); sys.exit(f"wheel holds {extra}" if extra else None)' "$$wheel"; \
+	$(PYTHON) -m venv "$$tmp/venv"; \
+	"$$tmp/venv/bin/pip" install --quiet "$$wheel"; \
+	cd "$$tmp"; \
+	env -u PYTHONPATH "$$tmp/venv/bin/python" -c 'import bench, sys; sys.exit(None if bench.__file__.startswith(sys.prefix) else f"bench imported from {bench.__file__}")'; \
+	env -u PYTHONPATH "$$tmp/venv/bin/bench" reproduce -o "$$tmp/r"; \
+	env -u PYTHONPATH "$$tmp/venv/bin/bench" record --case mistuned -o "$$tmp/m.h5"; \
+	test -s "$$tmp/r/summary.md" && test -s "$$tmp/m.h5"; \
+	echo "wheel-check: $$(basename "$$wheel") installed and ran bench reproduce and bench record from $$tmp"
 
 demo: $(STAMP)
 	$(BIN)/bench reproduce -o reproduction --overwrite
