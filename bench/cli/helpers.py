@@ -26,9 +26,11 @@ def load_params(case: str, overrides: Sequence[str]) -> Params:
     ``k_a`` re-derives the rod length (so the rod stress is that of the rods giving the stiffness),
     setting a rod key re-derives ``k_a`` (:func:`bench.design.apply_design`).
     """
+    values = dict(parse_override(text) for text in overrides)
+    if not values:  # nothing to tie: bench record without --set does not import bench.design
+        return load_case(case)
     from bench.design import apply_design
 
-    values = dict(parse_override(text) for text in overrides)
     return apply_design(load_case(case), values)
 
 

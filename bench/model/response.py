@@ -18,7 +18,6 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
-import scipy.optimize
 from numpy.typing import ArrayLike, NDArray
 
 from bench.cases import Params
@@ -153,6 +152,8 @@ class Landmarks:
 
 
 def _refine_extremum(fun: Any, lo: float, hi: float) -> float:
+    import scipy.optimize  # here, not at the top: bench record loads this module but never refines
+
     res = scipy.optimize.minimize_scalar(fun, bounds=(lo, hi), method="bounded", options={"xatol": 1e-7})
     return float(res.x)
 
@@ -185,6 +186,8 @@ def landmarks(response: UnbalanceResponse) -> Landmarks:
         anti[point] = [
             _refine_extremum(lambda s, pt=point: amp(pt, s), f[i - 1], f[i + 1]) for i in interior(a, -1.0)
         ]
+    import scipy.optimize  # lazily, as in _refine_extremum
+
     diff = response.amplitude("A") - response.amplitude("B")
     idx = np.nonzero(np.sign(diff[:-1]) * np.sign(diff[1:]) < 0)[0]
     crossings = [

@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from typing import Any, Literal, get_args
 
 import numpy as np
-import scipy.integrate
 import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
@@ -144,6 +143,8 @@ def _integrate_period(
     atol: float,
     dense: bool = False,
 ) -> Any:
+    import scipy.integrate  # shooting only: harmonic balance (bench record) does not pay for it
+
     shape = y0.shape
 
     def fun(t: float, y: NDArray) -> NDArray:
