@@ -3,13 +3,17 @@
 Run: ``.venv/bin/python benchmarks/record.py [--max-sim SECONDS]``.
 
 * **bench**: the whole ``bench record --case tuned`` process (interpreter start, imports, harmonic
-  balance, chain, HDF5 write), best of 3. Target: under 1.5 s on a 2-core machine.
+  balance, chain, HDF5 write), best of 5. Target: under 1.5 s on a 2-core machine.
 * **baseline**: what one would do without the periodic steady state: ``solve_ivp`` RK45 from rest,
   integrated in 1 s chunks until the motion at B over the last period is within 1e-4 (of the orbit
   radius) of its final, steady value -- the slow backward rocking mode included, which shifts the orbit's
   centre -- then 3 s more with dense output at the 1 kHz instants. Tolerances (rtol 1e-8, atol 1e-11)
   keep the recorded motion as accurate as the bench's; the error of the recorded 3 s is printed.
   Target ratio: >= 20x.
+* start-up: the same ``bench record`` process against the bare cost of a Python that imports what any
+  record needs (``python -c "import numpy, scipy.linalg, h5py"``), the two taken in turn, best of 5.
+  Target ratio: <= 1.6x (it was 2.5x when bench record imported scipy.integrate, scipy.optimize and
+  bench.design; what it may not import is guarded by module set in ``tests/cli/test_cli_main.py``).
 * ``bench --help`` wall time (target < 0.3 s), against ``python -c pass`` as the interpreter's floor.
 """
 
@@ -41,6 +45,15 @@ def wall(cmd: list[str], repeat: int = 3) -> float:
         subprocess.run(cmd, check=True, capture_output=True)
         best = min(best, time.perf_counter() - t0)
     return float(best)
+
+
+def walls(cmds: dict[str, list[str]], repeat: int = 5) -> dict[str, float]:
+    """Best wall time of each command [s], run in turn so that other load hits them alike."""
+    best = dict.fromkeys(cmds, np.inf)
+    for _ in range(repeat):
+        for name, cmd in cmds.items():
+            best[name] = min(best[name], wall(cmd, repeat=1))
+    return best
 
 
 def b_radius(params, q: np.ndarray) -> float:
@@ -93,10 +106,20 @@ def main() -> None:
     args = ap.parse_args()
     with tempfile.TemporaryDirectory() as tmp:
         out = str(Path(tmp) / "t.h5")
-        t_bench = wall([BENCH, "record", "--case", "tuned", "-o", out, "--overwrite"])
+        t = walls(
+            {
+                "record": [BENCH, "record", "--case", "tuned", "-o", out, "--overwrite"],
+                "floor": [sys.executable, "-c", "import numpy, scipy.linalg, h5py"],
+            }
+        )
+    t_bench, t_floor = t["record"], t["floor"]
     t_help = wall([BENCH, "--help"], repeat=5)
     t_python = wall([sys.executable, "-c", "pass"], repeat=5)
-    print(f"bench record --case tuned (whole process, best of 3): {t_bench:.2f} s (target < 1.5 s)")
+    print(f"bench record --case tuned (whole process, best of 5): {t_bench:.2f} s (target < 1.5 s)")
+    print(
+        f"start-up: bench record / python importing numpy, scipy.linalg, h5py ({t_floor:.2f} s): "
+        f"{t_bench / t_floor:.2f}x (target <= 1.6x)"
+    )
     print(f"bench --help: {t_help:.3f} s (target < 0.3 s); bare interpreter {t_python:.3f} s")
     t_base, settled, err = baseline(load_case("tuned"), args.max_sim)
     print(
