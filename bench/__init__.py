@@ -9,11 +9,8 @@ Campos, R. O. and Nicoletti, R. (2014). Vibration reduction in vertical washing 
 rotating dynamic absorber. J. Braz. Soc. Mech. Sci. Eng. DOI 10.1007/s40430-014-0161-1
 """
 
-from importlib.metadata import PackageNotFoundError, version
-
-try:
-    __version__ = version("bench")
-except PackageNotFoundError:  # running from a source tree that is not installed
-    __version__ = "0.0.0+unknown"
+#: the one place the version is written (pyproject.toml reads it; importlib.metadata would cost 25 ms of
+#: every command's start-up)
+__version__ = "0.2.0"
 
 __all__ = ["__version__"]

@@ -24,6 +24,7 @@ import numpy as np
 from numpy.typing import ArrayLike, NDArray
 
 from bench.analog import AnalogChain
+from bench.model.steady import harmonic_phasors
 
 __all__ = ["ChannelChain", "noise", "periodic_output"]
 
@@ -72,7 +73,7 @@ def periodic_output(coefficients: NDArray, fundamental: float, chain: ChannelCha
     """
     h = np.arange(len(coefficients))
     gain = chain.response(h * fundamental)
-    phase = np.exp(2j * np.pi * fundamental * np.outer(np.asarray(t, float), h))
+    phase = harmonic_phasors(2.0 * np.pi * fundamental, np.asarray(t, float), len(coefficients))
     return (phase @ (coefficients * gain)).real
 
 

@@ -114,9 +114,32 @@ class SteadyState:
         }
 
 
+def harmonic_phasors(omega: float, t: NDArray, n: int) -> NDArray:
+    """``exp(j h omega t)`` for ``h = 0 ... n - 1``, shape (len(t), n) [-].
+
+    Powers of ``exp(j omega t)`` by repeated multiplication (one complex exponential per instant instead
+    of ``n``; the rounding grows as ``h`` times the machine epsilon, 1e-14 at ``h = 64``).
+
+    Parameters
+    ----------
+    omega : float
+        Fundamental angular frequency [rad/s].
+    t : numpy.ndarray, shape (n_times,)
+        Instants [s].
+    n : int
+        Number of harmonics including the constant term [-].
+    """
+    out = np.empty((t.size, n), dtype=complex)
+    out[:, 0] = 1.0
+    if n > 1:
+        out[:, 1:] = np.exp(1j * omega * t)[:, None]
+        np.cumprod(out[:, 1:], axis=1, out=out[:, 1:])
+    return out
+
+
 def _synthesize(coefficients: NDArray, spin: float, t: NDArray) -> SteadyMotion:
     h = np.arange(coefficients.shape[0])
-    phase = np.exp(1j * spin * np.outer(t, h))  # (n_times, n_harmonics + 1)
+    phase = harmonic_phasors(spin, t, coefficients.shape[0])  # (n_times, n_harmonics + 1)
     jw = 1j * spin * h[:, None]
     q = (phase @ coefficients).real
     qd = (phase @ (jw * coefficients)).real
