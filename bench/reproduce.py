@@ -15,10 +15,8 @@ Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1, sections 7-8.
 from __future__ import annotations
 
 import os
-import tomllib
 from collections.abc import Callable, Mapping
 from dataclasses import dataclass, field
-from importlib import resources
 from importlib.resources.abc import Traversable
 from pathlib import Path
 from typing import Any
@@ -28,17 +26,16 @@ import numpy as np
 from bench import __version__
 from bench.cases import Params, load_case, with_unbalance
 from bench.compare import Comparison, compare_runs
-from bench.errors import InputFormatError, OutputExistsError
+from bench.errors import OutputExistsError
 from bench.model import absorber
 from bench.model.response import landmarks, unbalance_response
 from bench.outputs import check_output, json_dumps, write_atomic, write_text_atomic
+from bench.paper import PAPER_VALUES, load_paper_values
 from bench.records import Record, write_record
 from bench.signal.orbits import Orbits
 from bench.signal.pipeline import record_orbits
 from bench.simulate import DaqConfig, default_output_name, simulate_record
 
-#: the paper's stated numbers (section, equation or figure for each), package data
-PAPER_VALUES: Traversable = resources.files("bench").joinpath("data", "paper", "values.toml")
 #: the two machines of the experiment, and the unbalances tested (section 3)
 CASES = ("mistuned", "tuned")
 UNBALANCES_KG = (0.25, 0.5)
@@ -74,22 +71,6 @@ class Reproduction:
     files: tuple[Path, ...]
     #: the summary document (also in summary.json)
     summary: Mapping[str, Any] = field(repr=False)
-
-
-def load_paper_values(
-    path: str | os.PathLike[str] | Traversable = PAPER_VALUES,
-) -> dict[str, dict[str, Any]]:
-    """The paper's stated numbers, keyed as in ``bench/data/paper/values.toml``."""
-    source = Path(path) if isinstance(path, str | os.PathLike) else path
-    try:
-        with source.open("rb") as f:
-            return tomllib.load(f)
-    except FileNotFoundError:
-        raise InputFormatError(
-            f"{source}: the paper's values are missing (bench/data/paper/values.toml of the package)"
-        ) from None
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{source}: {err}") from err
 
 
 def planned_files(directory: Path) -> list[Path]:

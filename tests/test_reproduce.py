@@ -5,7 +5,8 @@ import json
 import pytest
 
 from bench.errors import InputFormatError, OutputExistsError
-from bench.reproduce import FIGURES, PAPER_VALUES, load_paper_values, planned_files, reproduce
+from bench.paper import PAPER_VALUES, load_paper_values
+from bench.reproduce import FIGURES, planned_files, reproduce
 from bench.simulate import DaqConfig
 
 

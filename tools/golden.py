@@ -73,9 +73,10 @@ from bench.model.eom import FORMULATIONS, Formulation
 from bench.model.response import campbell, landmarks, unbalance_response
 from bench.operating import nonlinear_check, operating_point
 from bench.outputs import json_dumps, jsonable
+from bench.paper import load_paper_values
 from bench.reproduce import CASES as REPRODUCE_CASES
 from bench.reproduce import UNBALANCES_KG as REPRODUCE_UNBALANCES_KG
-from bench.reproduce import Run, load_paper_values, paper_comparison
+from bench.reproduce import Run, paper_comparison
 from bench.signal.orbits import Orbits
 from bench.signal.pipeline import record_orbits
 from bench.simulate import default_output_name, simulate_record
