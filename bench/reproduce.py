@@ -27,6 +27,7 @@ from bench import __version__
 from bench.cases import Params, load_case, with_unbalance
 from bench.compare import Comparison, compare_runs
 from bench.errors import OutputExistsError
+from bench.fit.paper import answer_paper_question
 from bench.model import absorber
 from bench.model.response import landmarks, unbalance_response
 from bench.outputs import check_output, json_dumps, write_atomic, write_text_atomic
@@ -280,6 +281,14 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
             cells = [grams, plane, f"{p['baseline_mm']:.3f}", f"{p['candidate_mm']:.3f}"]
             cells += [f"{p['reduction_pct']:.1f}", f"{p['reduction_smax_pct']:.1f}"]
             lines.append("| " + " | ".join(cells) + " |")
+    question = summary.get("paper_question")
+    if isinstance(question, Mapping):
+        lines += ["", "## The paper's open question: does the absorber's frequency explain both planes?", ""]
+        lines += [
+            "The linear model fitted to the measured reductions (`bench.fit.paper`, `docs/fit.md`):",
+            "",
+            str(question["markdown"]).rstrip(),
+        ]
     return "\n".join(lines) + "\n"
 
 
@@ -349,14 +358,17 @@ def reproduce(
     written = [run.path for run in runs.values()]
     written += _figures(out, runs, yield_strength, overwrite=overwrite, tick=tick)
     summary = paper_comparison(runs, comparisons, values, yield_strength=yield_strength)
+    question = answer_paper_question(values)
+    summary = {**summary, "paper_question": {**question.to_dict(), "markdown": question.markdown()}}
+    tick("fitted the model to the measured reductions (the paper's open question)")
     written.append(write_text_atomic(out / "summary.json", json_dumps(summary), overwrite=overwrite))
     written.append(write_text_atomic(out / "summary.md", summary_markdown(summary), overwrite=overwrite))
     tick("wrote summary.md and summary.json")
     return Reproduction(directory=out, files=tuple(written), summary=summary)
 
 
-#: steps reported through ``progress``: 4 records, the comparison, 6 figures, the summary
-N_STEPS = len(CASES) * len(UNBALANCES_KG) + 1 + len(FIGURES) + 1
+#: steps reported through ``progress``: 4 records, the comparison, 6 figures, the fit, the summary
+N_STEPS = len(CASES) * len(UNBALANCES_KG) + 1 + len(FIGURES) + 2
 
 
 def _figures(

@@ -6,7 +6,7 @@ import pytest
 
 from bench.errors import InputFormatError, OutputExistsError
 from bench.paper import PAPER_VALUES, load_paper_values
-from bench.reproduce import FIGURES, planned_files, reproduce
+from bench.reproduce import FIGURES, N_STEPS, planned_files, reproduce
 from bench.simulate import DaqConfig
 
 
@@ -25,7 +25,7 @@ def test_every_listed_file_is_written(result):
         assert f.is_file(), f
         assert f.stat().st_size > 0, f
     assert {f.name for f in res.files} >= set(FIGURES.values()) | {"summary.md", "summary.json"}
-    assert len(steps) == 12
+    assert len(steps) == N_STEPS == 13  # 4 records, the comparison, 6 figures, the fit, the summary
 
 
 def test_summary_holds_every_paper_number(result):
@@ -40,6 +40,12 @@ def test_summary_holds_every_paper_number(result):
     md = (res.directory / "summary.md").read_text()
     assert md.count("\n| ") >= len(values)
     assert "item 20" in md
+    # the paper's open question, answered by the fit (bench.fit.paper), in both summaries
+    assert "## The paper's open question" in md
+    assert "The paper's explanation does not reconcile both planes" in md
+    question = doc["paper_question"]
+    assert question["verdicts"]
+    assert question["rows"][0]["model"] == "omega_a"
 
 
 def test_summary_values_are_computed(result):
