@@ -155,6 +155,18 @@ def ac_coupling_response(f: ArrayLike, tau: float) -> NDArray:
 
     ``tau = 0`` means DC coupled (response 1). A 1 s constant puts the -3 dB point at 0.16 Hz and leads
     by 0.70 deg at 13 Hz.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz].
+    tau : float
+        Discharge time constant [s]; 0 for DC coupling.
+
+    Returns
+    -------
+    numpy.ndarray
+        Complex response [-], the shape of ``f``.
     """
     f = np.asarray(f, dtype=float)
     if tau == 0:

@@ -133,7 +133,21 @@ class Comparison:
 
 
 def describe_run(orbits: Orbits, record: Record, label: str) -> RunSummary:
-    """The facts of one processed run that the comparison uses."""
+    """The facts of one processed run that the comparison uses.
+
+    Parameters
+    ----------
+    orbits : Orbits
+        The run's processed orbits (1X speed, per-plane semi-major axis and Smax(pk), whirl mode).
+    record : Record
+        The record they came from (source, unbalance, sample rate).
+    label : str
+        The run's label in tables and plots (the file name).
+
+    Returns
+    -------
+    RunSummary
+    """
     return RunSummary(
         label=label,
         source=record.source,
@@ -184,7 +198,19 @@ def _differences(base: RunSummary, cand: RunSummary, base_rec: Record, cand_rec:
 
 
 def model_error(base: RunSummary, cand: RunSummary) -> dict[str, float] | None:
-    """``(simulated - measured) / measured`` per plane when exactly one of the runs is a simulation."""
+    """``(simulated - measured) / measured`` per plane when exactly one of the runs is a simulation.
+
+    Parameters
+    ----------
+    base, cand : RunSummary
+        The baseline and candidate runs, in either order of simulation and import.
+
+    Returns
+    -------
+    dict of str to float or None
+        Plane -> relative error of the 1X semi-major axis [-], for the planes both runs have; None unless
+        one run is a simulation and the other an import.
+    """
     sources = {base.source, cand.source}
     if sources != {"simulation", "import"}:
         return None

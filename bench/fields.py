@@ -113,6 +113,20 @@ def _number(problem: str, value: Any) -> float:
 def from_attrs(cls: Any, attrs: Mapping[str, Any], *, where: str) -> dict[str, Any]:
     """Constructor arguments of ``cls`` read from stored attributes (absent keys are left out).
 
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields are declared as stored fields.
+    attrs : Mapping
+        Stored key -> value (HDF5 attributes or JSON metadata).
+    where : str
+        Where the attributes come from, for error messages (e.g. ``"root"``, ``"channel 'top-x'"``).
+
+    Returns
+    -------
+    dict
+        Field name -> converted value, for the keys present in ``attrs``.
+
     Raises
     ------
     ValueError
@@ -124,5 +138,18 @@ def from_attrs(cls: Any, attrs: Mapping[str, Any], *, where: str) -> dict[str, A
 
 
 def field_rows(cls: Any, prefix: str = "") -> list[tuple[str, str, str]]:
-    """``(key, unit, meaning)`` rows of the declared fields, for the format documentation."""
+    """``(key, unit, meaning)`` rows of the declared fields, for the format documentation.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields are declared as stored fields.
+    prefix : str, optional
+        Text put before every key (e.g. a group path).
+
+    Returns
+    -------
+    list of tuple of str
+        ``(key, unit, meaning)`` per field; the unit is ``"text"`` for a field without one.
+    """
     return [(prefix + spec.key, spec.unit or "text", spec.doc) for spec in stored_fields(cls)]

@@ -17,7 +17,13 @@ HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
 
 
 def is_hdf5(path: str | os.PathLike[str]) -> bool:
-    """True when the file starts with the HDF5 signature."""
+    """True when the file starts with the HDF5 signature.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; one that cannot be read gives False.
+    """
     try:
         with Path(path).open("rb") as f:
             return f.read(8) == HDF5_SIGNATURE

@@ -111,6 +111,22 @@ def write_text_atomic(
 ) -> Path:
     """Write ``text`` to ``path`` atomically; see :func:`write_atomic` for the rules and errors.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The output file; missing parent directories are created.
+    text : str
+        The content.
+    overwrite : bool
+        Whether an existing file may be replaced.
+    encoding : str, optional
+        Text encoding.
+
+    Returns
+    -------
+    pathlib.Path
+        The file written.
+
     Examples
     --------
     >>> import tempfile
@@ -124,6 +140,16 @@ def write_text_atomic(
 
 def jsonable(value: Any) -> Any:
     """Convert numpy arrays and scalars to lists and floats, non-finite floats to None (JSON null).
+
+    Parameters
+    ----------
+    value : object
+        Mappings (keys become str), lists, tuples, numpy arrays and scalars, and plain values, nested.
+
+    Returns
+    -------
+    object
+        The same structure in plain Python types; tuples become lists.
 
     Examples
     --------
@@ -145,6 +171,13 @@ def jsonable(value: Any) -> Any:
 
 def json_dumps(value: Any, *, indent: int | None = 2) -> str:
     """Serialize to strict JSON (no NaN/Infinity: they become null) after :func:`jsonable`.
+
+    Parameters
+    ----------
+    value : object
+        Mappings, sequences, numpy arrays and scalars, and plain JSON values.
+    indent : int or None, optional
+        Indentation [characters]; None for one line.
 
     Examples
     --------

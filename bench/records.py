@@ -115,7 +115,13 @@ class PlaneGeometry:
             )
 
     def height(self, plane: str) -> float | None:
-        """Height of ``"bottom"`` or ``"top"`` [m], None if unknown."""
+        """Height of ``"bottom"`` or ``"top"`` [m], None if unknown.
+
+        Parameters
+        ----------
+        plane : {"bottom", "top"}
+            The measurement plane.
+        """
         return {"bottom": self.bottom_z, "top": self.top_z}[plane]
 
     def to_dict(self) -> dict[str, Any]:
@@ -421,6 +427,15 @@ def _require(cond: bool, path: Path, what: str) -> None:
 def read_record(path: str | os.PathLike[str]) -> Record:
     """Read a record written by :func:`write_record` (format version 2, or 1 of earlier bench).
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The HDF5 record.
+
+    Returns
+    -------
+    Record
+
     Raises
     ------
     InputFormatError
@@ -517,6 +532,20 @@ def typed_facts(record: Record) -> dict[str, Any]:
 
 def typed_from_facts(facts: Mapping[str, Any], *, where: str) -> dict[str, Any]:
     """:class:`Record` arguments from :func:`typed_facts` (keys absent or null are left out).
+
+    Parameters
+    ----------
+    facts : Mapping
+        The typed facts: optional ``chain`` and ``geometry`` mappings, ``spin_hz`` [Hz] and
+        ``unbalance_kg`` [kg].
+    where : str
+        Where the facts come from, for error messages.
+
+    Returns
+    -------
+    dict
+        Keyword arguments of :class:`Record` (``chain`` as :class:`AnalogChain`, ``geometry`` as
+        :class:`PlaneGeometry`, and the root fields present).
 
     Raises
     ------

@@ -75,7 +75,24 @@ class Reproduction:
 
 
 def load_paper_values(path: str | os.PathLike[str] = PAPER_VALUES) -> dict[str, dict[str, Any]]:
-    """The paper's stated numbers, keyed as in ``datasets/paper/values.toml``."""
+    """The paper's stated numbers, keyed as in ``datasets/paper/values.toml``.
+
+    Parameters
+    ----------
+    path : str or os.PathLike, optional
+        The TOML file of the paper's values.
+
+    Returns
+    -------
+    dict
+        Key -> table with the stated ``value``, its ``unit``, ``where`` in the paper, ``kind`` and
+        ``description``.
+
+    Raises
+    ------
+    InputFormatError
+        If the file is missing or not valid TOML.
+    """
     path = Path(path)
     try:
         with path.open("rb") as f:
@@ -148,7 +165,25 @@ def paper_comparison(
     *,
     yield_strength: float,
 ) -> dict[str, Any]:
-    """Every number the paper states beside the bench's value (all computed here)."""
+    """Every number the paper states beside the bench's value (all computed here).
+
+    Parameters
+    ----------
+    runs : Mapping
+        ``(case name, unbalance [kg])`` -> the recorded and processed :class:`Run`.
+    comparisons : Mapping
+        Unbalance [kg] -> the tuned run scored against the mistuned one.
+    values : Mapping
+        The paper's stated numbers, from :func:`load_paper_values`.
+    yield_strength : float
+        The rods' yield strength [Pa] for the stress check.
+
+    Returns
+    -------
+    dict
+        The JSON summary: rows of paper vs bench values, whirl modes, rod stress, linear and virtual-test
+        reductions, comparisons and record names.
+    """
     mistuned, tuned, t105 = load_case("mistuned"), load_case("tuned"), load_case("tuned-105mm")
     resp_m = unbalance_response(mistuned)
     resp_t = unbalance_response(tuned)

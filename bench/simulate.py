@@ -195,7 +195,13 @@ def simulate_record(
 
 
 def default_output_name(params: Params) -> str:
-    """``<case>-<unbalance>g.h5``, e.g. ``mistuned-250g.h5``."""
+    """``<case>-<unbalance>g.h5``, e.g. ``mistuned-250g.h5``.
+
+    Parameters
+    ----------
+    params : Params
+        The case; its ``name`` and unbalance mass ``m_D`` [kg] (written in grams) are used.
+    """
     grams = params.m_D * 1e3
     text = f"{grams:.0f}" if abs(grams - round(grams)) < 1e-9 else f"{grams:g}"
     return f"{params.name}-{text}g.h5"

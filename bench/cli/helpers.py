@@ -44,6 +44,20 @@ def echo_json(document: Any) -> None:
 def format_table(headers: Sequence[str], rows: Sequence[Sequence[str]], *, align: str = "") -> list[str]:
     """Aligned plain-text table; ``align`` holds one ``l`` or ``r`` per column (default: first ``l``).
 
+    Parameters
+    ----------
+    headers : sequence of str
+        Column headers; their number sets the number of columns.
+    rows : sequence of sequence of str
+        Table rows, one cell per column (cells are passed through ``str``).
+    align : str, optional
+        One ``l`` (left) or ``r`` (right) per column; empty for the first left and the rest right.
+
+    Returns
+    -------
+    list of str
+        The header line and one line per row, without trailing blanks.
+
     Examples
     --------
     >>> print("\\n".join(format_table(["a", "bb"], [["x", "1"], ["yy", "22"]])))
@@ -66,7 +80,21 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence[str]], *, align
 
 
 def check_plot_path(path: str | os.PathLike[str] | None, *, overwrite: bool) -> None:
-    """Refuse a ``--plot`` file early: existing without ``--overwrite``, or an unknown format."""
+    """Refuse a ``--plot`` file early: existing without ``--overwrite``, or an unknown format.
+
+    Parameters
+    ----------
+    path : str or os.PathLike or None
+        The figure file; None (no ``--plot``) checks nothing.
+    overwrite : bool
+        Whether an existing file may be replaced.
+
+    Raises
+    ------
+    ParameterError
+        If the suffix names no figure format matplotlib writes, or (through :func:`check_output`) the file
+        exists and ``overwrite`` is false.
+    """
     if path is None:
         return
     target = check_output(path, overwrite=overwrite)
@@ -80,5 +108,15 @@ def check_plot_path(path: str | os.PathLike[str] | None, *, overwrite: bool) -> 
 
 
 def save_figure(fig: Figure, path: str | os.PathLike[str], *, overwrite: bool) -> None:
-    """Write a figure atomically (format from the suffix), refusing an existing file."""
+    """Write a figure atomically (format from the suffix), refusing an existing file.
+
+    Parameters
+    ----------
+    fig : matplotlib.figure.Figure
+        The figure, saved at 150 dpi.
+    path : str or os.PathLike
+        The output file; its suffix sets the format.
+    overwrite : bool
+        Whether an existing file may be replaced.
+    """
     write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=150), overwrite=overwrite)

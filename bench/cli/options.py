@@ -139,7 +139,18 @@ reference_option = click.option(
 
 
 def yield_option(help_text: str) -> Callable[[F], F]:
-    """``--yield``: the rods' yield strength [Pa], default :data:`bench.model.absorber.DEFAULT_YIELD`."""
+    """``--yield``: the rods' yield strength [Pa], default :data:`bench.model.absorber.DEFAULT_YIELD`.
+
+    Parameters
+    ----------
+    help_text : str
+        The option's ``--help`` text, which differs between commands.
+
+    Returns
+    -------
+    callable
+        A decorator adding the option, passed to the command as ``yield_strength`` [Pa].
+    """
     from bench.model.absorber import DEFAULT_YIELD
 
     return click.option(
@@ -171,7 +182,19 @@ def _add_verbosity(step: int) -> Callable[[click.Context, click.Parameter, int],
 
 
 def verbosity_option(func: F) -> F:
-    """``-v/--verbose`` (more detail) and ``-q/--quiet`` (less; errors only when repeated)."""
+    """``-v/--verbose`` (more detail) and ``-q/--quiet`` (less; errors only when repeated).
+
+    Parameters
+    ----------
+    func : callable
+        The click command (or its callback) to decorate; the options add to the shared verbosity rather
+        than passing a value to it.
+
+    Returns
+    -------
+    callable
+        ``func`` with both options attached.
+    """
     func = click.option(
         "-v",
         "--verbose",

@@ -63,6 +63,25 @@ def paper_layout(
 
     ``bottom-x`` at ``(r, 0, 0)`` along x2, ``bottom-y`` at ``(0, r, 0)`` along y2, and the same at
     ``z = L_B`` for ``top-*``; each one's transverse direction is the other horizontal axis.
+
+    Parameters
+    ----------
+    params : Params
+        The machine; only ``L_B`` [m], the height of plane B above A, is used.
+    radius : float, optional
+        Distance ``r`` of the sensors from the spin axis [m], >= 0.
+    transverse : float, optional
+        Transverse sensitivity of every sensor, as a fraction of the main one [-].
+
+    Returns
+    -------
+    tuple of Sensor
+        In the order of ``SENSOR_NAMES``.
+
+    Raises
+    ------
+    ParameterError
+        If ``radius`` is negative or NaN.
     """
     if not radius >= 0:
         raise ParameterError(f"sensor radius must be >= 0 m, got {radius}")
@@ -82,6 +101,14 @@ def specific_force(motion: SteadyMotion, sensor: Sensor) -> NDArray:
 
     ``R^T (a_P - (0, 0, -g))`` with ``a_P`` from the rigid-body kinematics (translation of A, angular
     acceleration and centripetal terms of the tilt, Eqs. 3-5).
+
+    Parameters
+    ----------
+    motion : SteadyMotion
+        Coordinates and their first two time derivatives at n_times instants: x, y [m], beta, gamma [rad]
+        (then the ring's x_a, y_a [m]).
+    sensor : Sensor
+        The accelerometer; only its ``position`` in tank axes [m] is used.
     """
     r = np.broadcast_to(np.asarray(sensor.position, float), (*motion.q.shape[:-1], 3))
     pm = point_motion(motion.q, motion.qd, motion.qdd, r)
@@ -90,13 +117,31 @@ def specific_force(motion: SteadyMotion, sensor: Sensor) -> NDArray:
 
 
 def sensed(motion: SteadyMotion, sensor: Sensor) -> NDArray:
-    """What the sensor responds to: ``f . axis + transverse * f . transverse_axis`` [m/s^2], (n_times,)."""
+    """What the sensor responds to: ``f . axis + transverse * f . transverse_axis`` [m/s^2], (n_times,).
+
+    Parameters
+    ----------
+    motion : SteadyMotion
+        Coordinates and their first two time derivatives at n_times instants: x, y [m], beta, gamma [rad]
+        (then the ring's x_a, y_a [m]).
+    sensor : Sensor
+        The accelerometer: position [m], sensing and transverse axes, transverse sensitivity [-].
+    """
     f = specific_force(motion, sensor)
     return f @ np.asarray(sensor.axis) + sensor.transverse * (f @ np.asarray(sensor.transverse_axis))
 
 
 def displacement(motion: SteadyMotion, sensor: Sensor) -> NDArray:
-    """Displacement of the sensor point from its rest position, inertial axes [m], shape (n_times, 3)."""
+    """Displacement of the sensor point from its rest position, inertial axes [m], shape (n_times, 3).
+
+    Parameters
+    ----------
+    motion : SteadyMotion
+        Coordinates and their first two time derivatives at n_times instants: x, y [m], beta, gamma [rad]
+        (then the ring's x_a, y_a [m]).
+    sensor : Sensor
+        The accelerometer; only its ``position`` in tank axes [m] is used.
+    """
     r = np.broadcast_to(np.asarray(sensor.position, float), (*motion.q.shape[:-1], 3))
     pm = point_motion(motion.q, motion.qd, motion.qdd, r)
     return pm.position - np.asarray(sensor.position, float)

@@ -30,6 +30,15 @@ MuxMode = Literal["burst", "round-robin"]
 def code_step(range_v: float, bits: int = RESOLUTION_BITS) -> float:
     """Quantization step: the full span ``2 x range`` over ``2^bits`` codes [V].
 
+    Parameters
+    ----------
+    range_v : float
+        Input range ``+-range_v`` [V].
+    bits : int, optional
+        Converter resolution [bit].
+
+    Examples
+    --------
     >>> code_step(10.0) * 1e3  # 20 V / 2^14
     1.220703125
     """
@@ -37,7 +46,23 @@ def code_step(range_v: float, bits: int = RESOLUTION_BITS) -> float:
 
 
 def channel_delays(n_channels: int, sample_rate: float, mode: MuxMode = "burst") -> NDArray:
-    """Delay of each channel after the scan instant [s] (multiplexer), shape (n_channels,)."""
+    """Delay of each channel after the scan instant [s] (multiplexer), shape (n_channels,).
+
+    Parameters
+    ----------
+    n_channels : int
+        Number of channels in the scan list.
+    sample_rate : float
+        Scan rate per channel [Hz]; used only in ``"round-robin"`` mode.
+    mode : {"burst", "round-robin"}, optional
+        ``"burst"``: channels converted back to back at the device's 48 kS/s; ``"round-robin"``: spread
+        evenly over the scan period.
+
+    Raises
+    ------
+    ParameterError
+        If ``mode`` is neither.
+    """
     if mode == "burst":
         delta = 1.0 / MAX_AGGREGATE_RATE
     elif mode == "round-robin":
@@ -48,7 +73,20 @@ def channel_delays(n_channels: int, sample_rate: float, mode: MuxMode = "burst")
 
 
 def check_rate(n_channels: int, sample_rate: float) -> None:
-    """Refuse a scan rate the device cannot sustain (48 kS/s shared by all channels)."""
+    """Refuse a scan rate the device cannot sustain (48 kS/s shared by all channels).
+
+    Parameters
+    ----------
+    n_channels : int
+        Number of channels in the scan list.
+    sample_rate : float
+        Scan rate per channel [Hz].
+
+    Raises
+    ------
+    ParameterError
+        If ``sample_rate`` is not finite and positive, or ``n_channels * sample_rate`` exceeds 48 kS/s.
+    """
     if not (np.isfinite(sample_rate) and sample_rate > 0):
         raise ParameterError(f"sample rate must be > 0 Hz, got {sample_rate}")
     if n_channels * sample_rate > MAX_AGGREGATE_RATE:
@@ -88,7 +126,22 @@ class Quantized:
 
 
 def quantize(volts: NDArray, range_v: float, *, bits: int = RESOLUTION_BITS) -> Quantized:
-    """Round to the nearest code of a ``bits``-bit converter spanning ``+-range_v``; clip outside it."""
+    """Round to the nearest code of a ``bits``-bit converter spanning ``+-range_v``; clip outside it.
+
+    Parameters
+    ----------
+    volts : numpy.ndarray
+        Analog input [V], any shape.
+    range_v : float
+        Input range ``+-range_v`` [V].
+    bits : int, optional
+        Converter resolution [bit].
+
+    Returns
+    -------
+    Quantized
+        The int16 codes (shape of ``volts``), the code step [V] and the number of clipped samples.
+    """
     step = code_step(range_v, bits)
     lo, hi = -(2 ** (bits - 1)), 2 ** (bits - 1) - 1
     raw = np.round(np.asarray(volts) / step)

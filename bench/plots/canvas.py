@@ -22,7 +22,18 @@ def new_figure(size: tuple[float, float]) -> Figure:
 
 
 def figure_of(ax: Axes) -> Figure:
-    """The root figure the axes belong to."""
+    """The root figure the axes belong to.
+
+    Parameters
+    ----------
+    ax : matplotlib.axes.Axes
+        Axes placed in a figure (possibly in a subfigure).
+
+    Raises
+    ------
+    ValueError
+        If the axes belong to no figure.
+    """
     fig = ax.get_figure(root=True)
     if fig is None:
         raise ValueError("the axes belong to no figure")
@@ -32,7 +43,31 @@ def figure_of(ax: Axes) -> Figure:
 def panels(
     axes: Sequence[Axes] | None, n: int, size: tuple[float, float], *, rows: int = 1, sharex: bool = False
 ) -> tuple[Figure, list[Axes]]:
-    """The caller's ``n`` axes and their figure, or a new figure with ``n`` panels in ``rows`` rows."""
+    """The caller's ``n`` axes and their figure, or a new figure with ``n`` panels in ``rows`` rows.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes or None
+        The caller's axes, exactly ``n`` of them; None to make a new figure.
+    n : int
+        Number of panels.
+    size : tuple of float
+        ``(width, height)`` of a new figure [in].
+    rows : int, optional
+        Rows of a new figure's grid (``n // rows`` columns).
+    sharex : bool, optional
+        Whether a new figure's panels share the x axis.
+
+    Returns
+    -------
+    fig : matplotlib.figure.Figure
+    axes : list of matplotlib.axes.Axes
+
+    Raises
+    ------
+    ValueError
+        If ``axes`` is not None and does not hold ``n`` axes.
+    """
     if axes is None:
         fig = new_figure(size)
         return fig, list(np.atleast_1d(fig.subplots(rows, n // rows, sharex=sharex)).ravel())
@@ -43,7 +78,15 @@ def panels(
 
 
 def finish_orbit_axes(axes: Sequence[Axes], limit: float) -> None:
-    """Orbit panels: x/y in mm, grid, legend, the same limits ``+-1.15 limit`` [mm] and equal aspect."""
+    """Orbit panels: x/y in mm, grid, legend, the same limits ``+-1.15 limit`` [mm] and equal aspect.
+
+    Parameters
+    ----------
+    axes : sequence of matplotlib.axes.Axes
+        The orbit panels, already drawn in mm.
+    limit : float
+        The largest excursion shown over all panels [mm].
+    """
     for ax in axes:
         ax.set_xlabel("x [mm]")
         ax.set_ylabel("y [mm]")
