@@ -72,7 +72,18 @@ def check_formulation(formulation: str) -> Formulation:
 
 
 def absorber_values(params: Params) -> tuple[float, float, float, float]:
-    """``(m_a, L_C, k_a, d_a)`` of a case with a free absorber [kg, m, N/m, N s/m]."""
+    """``(m_a, L_C, k_a, d_a)`` of a case with a free absorber [kg, m, N/m, N s/m].
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+
+    Raises
+    ------
+    ParameterError
+        If the case has no free absorber (any of the four is None).
+    """
     m_a, l_c, k_a, d_a = params.m_a, params.L_C, params.k_a, params.d_a
     if m_a is None or l_c is None or k_a is None or d_a is None:
         raise ParameterError(f"case {params.name!r} has no free absorber (m_a, L_C, k_a, d_a)")
@@ -215,6 +226,22 @@ def mass_matrix_and_rhs(
 ) -> tuple[NDArray, NDArray]:
     """Mass matrix ``B(q)`` and right-hand side ``p(q, q', t)`` of Eqs. (14)/(24).
 
+    Built from :func:`residual` at ``q'' = 0`` and at each unit acceleration, so it holds whatever the
+    residual holds.
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+    q, qd : array_like, shape (..., n)
+        Coordinates [m, rad] and velocities [m/s, rad/s], ``n = params.n_dof``.
+    t : array_like, optional
+        Time [s]; only the unbalance force depends on it.
+    formulation : {"paper", "consistent"}, optional
+        See the module docstring.
+    unbalance : bool, optional
+        Apply the unbalance force (set False for free motion and energy checks).
+
     Returns
     -------
     B : numpy.ndarray, shape (..., n, n)
@@ -249,7 +276,26 @@ def state_derivative(
     formulation: Formulation = "paper",
     unbalance: bool = True,
 ) -> NDArray:
-    """First-order form ``d/dt (q, q') = (q', B^-1 p)`` for the integrators; ``state`` shape (..., 2n)."""
+    """First-order form ``d/dt (q, q') = (q', B^-1 p)`` for the integrators; ``state`` shape (..., 2n).
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+    t : array_like
+        Time [s].
+    state : array_like, shape (..., 2n)
+        Coordinates [m, rad] followed by velocities [m/s, rad/s], ``n = params.n_dof``.
+    formulation : {"paper", "consistent"}, optional
+        See the module docstring.
+    unbalance : bool, optional
+        Apply the unbalance force.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 2n)
+        Velocities [m/s, rad/s] followed by accelerations [m/s^2, rad/s^2].
+    """
     state = np.asarray(state, dtype=float)
     n = state.shape[-1] // 2
     q, qd = state[..., :n], state[..., n:]
@@ -265,6 +311,18 @@ def energy(params: Params, q: ArrayLike, qd: ArrayLike) -> NDArray:
     motor, so ``T2 - T0 + V`` is the conserved Jacobi integral and ``T0`` is constant);
     ``V = k |r_A|^2 / 2 + k_t (beta^2 + gamma^2) / 2 + m g z_CG + m_a g z_CGa + k_a |r_CGa/C|^2 / 2``.
     Computed from scalar energies, independently of :func:`residual`.
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+    q, qd : array_like, shape (..., n)
+        Coordinates [m, rad] and velocities [m/s, rad/s], ``n = params.n_dof``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (...)
+        Energy [J].
     """
     q, qd = np.asarray(q, dtype=float), np.asarray(qd, dtype=float)
     p = params

@@ -60,12 +60,37 @@ def rotation(beta: ArrayLike, gamma: ArrayLike) -> NDArray:
     """Matrix ``R = T_beta^T T_gamma^T`` taking B2 components to inertial components [-].
 
     Its columns are the tank axes i2, j2, k2 written in the inertial frame (Eqs. 4, 8, 22).
+
+    Parameters
+    ----------
+    beta : array_like
+        Tilt about X [rad].
+    gamma : array_like
+        Tilt about Y1 [rad]; broadcasts with ``beta``.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3, 3)
+        Rotation matrix [-].
     """
     return np.swapaxes(t_beta(beta), -1, -2) @ np.swapaxes(t_gamma(gamma), -1, -2)
 
 
 def mv(matrix: NDArray, vector: NDArray) -> NDArray:
-    """Matrix-vector product over leading axes: ``(..., 3, 3) x (..., 3) -> (..., 3)``."""
+    """Matrix-vector product over leading axes: ``(..., 3, 3) x (..., 3) -> (..., 3)``.
+
+    Parameters
+    ----------
+    matrix : numpy.ndarray, shape (..., 3, 3)
+        Matrices (e.g. :func:`rotation`, [-]).
+    vector : numpy.ndarray, shape (..., 3)
+        Vectors (any unit); leading axes broadcast with ``matrix``'s.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        ``matrix @ vector``, in the vector's unit times the matrix's.
+    """
     return np.einsum("...ij,...j->...i", matrix, vector)
 
 
@@ -75,14 +100,36 @@ def mtv(matrix: NDArray, vector: NDArray) -> NDArray:
 
 
 def cross(a: NDArray, b: NDArray) -> NDArray:
-    """Cross product over the last axis (a lean ``numpy.cross`` for length-3 vectors)."""
+    """Cross product over the last axis (a lean ``numpy.cross`` for length-3 vectors).
+
+    Parameters
+    ----------
+    a, b : numpy.ndarray, shape (..., 3)
+        The factors, in the same components (any unit); leading axes broadcast.
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        ``a x b``, in the product of their units.
+    """
     a0, a1, a2 = a[..., 0], a[..., 1], a[..., 2]
     b0, b1, b2 = b[..., 0], b[..., 1], b[..., 2]
     return np.stack([a1 * b2 - a2 * b1, a2 * b0 - a0 * b2, a0 * b1 - a1 * b0], axis=-1)
 
 
 def i1_in_b2(gamma: ArrayLike) -> NDArray:
-    """The axis of the ``beta`` rotation, i1 (= i), in B2 components [-]."""
+    """The axis of the ``beta`` rotation, i1 (= i), in B2 components [-].
+
+    Parameters
+    ----------
+    gamma : array_like
+        Tilt about Y1 [rad].
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        Unit vector [-].
+    """
     g = np.asarray(gamma)
     return np.stack([np.cos(g), np.zeros_like(g), np.sin(g)], axis=-1)
 
@@ -99,6 +146,24 @@ def frame_rates(
     ``Omega_2 = T_gamma (beta' i1) + gamma' j2`` [rad/s]; the rate returned is the time derivative of
     those B2 components [rad/s^2] (the derivative of a vector's components in the frame that turns with
     ``Omega_2`` itself, so it equals the absolute angular acceleration).
+
+    Parameters
+    ----------
+    beta_dot : array_like
+        Rate of the tilt ``beta`` about X [rad/s].
+    gamma : array_like
+        Tilt ``gamma`` about Y1 [rad] (``beta`` itself does not enter).
+    gamma_dot : array_like
+        Rate of ``gamma`` [rad/s].
+    beta_ddot, gamma_ddot : array_like
+        Angular accelerations of the tilts [rad/s^2].
+
+    Returns
+    -------
+    omega : numpy.ndarray, shape (..., 3)
+        ``Omega_2`` in B2 components [rad/s].
+    omega_dot : numpy.ndarray, shape (..., 3)
+        Its rate [rad/s^2].
     """
     g = np.asarray(gamma)
     bd, gd = np.asarray(beta_dot), np.asarray(gamma_dot)
@@ -146,6 +211,10 @@ def point_motion(
     r_b2_dot, r_b2_ddot : array_like, shape (..., 3), optional
         Rates of those components for a point that moves relative to the tank (the absorber, Eq. 16)
         [m/s, m/s^2]. Zero for a point fixed to the tank.
+    frame : tuple of numpy.ndarray, optional
+        Precomputed ``(R, Omega_2, Omega_2')`` of :func:`rotation` and :func:`frame_rates` [-, rad/s,
+        rad/s^2] for these ``q, qd, qdd``, to share them between points; None computes them here. They are
+        not checked against ``q``.
 
     Returns
     -------

@@ -122,6 +122,16 @@ def output_rows(params: Params) -> dict[str, NDArray]:
     """Linear maps from ``q`` to the x-displacement of A, B and the absorber (relative, x_a).
 
     ``x_A = x``, ``x_B = x + L_B gamma`` (Eq. 4 with ``L_B k2``), ``x_a``; shape (n,) each [-, m].
+
+    Parameters
+    ----------
+    params : Params
+        The case; ``L_B`` [m] and whether it has an absorber are used.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"A"``, ``"B"`` and, with an absorber, ``"absorber"`` -> row of shape (n,), ``n = params.n_dof``.
     """
     n = params.n_dof
     rows = {"A": np.zeros(n), "B": np.zeros(n)}
@@ -134,7 +144,18 @@ def output_rows(params: Params) -> dict[str, NDArray]:
 
 
 def output_rows_y(params: Params) -> dict[str, NDArray]:
-    """Same as :func:`output_rows` for the y-displacements (``y_B = y - L_B beta``)."""
+    """Same as :func:`output_rows` for the y-displacements (``y_B = y - L_B beta``).
+
+    Parameters
+    ----------
+    params : Params
+        The case; ``L_B`` [m] and whether it has an absorber are used.
+
+    Returns
+    -------
+    dict of str to numpy.ndarray
+        ``"A"``, ``"B"`` and, with an absorber, ``"absorber"`` -> row of shape (n,), ``n = params.n_dof``.
+    """
     n = params.n_dof
     rows = {"A": np.zeros(n), "B": np.zeros(n)}
     rows["A"][1] = 1.0
@@ -149,6 +170,15 @@ def complex_response(params: Params, spin_hz: ArrayLike, *, formulation: Formula
     """Complex synchronous amplitudes of ``q`` per unit unbalance ``m_D e_D``, spin = excitation.
 
     Solves ``(K - w^2 M + j w (C + w G1)) Q = w^2 f1`` for every ``w = 2 pi spin_hz`` at once.
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI); its own ``spin_hz`` is not used.
+    spin_hz : array_like
+        Spin (= excitation) frequencies [Hz]; a scalar counts as one.
+    formulation : {"paper", "consistent"}, optional
+        See the module docstring.
 
     Returns
     -------
@@ -173,6 +203,25 @@ def check_stability(
     """Raise :class:`StabilityError` when the linearized system grows at the spin.
 
     Returns the largest real part of the eigenvalues [1/s] (negative when stable).
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+    formulation : {"paper", "consistent"}, optional
+        See the module docstring.
+    spin_hz : float or None, optional
+        Spin to check at [Hz]; None for the case's ``spin_hz``.
+
+    Returns
+    -------
+    float
+        Largest real part of the eigenvalues of the state matrix [1/s].
+
+    Raises
+    ------
+    StabilityError
+        If that real part exceeds 1e-9 1/s.
     """
     spin_hz = params.spin_hz if spin_hz is None else spin_hz
     sys = linear_system(params, formulation=formulation)

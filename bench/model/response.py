@@ -63,23 +63,64 @@ class UnbalanceResponse:
         return self.spin_hz / absorber_frequency_hz(k_a, m_a)
 
     def forward(self, point: str) -> NDArray:
-        """Forward whirl component ``|R_f|`` per unit unbalance [m/(kg m)]."""
+        """Forward whirl component ``|R_f|`` per unit unbalance [m/(kg m)].
+
+        Parameters
+        ----------
+        point : {"A", "B", "absorber"}
+            The point (``"absorber"`` only for a case with one).
+        """
         return np.abs(self.x[point] + 1j * self.y[point]) / 2.0
 
     def backward(self, point: str) -> NDArray:
-        """Backward whirl component ``|R_b|`` per unit unbalance [m/(kg m)]."""
+        """Backward whirl component ``|R_b|`` per unit unbalance [m/(kg m)].
+
+        Parameters
+        ----------
+        point : {"A", "B", "absorber"}
+            The point (``"absorber"`` only for a case with one).
+        """
         return np.abs(self.x[point] - 1j * self.y[point]) / 2.0
 
     def amplitude(self, point: str) -> NDArray:
-        """Orbit semi-major axis per unit unbalance [m/(kg m)]."""
+        """Orbit semi-major axis per unit unbalance [m/(kg m)].
+
+        Parameters
+        ----------
+        point : {"A", "B", "absorber"}
+            The point (``"absorber"`` only for a case with one).
+
+        Returns
+        -------
+        numpy.ndarray, shape (n_freq,)
+            ``|R_f| + |R_b|`` [m/(kg m)].
+        """
         return self.forward(point) + self.backward(point)
 
     def phase_deg(self, point: str) -> NDArray:
-        """Phase of the x motion relative to the x force [deg], unwrapped, starting in (-180, 180]."""
+        """Phase of the x motion relative to the x force [deg], unwrapped, starting in (-180, 180].
+
+        Parameters
+        ----------
+        point : {"A", "B", "absorber"}
+            The point (``"absorber"`` only for a case with one).
+        """
         return np.degrees(np.unwrap(np.angle(self.x[point])))
 
     def whirl(self, point: str) -> NDArray:
-        """``"forward"`` or ``"backward"`` at each frequency (forward: x -> y, the spin direction)."""
+        """``"forward"`` or ``"backward"`` at each frequency (forward: x -> y, the spin direction).
+
+        A tie counts as forward.
+
+        Parameters
+        ----------
+        point : {"A", "B", "absorber"}
+            The point (``"absorber"`` only for a case with one).
+
+        Returns
+        -------
+        numpy.ndarray of str, shape (n_freq,)
+        """
         return np.where(self.forward(point) >= self.backward(point), "forward", "backward")
 
     def to_dict(self) -> dict[str, Any]:
@@ -240,6 +281,20 @@ def campbell(params: Params, spin_hz: ArrayLike, *, formulation: Formulation = "
 
     A mode is forward when its eigenvector's forward components ``|X + jY|`` at A and B (summed in
     quadrature) exceed the backward ones.
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI); its own ``spin_hz`` is not used.
+    spin_hz : array_like
+        Spins [Hz]; a scalar counts as one.
+    formulation : {"paper", "consistent"}, optional
+        See :mod:`bench.model.linear`.
+
+    Returns
+    -------
+    Campbell
+        Damped natural frequencies [Hz], damping ratios [-] and whirl direction per spin and mode.
     """
     check_formulation(formulation)
     s = np.atleast_1d(np.asarray(spin_hz, dtype=float))
