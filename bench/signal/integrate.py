@@ -107,6 +107,23 @@ def tukey_window(n: int, fraction: float = DEFAULT_TAPER) -> NDArray:
     """Tukey (tapered cosine) window with ``fraction`` of the samples inside the cosine lobes [-].
 
     ``fraction`` = 0.1 tapers 5 % at each end (ObsPy/SAC default 5 % Hann; enDAQ's example 5 %).
+
+    Parameters
+    ----------
+    n : int
+        Length of the window [samples].
+    fraction : float, optional
+        Share of the samples in the two lobes together, in [0, 1] [-].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+        Window [-].
+
+    Raises
+    ------
+    ParameterError
+        If ``fraction`` is outside [0, 1].
     """
     if not 0.0 <= fraction <= 1.0:
         raise ParameterError(f"taper fraction must be in [0, 1], got {fraction!r}")
@@ -115,6 +132,15 @@ def tukey_window(n: int, fraction: float = DEFAULT_TAPER) -> NDArray:
 
 def pad_samples(highpass: float, sample_rate: float, order: int = DEFAULT_ORDER) -> int:
     """Zero pad at *each* end: ``0.75 order / f_c`` [samples], i.e. ``1.5 order / f_c`` in total.
+
+    Parameters
+    ----------
+    highpass : float
+        Corner ``f_c`` of the high-pass [Hz].
+    sample_rate : float
+        [Hz]; converts the pad from seconds to samples (rounded up).
+    order : int, optional
+        Butterworth order of the high-pass [-].
 
     References
     ----------
@@ -133,6 +159,20 @@ def highpass_magnitude(f: ArrayLike, highpass: float, order: int = DEFAULT_ORDER
 
     Zero at ``f = 0``; applied to the magnitude only, so it has no phase (gmprocess's frequency-domain
     high-pass). 0.707 at the corner.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz]; the sign is ignored.
+    highpass : float
+        Corner ``f_c`` [Hz].
+    order : int, optional
+        Butterworth order [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Magnitude [-], the shape of ``f``.
     """
     fa: NDArray = np.abs(np.asarray(f, dtype=float))
     with np.errstate(divide="ignore"):
@@ -144,6 +184,18 @@ def trapezoid_gain(f: ArrayLike, sample_rate: float) -> NDArray:
     """Gain of the trapezoid rule relative to the exact integral ``1/(j omega)`` [-].
 
     ``(omega dt / 2) cot(omega dt / 2)``: 0.99944 at 13 Hz and 1 kHz, per integration; the phase is exact.
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz]; the sign is ignored (1 at 0 Hz).
+    sample_rate : float
+        ``1 / dt`` [Hz].
+
+    Returns
+    -------
+    numpy.ndarray
+        Gain [-], the shape of ``f``.
     """
     x = np.pi * np.abs(np.asarray(f, dtype=float)) / sample_rate
     with np.errstate(invalid="ignore", divide="ignore"):
@@ -158,6 +210,24 @@ def processing_gain(
     Frequency route: the high-pass magnitude to the power :data:`STAGES`. Time route: three zero-phase
     digital high-passes (on acceleration, velocity and displacement) and two trapezoid integrations.
     Dividing a fitted harmonic by it removes the deterministic bias (``docs/orbits.md``).
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies of the harmonics [Hz].
+    method : {"frequency", "time"}
+        The integration route.
+    highpass : float
+        Corner of the high-pass [Hz].
+    sample_rate : float
+        [Hz]; used by the time route only.
+    order : int, optional
+        Butterworth order of the high-pass [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Gain [-], the shape of ``f``.
     """
     if method == "frequency":
         return highpass_magnitude(f, highpass, order) ** STAGES
@@ -170,6 +240,22 @@ def kept_window(n_samples: int, sample_rate: float, highpass: float, taper: floa
 
     At each end ``max(taper / 2 x n, 1 / f_c)`` samples are dropped (the taper, then one period of the
     high-pass corner, the length of its edge transient), but never more than a quarter of the record.
+
+    Parameters
+    ----------
+    n_samples : int
+        Length of the record [samples].
+    sample_rate : float
+        [Hz].
+    highpass : float
+        Corner ``f_c`` of the high-pass [Hz].
+    taper : float, optional
+        Tukey fraction [-], see :func:`tukey_window`.
+
+    Returns
+    -------
+    slice
+        The kept samples.
 
     Examples
     --------
@@ -342,7 +428,24 @@ def integrate_time(
 
 
 def digital_highpass_magnitude(f: ArrayLike, highpass: float, sample_rate: float, order: int) -> NDArray:
-    """Exact magnitude of one zero-phase stage of :func:`integrate_time` at ``f`` [Hz] [-]."""
+    """Exact magnitude of one zero-phase stage of :func:`integrate_time` at ``f`` [Hz] [-].
+
+    Parameters
+    ----------
+    f : array_like
+        Frequencies [Hz]; the sign is ignored.
+    highpass : float
+        Corner of the high-pass [Hz].
+    sample_rate : float
+        [Hz].
+    order : int
+        Order of the zero-phase stage [-] (a Butterworth of ``order / 2`` run forward and backward).
+
+    Returns
+    -------
+    numpy.ndarray
+        ``|H|^2`` of the one-way filter [-], the shape of ``f``.
+    """
     sos = _highpass_sos(highpass, sample_rate, order)
     _, h = scipy.signal.sosfreqz(sos, worN=np.abs(np.asarray(f, dtype=float)), fs=sample_rate)
     return np.asarray(np.abs(h) ** 2, dtype=float)

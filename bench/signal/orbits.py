@@ -92,6 +92,16 @@ class Ellipse:
 def ellipse(cx: complex, cy: complex) -> Ellipse:
     """The ellipse of the 1X orbit from the complex amplitudes of x and y [m].
 
+    Parameters
+    ----------
+    cx, cy : complex
+        Complex 1X amplitudes of x and y [m], ``x(t) = Re(cx e^{j w t})``.
+
+    Returns
+    -------
+    Ellipse
+        Forward ``(cx + j cy) / 2`` and backward ``conj(cx - j cy) / 2`` whirl components [m].
+
     Examples
     --------
     >>> e = ellipse(1.0, -1j)  # x = cos wt, y = sin wt: a forward circle
@@ -148,18 +158,35 @@ def ellipse_stderr(cx: complex, cy: complex, sx: float, sy: float) -> tuple[floa
 
 
 def smax_pk(x: NDArray, y: NDArray) -> float:
-    """Smax(pk): largest distance of the orbit from its time-averaged centre [m] (ISO 7919-1 B, method C)."""
+    """Smax(pk): largest distance of the orbit from its time-averaged centre [m] (ISO 7919-1 B, method C).
+
+    Parameters
+    ----------
+    x, y : numpy.ndarray, shape (n_samples,)
+        Displacement samples of the two axes [m].
+    """
     dx, dy = x - x.mean(), y - y.mean()
     return float(np.sqrt(np.max(dx * dx + dy * dy)))
 
 
 def peak_to_peak(x: NDArray) -> float:
-    """Peak-to-peak of one axis [m]."""
+    """Peak-to-peak of one axis [m].
+
+    Parameters
+    ----------
+    x : numpy.ndarray
+        Displacement samples [m].
+    """
     return float(np.max(x) - np.min(x))
 
 
 def wrap_deg(angle_deg: float) -> float:
     """Wrap an angle to (-180, 180] [deg].
+
+    Parameters
+    ----------
+    angle_deg : float
+        Angle [deg].
 
     Examples
     --------
@@ -198,6 +225,13 @@ class WhirlThresholds:
 def whirl_mode(bottom: complex, top: complex, thresholds: WhirlThresholds | None = None) -> WhirlMode:
     """The basket's whirl mode from the forward 1X components of the bottom and top planes.
 
+    Parameters
+    ----------
+    bottom, top : complex
+        Forward 1X whirl components of the bottom and top planes [m].
+    thresholds : WhirlThresholds, optional
+        Where the words change; None for the defaults.
+
     Returns
     -------
     str
@@ -232,6 +266,13 @@ def node_height(bottom: complex, top: complex, z_bottom: float, z_top: float) ->
     The forward 1X whirl at height ``z`` of a rigid basket is ``R_b + (R_t - R_b) s`` with
     ``s = (z - z_b) / L``; its magnitude is least at ``s = Re(R_b / (R_b - R_t))``: the node (pivot) of a
     conical whirl, ``z_b + L R_b / (R_b - R_t)`` when the ratio is real.
+
+    Parameters
+    ----------
+    bottom, top : complex
+        Forward 1X whirl components ``R_b``, ``R_t`` of the two planes [m].
+    z_bottom, z_top : float
+        Heights ``z_b``, ``z_t`` of the planes [m], ``L = z_t - z_b``.
 
     Examples
     --------

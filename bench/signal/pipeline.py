@@ -104,6 +104,17 @@ def select_planes(record: Record, source: str = "record") -> PlaneSelection:
 
     Heights come from the channels' positions, else from :attr:`Record.geometry`.
 
+    Parameters
+    ----------
+    record : Record
+        The record, channels named as in the glossary.
+    source : str, optional
+        Name of the input (file) for error messages.
+
+    Returns
+    -------
+    PlaneSelection
+
     Raises
     ------
     InputFormatError
@@ -134,6 +145,20 @@ def select_planes(record: Record, source: str = "record") -> PlaneSelection:
 def calibrated_acceleration(record: Record, selection: PlaneSelection, source: str = "record") -> NDArray:
     """Stage 2: the planes' channels as acceleration along the nominal axes [m/s^2], gap-free.
 
+    Parameters
+    ----------
+    record : Record
+        The record (codes, volts or accelerations, with each channel's unit and sensitivity).
+    selection : PlaneSelection
+        The planes' columns, from :func:`select_planes`.
+    source : str, optional
+        Name of the input (file) for error messages.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_samples, 2 n_planes)
+        Acceleration [m/s^2], columns in processing order (x, y of each plane).
+
     Raises
     ------
     InputFormatError
@@ -158,7 +183,30 @@ def calibrated_acceleration(record: Record, selection: PlaneSelection, source: s
 def one_times_speed(
     acc: NDArray, sample_rate: float, *, speed: float | None, band: tuple[float, float], harmonics: int
 ) -> SpeedEstimate:
-    """Stage 3: the 1X frequency, estimated from the data or as given (checked against Nyquist)."""
+    """Stage 3: the 1X frequency, estimated from the data or as given (checked against Nyquist).
+
+    Parameters
+    ----------
+    acc : numpy.ndarray, shape (n_samples, n_channels)
+        Calibrated acceleration [m/s^2].
+    sample_rate : float
+        [Hz].
+    speed : float or None
+        The 1X frequency given (``--speed``) [Hz]; None to estimate it (:func:`estimate_speed`).
+    band : (float, float)
+        Where to look for the 1X line [Hz].
+    harmonics : int
+        Harmonics of the sine-fit model [-].
+
+    Returns
+    -------
+    SpeedEstimate
+
+    Raises
+    ------
+    ParameterError
+        If a given ``speed`` is not strictly between 0 and the Nyquist frequency.
+    """
     if speed is None:
         return estimate_speed(acc, sample_rate, band=band, harmonics=harmonics)
     if not (np.isfinite(speed) and 0 < speed < sample_rate / 2):
@@ -167,7 +215,20 @@ def one_times_speed(
 
 
 def highpass_corner(speed_hz: float, highpass: float | None) -> float:
-    """Stage 4: the high-pass corner [Hz], ``HIGHPASS_RATIO x f_1X`` unless given; below the 1X."""
+    """Stage 4: the high-pass corner [Hz], ``HIGHPASS_RATIO x f_1X`` unless given; below the 1X.
+
+    Parameters
+    ----------
+    speed_hz : float
+        1X frequency [Hz].
+    highpass : float or None
+        The corner asked for (``--highpass``) [Hz]; None for the default ratio.
+
+    Raises
+    ------
+    ParameterError
+        If the corner is not finite and strictly between 0 and ``speed_hz``.
+    """
     fc = HIGHPASS_RATIO * speed_hz if highpass is None else float(highpass)
     if not (np.isfinite(fc) and 0 < fc < speed_hz):
         raise ParameterError(
@@ -192,7 +253,21 @@ class ChainCorrection:
 
 
 def chain_correction(record: Record, selection: PlaneSelection, *, enabled: bool) -> ChainCorrection:
-    """Stage 5: the corrections the record allows (:attr:`Record.chain`, channel delays)."""
+    """Stage 5: the corrections the record allows (:attr:`Record.chain`, channel delays).
+
+    Parameters
+    ----------
+    record : Record
+        The record; its analog chain and the channels' sampling delays [s] are used.
+    selection : PlaneSelection
+        The planes' columns, from :func:`select_planes`.
+    enabled : bool
+        False corrects nothing (both fields None).
+
+    Returns
+    -------
+    ChainCorrection
+    """
     if not enabled:
         return ChainCorrection(chain=None, delays=None)
     return ChainCorrection(chain=record.chain, delays=[record.channels[c].delay for c in selection.columns])
@@ -235,6 +310,31 @@ def displacement(
     Both routes share one tilt correction (:func:`~bench.signal.calibrate.correct_gravity_tilt`, with the
     frequency route's double integration of the tilt term), applied when ``tilt_spacing`` is given and the
     columns are ``bottom-x, bottom-y, top-x, top-y``.
+
+    Parameters
+    ----------
+    acc : numpy.ndarray, shape (n_samples, n_channels)
+        Calibrated acceleration [m/s^2], from :func:`calibrated_acceleration`.
+    sample_rate : float
+        [Hz].
+    method : {"frequency", "time"}
+        The integration route (:func:`~bench.signal.integrate.integrate_frequency` or
+        :func:`~bench.signal.integrate.integrate_time`).
+    highpass : float
+        Corner of the high-pass [Hz], from :func:`highpass_corner`.
+    order : int
+        Butterworth order of the high-pass [-].
+    taper : float
+        Tukey fraction [-].
+    correction : ChainCorrection
+        The chain response and channel delays to undo, from :func:`chain_correction`.
+    tilt_spacing : float or None
+        Vertical distance between the bottom and top planes [m]; None skips the tilt correction.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n_samples, n_channels)
+        Displacement [m].
     """
     options: dict[str, Any] = {"highpass": highpass, "order": order, "taper": taper}
     if method == "frequency":
@@ -286,6 +386,28 @@ def harmonic_displacement(
     integral of ``exp(j h omega t)``), with the chain's response and the channel's delay divided out at
     ``h f`` and the gravity tilt removed per harmonic, ``d = D - g / (L (h omega)^2) (D_top - D_bottom)``
     (:func:`~bench.signal.calibrate.correct_gravity_tilt` in closed form). Errors follow linearly.
+
+    Parameters
+    ----------
+    acc : numpy.ndarray, shape (n_samples, n_channels)
+        Calibrated acceleration [m/s^2], from :func:`calibrated_acceleration`.
+    sample_rate : float
+        [Hz].
+    speed_hz : float
+        1X frequency ``f`` [Hz].
+    start_time : float
+        Time of the first sample [s]; the phases refer to ``t = 0``.
+    harmonics : int
+        Number of harmonics ``h = 1 ... harmonics`` [-].
+    correction : ChainCorrection
+        The chain response and channel delays to divide out, from :func:`chain_correction`.
+    tilt_spacing : float or None
+        Vertical distance ``L`` between the bottom and top planes [m]; None skips the tilt correction.
+
+    Returns
+    -------
+    OneTimes
+        Complex displacement amplitudes and their standard errors [m], shape (harmonics, n_channels).
     """
     fit = fit_synchronous(acc, sample_rate, speed_hz, start_time=start_time, harmonics=harmonics)
     f = speed_hz * np.arange(1, harmonics + 1)
@@ -313,7 +435,28 @@ def harmonic_displacement(
 def window_warnings(
     n_samples: int, sample_rate: float, window: slice, *, highpass: float, taper: float, speed: SpeedEstimate
 ) -> list[str]:
-    """Stage 7: what limits the accuracy of the kept window (short record, few revolutions, band edge)."""
+    """Stage 7: what limits the accuracy of the kept window (short record, few revolutions, band edge).
+
+    Parameters
+    ----------
+    n_samples : int
+        Length of the record [samples].
+    sample_rate : float
+        [Hz].
+    window : slice
+        The kept window, from :func:`~bench.signal.integrate.kept_window`.
+    highpass : float
+        Corner of the high-pass [Hz].
+    taper : float
+        Tukey fraction [-].
+    speed : SpeedEstimate
+        The 1X estimate; its band edge is checked unless it was given.
+
+    Returns
+    -------
+    list of str
+        One sentence per limitation; empty when none applies.
+    """
     warnings = []
     f1 = speed.speed_hz
     wanted_edge = max(int(np.ceil(taper / 2.0 * n_samples)), int(np.ceil(sample_rate / highpass)))
@@ -341,6 +484,20 @@ def plane_orbits(kept: NDArray, one_times: OneTimes, selection: PlaneSelection) 
     """Stage 8: each plane's orbit from the kept displacement and its harmonic amplitudes.
 
     Phases are relative to bottom-x 1X (NaN without the bottom plane, the JSON contract's reference).
+
+    Parameters
+    ----------
+    kept : numpy.ndarray, shape (n_kept, n_channels)
+        Displacement on the kept window [m], columns in processing order.
+    one_times : OneTimes
+        Harmonic displacement amplitudes and standard errors [m], from :func:`harmonic_displacement`.
+    selection : PlaneSelection
+        The planes and their heights [m], from :func:`select_planes`.
+
+    Returns
+    -------
+    dict of str to PlaneOrbit
+        Plane name -> orbit (1X ellipse, Smax(pk), peak-to-peak, phase, direct orbit).
     """
     amps, se = one_times.amplitudes, one_times.stderr
     reference = amps[0, 0]
@@ -383,7 +540,21 @@ class TwoPlaneWhirl:
 def two_plane_whirl(
     planes: Mapping[str, PlaneOrbit], heights: Mapping[str, float], thresholds: WhirlThresholds | None
 ) -> TwoPlaneWhirl:
-    """Stage 9: the whirl mode, amplitude ratio, phase difference and node of the two planes."""
+    """Stage 9: the whirl mode, amplitude ratio, phase difference and node of the two planes.
+
+    Parameters
+    ----------
+    planes : Mapping of str to PlaneOrbit
+        The planes' orbits, from :func:`plane_orbits`; with fewer than two everything is None.
+    heights : Mapping of str to float
+        Plane heights above A [m]; the node needs both.
+    thresholds : WhirlThresholds or None
+        Where the whirl-mode words change; None for the defaults.
+
+    Returns
+    -------
+    TwoPlaneWhirl
+    """
     if len(planes) != 2:
         return TwoPlaneWhirl()
     rb, rt = planes["bottom"].ellipse.forward, planes["top"].ellipse.forward

@@ -151,6 +151,22 @@ def sine_fit_energy(acc: NDArray, sample_rate: float, frequency: float, harmonic
     The model holds a quadratic baseline and ``harmonics`` cosine/sine pairs; the search of
     :func:`estimate_speed` maximizes this (equivalently minimizes the fit residual). Computed from the
     normal equations, ``trace(Y^T A (A^T A)^-1 A^T Y)``.
+
+    Parameters
+    ----------
+    acc : numpy.ndarray, shape (n_samples, n_channels)
+        Samples ``Y`` (acceleration [m/s^2] in the pipeline).
+    sample_rate : float
+        [Hz].
+    frequency : float
+        Trial 1X frequency [Hz].
+    harmonics : int, optional
+        Harmonics of the model [-].
+
+    Returns
+    -------
+    float
+        Sum over channels and samples of the fitted signal squared, in the samples' unit squared.
     """
     n = acc.shape[0]
     u = (np.arange(n) - (n - 1) / 2.0) / max(n / 2.0, 1.0)  # in [-1, 1]: a well-conditioned baseline
