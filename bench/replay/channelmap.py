@@ -144,6 +144,15 @@ def _quantity(value: Any, kind: Any, where: str) -> float:
 def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
     """Read and validate a channel map.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The TOML channel map (``docs/channel-map.md``); a UTF-8 byte-order mark is accepted.
+
+    Returns
+    -------
+    ChannelMap
+
     Raises
     ------
     InputFormatError

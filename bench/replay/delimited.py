@@ -77,6 +77,17 @@ def _is_numeric_row(cells: list[str], decimal: str) -> bool:
 def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     """Read a delimited text export (see the module docstring for what is accepted).
 
+    Parameters
+    ----------
+    tf : TextFile
+        The decoded file, from :func:`~bench.replay.text.read_text`.
+    delimiter : str or None, optional
+        The cell separator; None to take it from an Excel ``sep=`` line or sniff tab, ``;`` or ``,``.
+
+    Returns
+    -------
+    Export
+
     Raises
     ------
     InputFormatError

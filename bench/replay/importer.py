@@ -51,6 +51,19 @@ def read_export(
 
     ``progress(done_bytes, total_bytes)`` is called while a large text file is read in chunks.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The export; it is only read.
+    fmt : str or None, optional
+        Force a format (:data:`bench.replay.detect.FORMATS`) instead of detecting it.
+    progress : callable or None, optional
+        ``progress(done_bytes, total_bytes)`` [bytes]; not called for TDMS.
+
+    Returns
+    -------
+    Export
+
     Raises
     ------
     InputFormatError
@@ -313,7 +326,25 @@ def to_record(
     rate: float | None = None,
     segment: int | None = None,
 ) -> Record:
-    """Turn a read export into a record (see :func:`import_file` for the parameters and errors)."""
+    """Turn a read export into a record (see :func:`import_file` for the parameters and errors).
+
+    Parameters
+    ----------
+    export : Export
+        The export, from :func:`read_export`.
+    channel_map : ChannelMap or None, optional
+        The sensors, sensitivities and plane heights, from
+        :func:`~bench.replay.channelmap.load_channel_map`.
+    rate : float or None, optional
+        Sample rate [Hz]; overrides the file's time axis (required when the file has none).
+    segment : int or None, optional
+        1-based segment to import; by default as in :func:`import_file`.
+
+    Returns
+    -------
+    Record
+        Samples as in the file, in each channel's unit.
+    """
     return _to_record(export, _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment)
 
 

@@ -378,6 +378,18 @@ def _continuation(st: _State, i: int) -> int:
 def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
     """Read an LVM file (full, header-stripped, or a SignalExpress header block) into an :class:`Export`.
 
+    Parameters
+    ----------
+    tf : TextFile
+        The decoded file, from :func:`~bench.replay.text.read_text`.
+    fmt : str, optional
+        Format name stored in :attr:`Export.format` (``"lvm"``, ``"lvm-noheader"``,
+        ``"signalexpress-csv"``); the parsing is the same for all.
+
+    Returns
+    -------
+    Export
+
     Raises
     ------
     InputFormatError

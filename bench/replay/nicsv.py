@@ -37,6 +37,15 @@ def _split(line: str, delimiter: str) -> list[str]:
 def read_nicsv(tf: TextFile) -> Export:
     """Read an NI waveform CSV (time and value column per channel) into an :class:`Export`.
 
+    Parameters
+    ----------
+    tf : TextFile
+        The decoded file, from :func:`~bench.replay.text.read_text`; ``,`` or ``;`` separated.
+
+    Returns
+    -------
+    Export
+
     Raises
     ------
     InputFormatError

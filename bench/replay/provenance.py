@@ -33,6 +33,21 @@ def apply_x0_delays(
     """Per-channel start times within one sample period become channel delays.
 
     Returns the channels, notes and warnings.
+
+    Parameters
+    ----------
+    infos : sequence of ChannelInfo
+        The imported channels.
+    x0 : sequence of float or None
+        Each channel's start time ``X0`` [s], None (or NaN) when not stated; one per channel.
+    sample_rate : float
+        [Hz]; skews of a sample period or more are not corrected, only warned about.
+
+    Returns
+    -------
+    channels : list of ChannelInfo
+        With ``delay`` set to ``X0 - min(X0)`` [s] when corrected, else unchanged.
+    notes, warnings : list of str
     """
     values = [v for v in x0 if v is not None and np.isfinite(v)]
     if len(values) < 2 or len(set(values)) == 1 or len(values) != len(infos):
@@ -54,7 +69,19 @@ def apply_x0_delays(
 
 
 def bench_notes(header: Mapping[str, Any]) -> dict[str, Any] | None:
-    """The JSON ``bench export`` wrote in the ``Notes`` field, or None."""
+    """The JSON ``bench export`` wrote in the ``Notes`` field, or None.
+
+    Parameters
+    ----------
+    header : Mapping
+        The segment's header fields; ``Notes`` is looked at.
+
+    Returns
+    -------
+    dict or None
+        The parsed notes when they hold a ``bench_export`` key; None otherwise (absent, other text or
+        invalid JSON).
+    """
     text = header.get("Notes")
     if not isinstance(text, str) or '"bench_export"' not in text:
         return None
@@ -84,6 +111,19 @@ def apply_bench_notes(infos: Sequence[ChannelInfo], facts: Mapping[str, Any]) ->
     A channel is matched by name; what the import or a channel map already set (axis with its sign,
     sensitivity, unit) is kept, the rest (position, axis, delay, range) is taken from the notes. Notes of
     a format-1 record (chain, geometry, spin and unbalance inside the metadata) are read too.
+
+    Parameters
+    ----------
+    infos : sequence of ChannelInfo
+        The imported channels.
+    facts : Mapping
+        The notes' JSON, from :func:`bench_notes`.
+
+    Returns
+    -------
+    Restored
+        The channels, the typed :class:`Record` fields and metadata restored, and notes saying what was
+        restored (or why the typed fields were not).
     """
     by_name = {c.get("name"): c for c in facts.get("channels", []) if isinstance(c, Mapping)}
     out, restored = [], []

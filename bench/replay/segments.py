@@ -81,6 +81,15 @@ def choose_segment(
     column; else the first segment with data. Without ``segment``, the compatible segments that
     follow are joined (same channels, units and interval, time going forward).
 
+    Parameters
+    ----------
+    export : Export
+        The export read.
+    cmap : ChannelMap or None
+        The channel map, whose columns the segment must hold.
+    segment : int or None
+        1-based segment asked for (``--segment``), or None to choose.
+
     Raises
     ------
     InputFormatError

@@ -28,7 +28,18 @@ TEXT_BLOCKS = ("channel names:", "start times:", "dt:", "data:")
 
 
 def read_signalexpress_csv(tf: TextFile) -> Export:
-    """Read a SignalExpress CSV export (an LVM segment without the file header)."""
+    """Read a SignalExpress CSV export (an LVM segment without the file header).
+
+    Parameters
+    ----------
+    tf : TextFile
+        The decoded file, from :func:`~bench.replay.text.read_text`.
+
+    Returns
+    -------
+    Export
+        As :func:`~bench.replay.lvm.read_lvm` reads it, with a note on the missing file header.
+    """
     export = read_lvm(tf, fmt="signalexpress-csv")
     return Export(
         path=export.path,
@@ -42,6 +53,15 @@ def read_signalexpress_csv(tf: TextFile) -> Export:
 
 def read_signalexpress_text(tf: TextFile) -> Export:
     """Read a SignalExpress text export (``channel names:`` ... ``data:`` then one row per line).
+
+    Parameters
+    ----------
+    tf : TextFile
+        The decoded file, from :func:`~bench.replay.text.read_text`; tab separated.
+
+    Returns
+    -------
+    Export
 
     Raises
     ------

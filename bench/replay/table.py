@@ -89,6 +89,19 @@ def fast_table(raw: bytes, n_rows: int, *, sep: str, width: int, decimal: str = 
     and non-numeric cells, so what it returns with every value finite, as many rows as lines and
     ``n_rows * (width - 1)`` separators is the table. Anything else gets the careful check: only
     digits, ``.+-eE``, the separator and line ends may be present, then empty cells are NaN.
+
+    Parameters
+    ----------
+    raw : bytes
+        The chunk's lines, each ending in LF or CRLF (from :func:`~bench.replay.text.raw_lines`).
+    n_rows : int
+        Number of lines in ``raw``.
+    sep : str
+        The cell separator.
+    width : int
+        Cells per line.
+    decimal : {".", ","}, optional
+        The decimal mark.
     """
     if n_rows <= 0 or not raw:
         return None
@@ -226,6 +239,29 @@ def scan_rows(
     mapped file (:class:`~bench.replay.text.MappedLines`) is cut into chunks of about
     :data:`CHUNK_BYTES` at line ends and its chunks are parsed by :data:`THREADS` threads (pandas'
     parser and numpy release the GIL), taken in file order.
+
+    Parameters
+    ----------
+    lines : sequence of str
+        The file's lines (a :class:`~bench.replay.text.MappedLines` for a large file).
+    start : int
+        0-based index of the first data line.
+    sep : str
+        The cell separator.
+    width : int
+        Cells per line.
+    decimal : {".", ","}
+        The decimal mark.
+    slow : callable
+        ``slow(i, block) -> (values, line_numbers, end)``: the careful reader of the lines ``block``
+        starting at index ``i``; ``end`` is the index where the table stops, or None if it goes on.
+    chunk_lines : int or None, optional
+        Lines per chunk of an in-memory file [lines]; None for :data:`CHUNK_LINES` (mapped files are cut
+        by bytes instead).
+
+    Returns
+    -------
+    Rows
     """
     if isinstance(lines, MappedLines):
         return _scan_mapped(lines, start, sep=sep, width=width, decimal=decimal, slow=slow)

@@ -94,10 +94,20 @@ def _channel(ch: Any, index: int) -> tuple[Channel, list[str]]:
 def read_tdms(path: Path) -> Export:
     """Read a TDMS file into an :class:`Export`, one segment per group (and time base).
 
+    Parameters
+    ----------
+    path : pathlib.Path
+        The TDMS file; npTDMS's own log messages go into the error or the export's warnings.
+
+    Returns
+    -------
+    Export
+
     Raises
     ------
     InputFormatError
-        If npTDMS cannot read the file (truncated, not TDMS, unsupported data), naming the file.
+        If npTDMS cannot read the file (truncated, not TDMS, unsupported data) or it holds no channel
+        data, naming the file.
     """
     from nptdms import TdmsFile  # type: ignore[import-untyped]
 

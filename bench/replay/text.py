@@ -193,7 +193,17 @@ def raw_lines(lines: Sequence[str], i: int, j: int) -> bytes:
 
 
 def block_lines(lines: Sequence[str], i: int, j: int, raw: bytes) -> list[str]:
-    """Lines ``i`` to ``j - 1`` as strings, decoding ``raw`` (from :func:`raw_lines`) when mapped."""
+    """Lines ``i`` to ``j - 1`` as strings, decoding ``raw`` (from :func:`raw_lines`) when mapped.
+
+    Parameters
+    ----------
+    lines : sequence of str
+        The file's lines (a :class:`MappedLines` for a large file).
+    i, j : int
+        0-based first line and the one after the last.
+    raw : bytes
+        Those lines' bytes, from :func:`raw_lines`; used only for a mapped file.
+    """
     if isinstance(lines, MappedLines):
         return lines.decode_block(raw)
     return list(lines[i:j])
@@ -219,7 +229,21 @@ class TextFile:
 
 
 def decode(raw: bytes) -> tuple[str, str, bool]:
-    """Decode bytes of a text export: (text, encoding, had_bom)."""
+    """Decode bytes of a text export: (text, encoding, had_bom).
+
+    UTF-8 (after dropping a byte-order mark), else cp1252, else latin-1 (which never fails).
+
+    Parameters
+    ----------
+    raw : bytes
+        The file's content.
+
+    Returns
+    -------
+    text : str
+    encoding : {"utf-8", "cp1252", "latin-1"}
+    had_bom : bool
+    """
     bom = raw.startswith(BOM)
     if bom:
         raw = raw[len(BOM) :]
@@ -306,6 +330,22 @@ def read_text(path: Path, *, progress: Progress | None = None) -> TextFile:
 
     Files of :data:`STREAM_BYTES` or more are mapped instead (:class:`MappedLines`); ``progress``
     is then told how far the reading has come.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The export.
+    progress : callable or None, optional
+        ``progress(done_bytes, total_bytes)`` [bytes], for mapped files.
+
+    Returns
+    -------
+    TextFile
+
+    Raises
+    ------
+    InputFormatError
+        If the file cannot be read or holds NUL bytes in its first 64 KiB.
     """
     try:
         if path.stat().st_size >= STREAM_BYTES:

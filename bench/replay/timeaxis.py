@@ -79,7 +79,24 @@ def _finite(time: NDArray) -> tuple[NDArray | None, NDArray]:
 
 
 def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str = "time") -> None:
-    """Raise if the time column ever decreases, naming the line (NaN cells are skipped)."""
+    """Raise if the time column ever decreases, naming the line (NaN cells are skipped).
+
+    Parameters
+    ----------
+    time : numpy.ndarray, shape (n_samples,)
+        The time column [s].
+    lines : numpy.ndarray or None
+        File line number of each sample; None names the sample index instead.
+    path : pathlib.Path
+        The file, for the message.
+    what : str, optional
+        What the column is called in the message.
+
+    Raises
+    ------
+    InputFormatError
+        At the first decrease.
+    """
     ok, t = _finite(time)
     if t.size < 2:
         return
@@ -174,7 +191,21 @@ def _decide(estimate: float, rel_tol: float, source: str, how: str) -> RateEstim
 
 
 def rate_from_step(step: float, step_text: str, source: str) -> RateEstimate:
-    """Rate from a stated interval (``Delta_X`` as written), snapped within its print resolution."""
+    """Rate from a stated interval (``Delta_X`` as written), snapped within its print resolution.
+
+    Parameters
+    ----------
+    step : float
+        The stated sample interval [s], > 0.
+    step_text : str
+        The interval as printed in the file (its digits set the resolution); empty for an exact value.
+    source : str
+        The name of the interval field (``Delta_X``, ``dt``, ...), for :attr:`RateEstimate.source`.
+
+    Returns
+    -------
+    RateEstimate
+    """
     res = print_resolution([step_text]) if step_text else 0.0
     rel_tol = max(WINDOW_MARGIN * res / step, 1e-9)
     return _decide(1.0 / step, rel_tol, source, f"{source} {step_text or repr(step)}")
@@ -233,7 +264,22 @@ class TimeAxisReport:
 
 
 def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> TimeAxisReport | None:
-    """Uniformity and implied rate of a time column whose print resolution is ``resolution`` [s]."""
+    """Uniformity and implied rate of a time column whose print resolution is ``resolution`` [s].
+
+    Parameters
+    ----------
+    time : numpy.ndarray, shape (n_samples,)
+        The time column [s]; NaN cells are skipped.
+    lines : numpy.ndarray or None
+        File line number of each sample, to name irregular steps; None names sample indices.
+    resolution : float
+        Half a unit in the last printed digit of the times [s] (:func:`print_resolution`).
+
+    Returns
+    -------
+    TimeAxisReport or None
+        None when fewer than two finite times or no positive median step.
+    """
     ok, t = _finite(time)
     if t.size < 2:
         return None

@@ -81,7 +81,22 @@ def _check_names(record: Record, sep: str) -> None:
 
 
 def write_csv(record: Record, out: IO[str], *, progress: RowProgress | None = None) -> None:
-    """Write ``record`` as a plain CSV to the text stream ``out`` (see the module docstring)."""
+    """Write ``record`` as a plain CSV to the text stream ``out`` (see the module docstring).
+
+    Parameters
+    ----------
+    record : Record
+        The record; its channel names must not hold a line end.
+    out : IO[str]
+        The text stream.
+    progress : callable or None, optional
+        ``progress(done_rows, total_rows)``, called after each chunk of rows.
+
+    Raises
+    ------
+    ParameterError
+        If a channel name holds a line end.
+    """
     _check_names(record, ",")
     head = io.StringIO()
     w = csv.writer(head, lineterminator="\n")
@@ -105,7 +120,20 @@ def _lvm_number(x: float) -> str:
 
 
 def lvm_text_rows(time: list[float], rows: list[list[float]]) -> str:
-    """Data rows of an LVM: X value then the channels, tab separated, CRLF ends."""
+    """Data rows of an LVM: X value then the channels, tab separated, CRLF ends.
+
+    Parameters
+    ----------
+    time : list of float
+        X value of each row [s].
+    rows : list of list of float
+        Channel values of each row, in the channels' units; non-finite values are written as LabVIEW
+        spells them.
+
+    Returns
+    -------
+    str
+    """
     if all(np.isfinite(v) for row in rows for v in row):
         return "".join(
             f"{t:#.17g}\t{chr(9).join(map(repr, row))}\r\n" for t, row in zip(time, rows, strict=True)
@@ -143,7 +171,22 @@ def _notes(record: Record) -> str:
 
 
 def write_lvm(record: Record, out: IO[str], *, progress: RowProgress | None = None) -> None:
-    """Write ``record`` as a LabVIEW Measurement File to the text stream ``out`` (module docstring)."""
+    """Write ``record`` as a LabVIEW Measurement File to the text stream ``out`` (module docstring).
+
+    Parameters
+    ----------
+    record : Record
+        The record; its channel names must not hold a line end or a tab.
+    out : IO[str]
+        The text stream (written with CRLF line ends).
+    progress : callable or None, optional
+        ``progress(done_rows, total_rows)``, called after each chunk of rows.
+
+    Raises
+    ------
+    ParameterError
+        If a channel name holds a line end or a tab.
+    """
     _check_names(record, "\t")
     n_ch = len(record.channels)
     date, clock = _stamp(record.start_datetime)
