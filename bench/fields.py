@@ -61,7 +61,18 @@ def stored(key: str, unit: str, doc: str, *, kind: Kind = "float", default: Any 
 
 
 def stored_fields(cls: Any) -> tuple[StoredField, ...]:
-    """The declared fields of a dataclass (instance or class), in definition order."""
+    """The declared fields of a dataclass (instance or class), in definition order.
+
+    Parameters
+    ----------
+    cls : type or object
+        A dataclass, or an instance of one; fields declared without :func:`stored` are left out.
+
+    Returns
+    -------
+    tuple of StoredField
+        With ``name`` set to each field's attribute name.
+    """
     out = []
     for f in dataclasses.fields(cls):
         spec = f.metadata.get("stored")
