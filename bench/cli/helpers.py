@@ -91,9 +91,10 @@ def check_plot_path(path: str | os.PathLike[str] | None, *, overwrite: bool) -> 
 
     Raises
     ------
+    OutputExistsError
+        If the path is a directory, or exists and ``overwrite`` is false (:func:`check_output`).
     ParameterError
-        If the suffix names no figure format matplotlib writes, or (through :func:`check_output`) the file
-        exists and ``overwrite`` is false.
+        If the suffix names no figure format matplotlib writes.
     """
     if path is None:
         return

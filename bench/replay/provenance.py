@@ -39,7 +39,8 @@ def apply_x0_delays(
     infos : sequence of ChannelInfo
         The imported channels.
     x0 : sequence of float or None
-        Each channel's start time ``X0`` [s], None (or NaN) when not stated; one per channel.
+        Each channel's start time ``X0`` [s], one per channel; None or NaN when not stated, and then
+        nothing is changed.
     sample_rate : float
         [Hz]; skews of a sample period or more are not corrected, only warned about.
 
