@@ -194,9 +194,9 @@ def one_times_speed(
     speed : float or None
         The 1X frequency given (``--speed``) [Hz]; None to estimate it (:func:`estimate_speed`).
     band : (float, float)
-        Where to look for the 1X line [Hz].
+        Where to look for the 1X line [Hz]; with a given ``speed`` only recorded.
     harmonics : int
-        Harmonics of the sine-fit model [-].
+        Harmonics of the sine-fit model [-]; with a given ``speed`` only recorded.
 
     Returns
     -------
