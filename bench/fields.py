@@ -61,7 +61,18 @@ def stored(key: str, unit: str, doc: str, *, kind: Kind = "float", default: Any 
 
 
 def stored_fields(cls: Any) -> tuple[StoredField, ...]:
-    """The declared fields of a dataclass (instance or class), in definition order."""
+    """The declared fields of a dataclass (instance or class), in definition order.
+
+    Parameters
+    ----------
+    cls : type or object
+        A dataclass, or an instance of one; fields declared without :func:`stored` are left out.
+
+    Returns
+    -------
+    tuple of StoredField
+        With ``name`` set to each field's attribute name.
+    """
     out = []
     for f in dataclasses.fields(cls):
         spec = f.metadata.get("stored")
@@ -113,6 +124,20 @@ def _number(problem: str, value: Any) -> float:
 def from_attrs(cls: Any, attrs: Mapping[str, Any], *, where: str) -> dict[str, Any]:
     """Constructor arguments of ``cls`` read from stored attributes (absent keys are left out).
 
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields are declared as stored fields.
+    attrs : Mapping
+        Stored key -> value (HDF5 attributes or JSON metadata).
+    where : str
+        Where the attributes come from, for error messages (e.g. ``"root"``, ``"channel 'top-x'"``).
+
+    Returns
+    -------
+    dict
+        Field name -> converted value, for the keys present in ``attrs``.
+
     Raises
     ------
     ValueError
@@ -124,5 +149,18 @@ def from_attrs(cls: Any, attrs: Mapping[str, Any], *, where: str) -> dict[str, A
 
 
 def field_rows(cls: Any, prefix: str = "") -> list[tuple[str, str, str]]:
-    """``(key, unit, meaning)`` rows of the declared fields, for the format documentation."""
+    """``(key, unit, meaning)`` rows of the declared fields, for the format documentation.
+
+    Parameters
+    ----------
+    cls : type
+        A dataclass whose fields are declared as stored fields.
+    prefix : str, optional
+        Text put before every key (e.g. a group path).
+
+    Returns
+    -------
+    list of tuple of str
+        ``(key, unit, meaning)`` per field; the unit is ``"text"`` for a field without one.
+    """
     return [(prefix + spec.key, spec.unit or "text", spec.doc) for spec in stored_fields(cls)]
