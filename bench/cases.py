@@ -3,15 +3,21 @@
 A case is a TOML file whose keys are the symbols of Campos & Nicoletti (2014): top-level
 ``description``, ``absorber = "locked" | "free"``, the machine parameters (``m``, ``I_P``, ...,
 ``spin_hz``, and ``m_a``, ``L_C``, ``k_a``, ``d_a`` for the absorber) and a ``[rods]`` table
-(``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod``) describing the absorber's elastic elements
-for the rod stress check. All values are plain SI numbers; :data:`UNITS` gives each unit, derived from
-the quantity kind of each key (:data:`KINDS`), which ``--set`` uses to parse values with units.
+(``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod`` and the optional ``k_clamp``) describing the
+absorber's elastic elements for the rod stress check. All values are plain SI numbers; :data:`UNITS`
+gives each unit, derived from the quantity kind of each key (:data:`KINDS`), which ``--set`` uses to
+parse values with units.
 
 This module owns Eq. (26), the tie between ``k_a`` and the rods: ``k_a = n_rods 12 E I / l^3`` with
-``I = pi d^4 / 64`` (:func:`rod_stiffness`, :func:`rod_length`). A case file may omit ``k_a``: it is then
+``I = pi d^4 / 64`` (:func:`rod_stiffness`, :func:`rod_length`), and its extension to a compliant clamp,
+Eq. (26') of ``docs/model.md``: with a rotational spring ``k_clamp`` [N m/rad] at the basket end of every
+rod (the ring end stays guided), ``k_eq = 12 E I / l^3 (1 + phi) / (1 + 4 phi)``, ``phi = E I / (k_clamp l)``
+(:func:`clamp_ratio`). ``k_clamp`` omitted (or ``inf``; ``None`` in :class:`Params` and JSON) is the
+perfect clamp of the paper, for which Eq. (26') is Eq. (26) exactly. A case file may omit ``k_a``: it is then
 derived from the rods; a ``k_a`` that disagrees with its rods by more than :data:`EQ26_RTOL` is refused.
 :meth:`Params.with_overrides` is the one override function and keeps the tie: setting ``k_a``
-re-derives ``rod_length``, setting a rod key re-derives ``k_a``, setting both ``k_a`` and ``rod_length``
+re-derives ``rod_length`` (for the case's ``k_clamp``), setting a rod key (``k_clamp`` included)
+re-derives ``k_a``, setting both ``k_a`` and ``rod_length``
 is refused.
 
 Built-in cases live in ``bench/data/cases``: ``mistuned`` (Table 1), ``tuned`` (Table 2, 95 mm
@@ -40,11 +46,13 @@ __all__ = [
     "EQ26_RTOL",
     "KINDS",
     "PARAMETER_KEYS",
+    "PERFECT_CLAMP",
     "ROD_KEYS",
     "UNITS",
     "Params",
     "apply_overrides",
     "builtin_cases",
+    "clamp_ratio",
     "load_case",
     "parse_override",
     "rod_length",
@@ -77,13 +85,18 @@ KINDS: Final[dict[str, Kind]] = {
     "rod_diameter": "length",
     "rod_length": "length",
     "E_rod": "stress",
+    "k_clamp": "angular_stiffness",
 }
 #: Numeric parameter keys, in the order of :class:`Params`; also the keys ``--set`` accepts.
 PARAMETER_KEYS: Final[tuple[str, ...]] = tuple(KINDS)
 #: SI unit of every parameter key, for documentation and printed tables.
 UNITS: Final[dict[str, str]] = {key: SI_UNITS[kind] for key, kind in KINDS.items()}
-#: The rod keys (the ``[rods]`` table of a case file); with ``k_a`` they are tied by Eq. (26).
-ROD_KEYS: Final = ("n_rods", "rod_diameter", "rod_length", "E_rod")
+#: The rod keys (the ``[rods]`` table of a case file); with ``k_a`` they are tied by Eq. (26) (Eq. 26'
+#: with ``k_clamp``, the rotational stiffness of the rod-to-basket joint, optional: perfect clamp).
+ROD_KEYS: Final = ("n_rods", "rod_diameter", "rod_length", "E_rod", "k_clamp")
+#: Spellings of an infinite ``k_clamp`` (the perfect clamp) that ``--set`` accepts; a case file may write
+#: TOML's ``inf`` or omit the key. :class:`Params` stores the perfect clamp as ``None`` (JSON ``null``).
+PERFECT_CLAMP: Final = ("inf", "infinity")
 #: Relative tolerance of a case file's ``k_a`` against Eq. (26) for its rods [1]. The built-in
 #: ``tuned-105mm`` states Eq. 25's 33,359.3 N/m with the paper's rounded 105 mm rods (Eq. 26 gives
 #: 33,392.8 N/m, 1.0e-3 apart; 105.04 mm would agree); 2e-3 admits that rounding (0.07 % in length)
@@ -91,6 +104,8 @@ ROD_KEYS: Final = ("n_rods", "rod_diameter", "rod_length", "E_rod")
 EQ26_RTOL: Final = 2e-3
 
 _ABSORBER_KEYS: Final = ("m_a", "L_C", "k_a", "d_a")
+#: keys a case file may omit whatever the absorber mode: k_a follows from the rods, k_clamp is perfect
+_OPTIONAL_KEYS: Final = ("k_a", "k_clamp")
 _TOP_KEYS: Final = (
     "description",
     "absorber",
@@ -178,11 +193,16 @@ class Params:
     rod_length: float
     #: Young modulus of the rod material [Pa].
     E_rod: float
+    #: Rotational stiffness of each rod's joint to the basket top [N m/rad] (Eq. 26'); None is the
+    #: perfect clamp of Eq. (26) (``inf`` given here, in a case file or ``--set`` is stored as None).
+    k_clamp: float | None = None
     #: Where the case came from: built-in name or file path.
     source: str = ""
 
     def __post_init__(self) -> None:
         where = f"case {self.name!r}"
+        if isinstance(self.k_clamp, float) and self.k_clamp == math.inf:
+            object.__setattr__(self, "k_clamp", None)  # the perfect clamp has one spelling: None
         if not isinstance(self.absorber, bool):
             raise ParameterError(f"{where}: absorber must be a bool, got {self.absorber!r}")
         n_rods = self.n_rods
@@ -191,7 +211,7 @@ class Params:
         for key in PARAMETER_KEYS:
             value = getattr(self, key)
             if value is None:
-                if key in _ABSORBER_KEYS and not self.absorber:
+                if key == "k_clamp" or (key in _ABSORBER_KEYS and not self.absorber):
                     continue
                 raise ParameterError(f"{where}: {key} [{UNITS[key]}] is required when the absorber is free")
             _check_value(where, key, value)
@@ -220,10 +240,12 @@ class Params:
         """Return a validated copy with some numeric parameters replaced, ``k_a`` and the rods tied.
 
         The one override function of bench (``--set``, :func:`apply_overrides`, design and sweep
-        points all come here). With a free absorber, Eq. (26) ``k_a = n_rods 12 E I / l^3`` is kept:
-        a new ``k_a`` re-derives ``rod_length`` (the rods that give this stiffness, so the rod stress
-        is theirs); a new rod key (``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod``)
-        re-derives ``k_a``. A locked absorber has no ``k_a`` to tie: the rods change alone.
+        points all come here). With a free absorber, Eq. (26) ``k_a = n_rods 12 E I / l^3`` (Eq. 26'
+        with a compliant clamp ``k_clamp``) is kept: a new ``k_a`` re-derives ``rod_length`` (the rods
+        that give this stiffness with the case's clamp, so the rod stress is theirs); a new rod key
+        (``n_rods``, ``rod_diameter``, ``rod_length``, ``E_rod``, ``k_clamp``) re-derives ``k_a``.
+        ``k_clamp=math.inf`` restores the perfect clamp. A locked absorber has no ``k_a`` to tie: the
+        rods change alone.
 
         Parameters
         ----------
@@ -254,6 +276,8 @@ class Params:
         33392.8
         >>> round(1e3 * load_case("tuned").with_overrides(k_a=33359.3).rod_length, 2)
         105.04
+        >>> round(load_case("tuned").with_overrides(k_clamp=30.0).k_a, 1)  # Eq. (26'): 95 mm rods, 12.9 Hz
+        32876.7
         """
         unknown = sorted(set(values) - set(PARAMETER_KEYS))
         if unknown:
@@ -280,10 +304,11 @@ class Params:
             return new
         if "k_a" in values:
             assert new.k_a is not None  # a free absorber has k_a (validated)
-            length = rod_length(new.E_rod, new.rod_diameter, new.k_a / new.n_rods)  # Eq. (26) inverted
+            per_rod = new.k_a / new.n_rods
+            length = rod_length(new.E_rod, new.rod_diameter, per_rod, new.k_clamp)  # Eq. (26') inverted
             return dataclasses.replace(new, rod_length=length)
         if any(key in values for key in ROD_KEYS):
-            return dataclasses.replace(new, k_a=_rods_k_a(new))  # Eq. (26)
+            return dataclasses.replace(new, k_a=_rods_k_a(new))  # Eq. (26')
         return new
 
 
@@ -291,10 +316,11 @@ def _check_value(where: str, key: str, value: object) -> None:
     """Refuse a value of ``key`` that is not a finite number or breaks the key's sign rule."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ParameterError(f"{where}: {key} must be a number, got {value!r}")
+    hint = " (omit it or give inf for a perfect clamp)" if key == "k_clamp" else ""
     if not math.isfinite(value):
-        raise ParameterError(f"{where}: {key} must be finite, got {value!r}")
+        raise ParameterError(f"{where}: {key} must be finite{hint}, got {value!r}")
     if key in _POSITIVE and not value > 0:
-        raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}, got {value!r}")
+        raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}{hint}, got {value!r}")
     if key in _NON_NEGATIVE and not value >= 0:
         raise ParameterError(f"{where}: {key} must be >= 0 {UNITS[key]}, got {value!r}")
 
@@ -319,10 +345,50 @@ def rod_second_moment(diameter: float) -> float:
     return math.pi * diameter**4 / 64.0  # Eq. (26)
 
 
-def rod_stiffness(E: float, diameter: float, length: float) -> float:
-    """Lateral stiffness of one clamped-clamped rod, ``12 E I / l^3`` [N/m] (Eq. 26).
+def clamp_ratio(E: float, diameter: float, length: float, k_clamp: float | None = None) -> float:
+    """Clamp compliance ratio of a rod, ``phi = E I / (k_clamp l)`` [1] (Eq. 26', docs/model.md).
 
-    ``k_a`` of a case is ``n_rods`` times this.
+    The rod's own end rotational stiffness scale ``E I / l`` over the joint's ``k_clamp``: 0 for the
+    perfect clamp of Eq. (26), infinite for a pinned joint.
+
+    Parameters
+    ----------
+    E : float
+        Young modulus [Pa].
+    diameter, length : float
+        Rod diameter and free length [m].
+    k_clamp : float or None
+        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
+
+    Returns
+    -------
+    float
+        ``phi`` [1], exactly 0.0 for a perfect clamp.
+
+    References
+    ----------
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26') is bench's extension.
+
+    Examples
+    --------
+    >>> clamp_ratio(210e9, 2.5e-3, 0.095)
+    0.0
+    >>> round(clamp_ratio(210e9, 2.5e-3, 0.095, 42.387), 4)  # k_clamp = 10 E I / l
+    0.1
+    """
+    if k_clamp is None or k_clamp == math.inf:
+        return 0.0
+    return E * rod_second_moment(diameter) / (k_clamp * length)  # Eq. (26'), docs/model.md
+
+
+def rod_stiffness(E: float, diameter: float, length: float, k_clamp: float | None = None) -> float:
+    """Lateral stiffness of one rod, ``12 E I / l^3`` (Eq. 26), with a compliant clamp (Eq. 26') [N/m].
+
+    The rod is guided at the ring (no rotation) and clamped at the basket top; with ``k_clamp`` the
+    basket-end clamp is a rotational spring and ``k_eq = 12 E I / l^3 (1 + phi) / (1 + 4 phi)``,
+    ``phi = E I / (k_clamp l)`` (:func:`clamp_ratio`), i.e. in series
+    ``1 / k_eq = l^3 / (12 E I) + l^2 / (4 (k_clamp + E I / l))``. It falls from Eq. (26) (perfect clamp,
+    bit for bit) to ``3 E I / l^3`` (pinned). ``k_a`` of a case is ``n_rods`` times this.
 
     Parameters
     ----------
@@ -330,6 +396,8 @@ def rod_stiffness(E: float, diameter: float, length: float) -> float:
         Young modulus [Pa].
     diameter, length : float
         Rod diameter and free length between ring and basket top [m].
+    k_clamp : float or None
+        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
 
     Returns
     -------
@@ -338,18 +406,28 @@ def rod_stiffness(E: float, diameter: float, length: float) -> float:
 
     References
     ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26'): docs/model.md,
+    section "Rod clamp compliance".
 
     Examples
     --------
     >>> round(rod_stiffness(210e9, 2.5e-3, 0.095), 1)  # the paper's 5,635.8 N/m
     5635.9
+    >>> round(rod_stiffness(210e9, 2.5e-3, 0.095, k_clamp=42.387), 1)  # phi = 0.1: x 1.1 / 1.4
+    4428.2
     """
-    return 12.0 * E * rod_second_moment(diameter) / length**3  # Eq. (26)
+    perfect = 12.0 * E * rod_second_moment(diameter) / length**3  # Eq. (26)
+    phi = clamp_ratio(E, diameter, length, k_clamp)
+    return perfect * ((1.0 + phi) / (1.0 + 4.0 * phi))  # Eq. (26'), docs/model.md (x 1.0 when perfect)
 
 
-def rod_length(E: float, diameter: float, stiffness: float) -> float:
-    """Rod length giving a per-rod stiffness, ``l = (12 E I / k_eq)^(1/3)`` [m] (Eq. 26 inverted).
+def rod_length(E: float, diameter: float, stiffness: float, k_clamp: float | None = None) -> float:
+    """Rod length giving a per-rod stiffness (Eq. 26 inverted; Eq. 26' with a compliant clamp) [m].
+
+    Perfect clamp: ``l = (12 E I / k_eq)^(1/3)``. With ``k_clamp``, ``x = l / (12 E I / k_eq)^(1/3)`` is
+    the root in ``(4^(-1/3), 1]`` of ``x^4 + 4 phi_0 x^3 - x - phi_0 = 0`` with ``phi_0`` the clamp ratio
+    at the perfect-clamp length (Eq. 26' rearranged; convex, one positive root), found by Newton's method
+    from ``x = 1``, which converges monotonically to machine precision.
 
     Parameters
     ----------
@@ -359,6 +437,8 @@ def rod_length(E: float, diameter: float, stiffness: float) -> float:
         Rod diameter [m].
     stiffness : float
         Stiffness of one rod, ``k_a / n_rods`` [N/m].
+    k_clamp : float or None
+        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
 
     Returns
     -------
@@ -367,19 +447,32 @@ def rod_length(E: float, diameter: float, stiffness: float) -> float:
 
     References
     ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
+    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26'): docs/model.md.
 
     Examples
     --------
     >>> round(rod_length(210e9, 2.5e-3, 4169.9) * 1e3, 1)  # the paper's 105 mm
     105.0
+    >>> round(rod_length(210e9, 2.5e-3, 4169.9, k_clamp=30.0) * 1e3, 2)  # a compliant clamp: shorter rods
+    94.5
     """
-    return (12.0 * E * rod_second_moment(diameter) / stiffness) ** (1.0 / 3.0)  # Eq. (26)
+    perfect = (12.0 * E * rod_second_moment(diameter) / stiffness) ** (1.0 / 3.0)  # Eq. (26)
+    phi0 = clamp_ratio(E, diameter, perfect, k_clamp)
+    if phi0 == 0.0:
+        return perfect
+    x = 1.0  # h(1) = 3 phi0 >= 0 and h is convex on x > 0: Newton steps decrease monotonically to the root
+    for _ in range(200):
+        h = x**4 + 4.0 * phi0 * x**3 - x - phi0  # Eq. (26') in x = l / l_perfect
+        step = h / (4.0 * x**3 + 12.0 * phi0 * x**2 - 1.0)
+        if not step > 0.0:  # converged: rounding stops the monotone decrease
+            break
+        x -= step
+    return x * perfect
 
 
 def _rods_k_a(p: Params) -> float:
-    """``k_a`` of the case's rods [N/m]: ``n_rods 12 E I / l^3``."""
-    return p.n_rods * rod_stiffness(p.E_rod, p.rod_diameter, p.rod_length)  # Eq. (26)
+    """``k_a`` of the case's rods [N/m]: ``n_rods`` rods of Eq. (26'), Eq. (26) when perfectly clamped."""
+    return p.n_rods * rod_stiffness(p.E_rod, p.rod_diameter, p.rod_length, p.k_clamp)  # Eq. (26')
 
 
 def _as_count(name: str, value: object) -> object:
@@ -496,30 +589,34 @@ def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:
     if "n_rods" in rods:
         values["n_rods"] = _as_count(name, rods["n_rods"])
     # The absorber keys are optional when the absorber is locked; k_a may follow from the rods.
-    required = [key for key in PARAMETER_KEYS if key != "k_a" and (free or key not in _ABSORBER_KEYS)]
+    required = [
+        key for key in PARAMETER_KEYS if key not in _OPTIONAL_KEYS and (free or key not in _ABSORBER_KEYS)
+    ]
     missing = [key for key in required if key not in values]
     if missing:
         raise ParameterError(f"{where}: missing required key(s) {', '.join(missing)}")
     if free and "k_a" not in values:
         for key in ROD_KEYS:
-            _check_value(f"case {name!r}", key, values[key])
+            if key in values and not (key == "k_clamp" and values[key] == math.inf):
+                _check_value(f"case {name!r}", key, values[key])
         values["k_a"] = values["n_rods"] * rod_stiffness(
-            values["E_rod"], values["rod_diameter"], values["rod_length"]
-        )  # Eq. (26)
+            values["E_rod"], values["rod_diameter"], values["rod_length"], values.get("k_clamp")
+        )  # Eq. (26')
     elif "k_a" in values:
         _check_tie(Params(name=name, description=description, absorber=free, source=source, **values), where)
     return Params(name=name, description=description, absorber=free, source=source, **values)
 
 
 def _check_tie(p: Params, where: str) -> None:
-    """Refuse a case whose ``k_a`` disagrees with its rods (Eq. 26) by more than :data:`EQ26_RTOL`."""
+    """Refuse a case whose ``k_a`` disagrees with its rods (Eq. 26') by more than :data:`EQ26_RTOL`."""
     assert p.k_a is not None  # given in the file and validated
-    rods = _rods_k_a(p)  # Eq. (26)
+    rods = _rods_k_a(p)  # Eq. (26')
     if abs(p.k_a - rods) > EQ26_RTOL * rods:
+        clamp = "" if p.k_clamp is None else f", k_clamp = {p.k_clamp:g} N m/rad (Eq. 26')"
         raise ParameterError(
             f"{where}: k_a = {p.k_a:g} N/m disagrees with the rods: Eq. 26 gives {rods:.1f} N/m for "
             f"{p.n_rods} rods of {p.rod_diameter * 1e3:g} mm x {p.rod_length * 1e3:g} mm "
-            f"(E_rod = {p.E_rod / 1e9:g} GPa); remove k_a to derive it from the rods, "
+            f"(E_rod = {p.E_rod / 1e9:g} GPa{clamp}); remove k_a to derive it from the rods, "
             f"or make the two agree within {EQ26_RTOL:.1%}"
         )
 
@@ -532,7 +629,8 @@ def parse_override(text: str) -> tuple[str, float]:
     text : str
         ``KEY=VALUE`` with ``KEY`` in :data:`PARAMETER_KEYS`; ``VALUE`` a plain number in the SI unit
         of the key (:data:`UNITS`) or a number with a unit of its kind (:data:`KINDS`), as for
-        ``--vary``: ``rod_length=100mm``, ``k_a=40kN/m``, ``spin_hz=780rpm``, ``m_D=250g``.
+        ``--vary``: ``rod_length=100mm``, ``k_a=40kN/m``, ``spin_hz=780rpm``, ``m_D=250g``;
+        ``k_clamp=inf`` (:data:`PERFECT_CLAMP`) is the perfect clamp.
 
     Returns
     -------
@@ -555,6 +653,8 @@ def parse_override(text: str) -> tuple[str, float]:
     ('rod_length', 0.1)
     >>> parse_override("spin_hz=780rpm")
     ('spin_hz', 13.0)
+    >>> parse_override("k_clamp=inf")
+    ('k_clamp', inf)
     """
     key, sep, raw = text.partition("=")
     key, raw = key.strip(), raw.strip()
@@ -566,6 +666,8 @@ def parse_override(text: str) -> tuple[str, float]:
         raise ParameterError(
             f"bad override {text!r}: unknown key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}"
         )
+    if key == "k_clamp" and raw.lower() in PERFECT_CLAMP:
+        return key, math.inf  # the perfect clamp of Eq. (26), stored as None by Params
     try:
         value = parse_quantity(raw, KINDS[key])
     except UnitError:

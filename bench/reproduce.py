@@ -116,7 +116,7 @@ def _stress_curves(spin: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]
         rods = f"{p.rod_length * 1e3:.0f} mm rods"
         for m_D in UNBALANCES_KG:
             deflection = r.amplitude("absorber") * m_D * p.e_D
-            stress = absorber.rod_bending_stress(p.E_rod, p.rod_diameter, p.rod_length, deflection)
+            stress = absorber.rod_bending_stress(p.E_rod, p.rod_diameter, p.rod_length, deflection, p.k_clamp)
             curves[f"{rods}, {m_D * 1e3:.0f} g"] = (spin, stress)
     return curves
 

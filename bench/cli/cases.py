@@ -14,7 +14,7 @@ from bench.model.absorber import absorber_frequency_hz
 @json_option
 @verbosity_option
 def cases_command(as_json: bool) -> None:
-    """List the built-in cases (name, DOF, mass, absorber tuning, rod length, description)."""
+    """List the built-in cases (name, DOF, mass, absorber tuning, rod length and clamp, description)."""
     entries: list[dict[str, Any]] = []
     for name in builtin_cases():
         p = load_case(name)
@@ -28,6 +28,7 @@ def cases_command(as_json: bool) -> None:
                 "k_a": p.k_a if p.absorber else None,
                 "omega_a_hz": omega_a,
                 "rod_length": p.rod_length,
+                "k_clamp": p.k_clamp,
                 "description": p.description,
                 "params": p.to_dict(),
             }
@@ -43,10 +44,20 @@ def cases_command(as_json: bool) -> None:
             "locked" if e["k_a"] is None else f"{e['k_a']:.1f}",
             "-" if e["omega_a_hz"] is None else f"{e['omega_a_hz']:.2f}",
             f"{1e3 * e['rod_length']:g}",
+            "perfect" if e["k_clamp"] is None else f"{e['k_clamp']:g}",
             e["description"],
         ]
         for e in entries
     ]
-    headers = ["name", "DOF", "m [kg]", "k_a [N/m]", "omega_a [Hz]", "rod length [mm]", "description"]
-    for line in format_table(headers, rows, align="lrrrrrl"):
+    headers = [
+        "name",
+        "DOF",
+        "m [kg]",
+        "k_a [N/m]",
+        "omega_a [Hz]",
+        "rod length [mm]",
+        "clamp [N m/rad]",
+        "description",
+    ]
+    for line in format_table(headers, rows, align="lrrrrrrl"):
         echo(line)

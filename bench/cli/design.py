@@ -226,9 +226,13 @@ def _tuning(params: Params) -> dict[str, float]:
         "spin_hz": params.spin_hz,
         "tuned_k_a_n_per_m": k_a,
         "tuned_rod_stiffness_n_per_m": k_a / params.n_rods,
-        "tuned_rod_length_m": tuning_rod_length(m_a, params.spin_hz, n_rods=n, diameter=d, E=E),
+        "tuned_rod_length_m": tuning_rod_length(
+            m_a, params.spin_hz, n_rods=n, diameter=d, E=E, k_clamp=params.k_clamp
+        ),
         "case_rod_length_m": params.rod_length,
-        "case_omega_a_hz": rod_set_frequency_hz(m_a, n_rods=n, diameter=d, length=params.rod_length, E=E),
+        "case_omega_a_hz": rod_set_frequency_hz(
+            m_a, n_rods=n, diameter=d, length=params.rod_length, E=E, k_clamp=params.k_clamp
+        ),
     }
 
 

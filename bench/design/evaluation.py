@@ -211,7 +211,7 @@ def evaluate(
     stress = np.full(len(points), np.nan)
     for i, p in enumerate(points):
         if p.absorber:
-            stress[i] = rod_bending_stress(p.E_rod, p.rod_diameter, p.rod_length, radii[i, 2])
+            stress[i] = rod_bending_stress(p.E_rod, p.rod_diameter, p.rod_length, radii[i, 2], p.k_clamp)
     return Evaluation(
         radius_A=radii[:, 0],
         radius_B=radii[:, 1],

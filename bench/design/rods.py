@@ -3,8 +3,9 @@
 * :func:`tuning_rod_length`: the rod length that tunes the ring to a frequency;
 * :func:`rod_set_frequency_hz`: the frequency of a ring on a rod set.
 
-Eq. (26) itself and the tie of ``k_a`` to the rods (:data:`ROD_GEOMETRY_KEYS`) in every override are
-:mod:`bench.cases`' (:func:`bench.cases.rod_stiffness`, :meth:`bench.cases.Params.with_overrides`).
+Eq. (26) itself (and Eq. 26', its extension to a compliant clamp ``k_clamp``) and the tie of ``k_a`` to the
+rods (:data:`ROD_GEOMETRY_KEYS`) in every override are :mod:`bench.cases`' (:func:`bench.cases.rod_stiffness`,
+:meth:`bench.cases.Params.with_overrides`).
 
 References
 ----------
@@ -24,8 +25,10 @@ __all__ = ["ROD_GEOMETRY_KEYS", "rod_set_frequency_hz", "tuning_rod_length"]
 ROD_GEOMETRY_KEYS: Final = ROD_KEYS
 
 
-def tuning_rod_length(m_a: float, frequency_hz: float, *, n_rods: int, diameter: float, E: float) -> float:
-    """Rod length that tunes a ring of mass ``m_a`` [kg] to ``frequency_hz`` [Hz] (Eqs. 25-26).
+def tuning_rod_length(
+    m_a: float, frequency_hz: float, *, n_rods: int, diameter: float, E: float, k_clamp: float | None = None
+) -> float:
+    """Rod length that tunes a ring of mass ``m_a`` [kg] to ``frequency_hz`` [Hz] (Eqs. 25-26, 26').
 
     Parameters
     ----------
@@ -37,6 +40,8 @@ def tuning_rod_length(m_a: float, frequency_hz: float, *, n_rods: int, diameter:
         Number of rods sharing the stiffness [1].
     diameter, E : float
         Rod diameter [m] and Young modulus [Pa].
+    k_clamp : float or None
+        Rotational stiffness of the rod-to-basket joint [N m/rad] (Eq. 26'); None: perfect clamp.
 
     Returns
     -------
@@ -53,15 +58,19 @@ def tuning_rod_length(m_a: float, frequency_hz: float, *, n_rods: int, diameter:
     105.0
     """
     k_a = tuning_stiffness(m_a, frequency_hz)  # Eq. (25)
-    return rod_length(E, diameter, k_a / n_rods)  # Eq. (26) inverted
+    return rod_length(E, diameter, k_a / n_rods, k_clamp)  # Eq. (26') inverted
 
 
-def rod_set_frequency_hz(m_a: float, *, n_rods: int, diameter: float, length: float, E: float) -> float:
-    """Natural frequency of a ring of mass ``m_a`` [kg] on ``n_rods`` rods [Hz] (Eq. 26, then Eq. 25).
+def rod_set_frequency_hz(
+    m_a: float, *, n_rods: int, diameter: float, length: float, E: float, k_clamp: float | None = None
+) -> float:
+    """Natural frequency of a ring of mass ``m_a`` [kg] on ``n_rods`` rods [Hz] (Eq. 26 or 26', then Eq. 25).
+
+    ``k_clamp`` is the rotational stiffness of each rod-to-basket joint [N m/rad]; None: perfect clamp.
 
     Examples
     --------
     >>> round(rod_set_frequency_hz(5.0, n_rods=8, diameter=2.5e-3, length=0.095, E=210e9), 2)
     15.11
     """
-    return absorber_frequency_hz(n_rods * rod_stiffness(E, diameter, length), m_a)  # Eqs. (25)-(26)
+    return absorber_frequency_hz(n_rods * rod_stiffness(E, diameter, length, k_clamp), m_a)  # Eqs. (25)-(26')

@@ -18,13 +18,12 @@ import os
 from pathlib import Path
 
 from bench import __version__
-from bench.cases import PARAMETER_KEYS, UNITS
+from bench.cases import PARAMETER_KEYS, ROD_KEYS, UNITS
 from bench.fit.result import FitResult
 from bench.outputs import write_text_atomic
 
 __all__ = ["fitted_case_text", "write_fitted_case"]
 
-_ROD_KEYS = ("n_rods", "rod_diameter", "rod_length", "E_rod")
 _ABSORBER_KEYS = ("m_a", "L_C", "k_a", "d_a")
 
 
@@ -55,11 +54,13 @@ def _derived(result: FitResult, key: str) -> bool:
     """True for the partner of a fitted Eq. 26 key (rod_length for k_a, k_a for a rod key)."""
     if key == "rod_length":
         return "k_a" in result.free
-    return key == "k_a" and bool(set(result.free) & set(_ROD_KEYS))
+    return key == "k_a" and bool(set(result.free) & set(ROD_KEYS))
 
 
 def _value_line(result: FitResult, key: str) -> str:
     value = getattr(result.params, key)
+    if value is None:  # k_clamp of a perfect clamp: omitted, as in the built-in cases
+        return f"# {key} omitted: perfect clamp (Eq. 26)"
     text = str(value) if key == "n_rods" else repr(float(value))
     note = f"{UNITS[key]}, start case"
     est = result.parameters.get(key)
@@ -98,10 +99,10 @@ def fitted_case_text(result: FitResult, *, when: datetime.datetime | None = None
     lines.append(f"absorber = {json.dumps('free' if p.absorber else 'locked')}")
     lines.append("")
     for key in PARAMETER_KEYS:
-        if key in _ROD_KEYS or (key in _ABSORBER_KEYS and not p.absorber):
+        if key in ROD_KEYS or (key in _ABSORBER_KEYS and not p.absorber):
             continue
         lines.append(_value_line(result, key))
-    lines += ["", "[rods]", *(_value_line(result, key) for key in _ROD_KEYS), ""]
+    lines += ["", "[rods]", *(_value_line(result, key) for key in ROD_KEYS), ""]
     return "\n".join(lines)
 
 

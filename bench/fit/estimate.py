@@ -7,6 +7,9 @@ positive parameters (stiffnesses, dampings, masses, inertias, positive lengths, 
 through the logarithm; damping ratios below one (``d_a < 2 sqrt(k_a m_a)``, ``d < 2 sqrt(k m)``,
 ``d_t < 2 sqrt(k_t I_T)``, at the start values of the stiffness and mass); ``-L_B <= L <= L_B`` and
 ``0 <= L_D <= L_B`` (the unbalance inside the basket); log parameters within three decades of the start.
+The rod clamp ``k_clamp`` (Eq. 26') is log-scaled too; a case with a perfect clamp (None) starts it at
+:data:`CLAMP_START` times ``E I / l`` of its rods (clamp ratio 0.1, ``k_eq`` 21 % below Eq. 26), so its
+bounds span 1e-2 to 1e4 ``E I / l``: from nearly pinned to within 0.03 % of the perfect clamp.
 
 Uncertainty: the stated standard errors are taken as true standard deviations (``absolute_sigma=True``,
 the default: the orbit pipeline's errors are checked to be right within 20 %), so the covariance is
@@ -34,7 +37,7 @@ import numpy as np
 import scipy.optimize
 from numpy.typing import NDArray
 
-from bench.cases import Params
+from bench.cases import Params, rod_second_moment
 from bench.errors import BenchError
 from bench.fit.confirm import confirm_nonlinear
 from bench.fit.observations import Observation
@@ -44,10 +47,12 @@ from bench.fit.result import FitResult, ParameterEstimate, RunResiduals
 from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import Formulation
 
-__all__ = ["CORRELATION_LIMIT", "fit"]
+__all__ = ["CLAMP_START", "CORRELATION_LIMIT", "fit"]
 
 #: |correlation| above which two free parameters are not separately identifiable.
 CORRELATION_LIMIT = 0.95
+#: start of a free ``k_clamp`` on a perfectly clamped case, in units of the rods' ``E I / l`` [1]
+CLAMP_START = 10.0
 _LINEAR_KEYS = ("L", "L_D")
 _DAMPING = {"d": ("k", "m"), "d_t": ("k_t", "I_T"), "d_a": ("k_a", "m_a")}
 _DECADES = 3.0
@@ -73,8 +78,16 @@ class _Scale:
         return self.value(u) if self.log else self.scale
 
 
+def _start(params: Params, key: str) -> float:
+    """Start value of a free key [SI]: the case's, or :data:`CLAMP_START` ``E I / l`` for a perfect clamp."""
+    value = getattr(params, key)
+    if key == "k_clamp" and value is None:
+        return CLAMP_START * params.E_rod * rod_second_moment(params.rod_diameter) / params.rod_length
+    return float(value)
+
+
 def _scale_for(params: Params, key: str) -> _Scale:
-    x0 = float(getattr(params, key))
+    x0 = _start(params, key)
     if key in _LINEAR_KEYS:
         lo, hi = (-params.L_B, params.L_B) if key == "L" else (0.0, params.L_B)
         return _Scale(key, False, x0, params.L_B, (lo - x0) / params.L_B, (hi - x0) / params.L_B)
@@ -177,7 +190,9 @@ def _omega_a(
     Eqs. (25)-(26); with several (e.g. ``m_a`` too), the delta method on ``ln omega_a``.
     """
     drivers = [
-        i for i, s in enumerate(scales) if s.key in ("k_a", "m_a", "rod_diameter", "rod_length", "E_rod")
+        i
+        for i, s in enumerate(scales)
+        if s.key in ("k_a", "m_a", "rod_diameter", "rod_length", "E_rod", "k_clamp")
     ]
     if not drivers or not fitted.absorber:
         return None
@@ -267,7 +282,7 @@ def fit(
     problem = build_problem(params, observations, free, formulation=formulation)
     scales = [_scale_for(params, key) for key in problem.free]
     lower, upper = np.array([s.lower for s in scales]), np.array([s.upper for s in scales])
-    u0 = np.array([math.log(getattr(params, s.key) / s.x0) if s.log else 0.0 for s in scales])
+    u0 = np.array([math.log(_start(params, s.key) / s.x0) if s.log else 0.0 for s in scales])
 
     def fun(u: NDArray) -> NDArray:
         return problem.residual(_values(scales, u))

@@ -50,7 +50,8 @@ __all__ = [
     "check_free",
 ]
 
-#: Keys that may be fitted: every numeric case key but the integral ``n_rods`` and the per-run spin.
+#: Keys that may be fitted: every numeric case key but the integral ``n_rods`` and the per-run spin;
+#: ``k_clamp`` (Eq. 26') included, started at ``bench.fit.estimate.CLAMP_START`` E I / l when perfect.
 FREE_KEYS: Final[tuple[str, ...]] = tuple(k for k in PARAMETER_KEYS if k not in ("n_rods", "spin_hz"))
 #: Spins [Hz] where the fit trusts the model: the range over which the bench computes and tests the
 #: linear response against the paper (``bench.model.response.DEFAULT_SWEEP``, Figs. 9/12 span ratios up
@@ -59,7 +60,7 @@ VALID_SPIN_HZ: Final[tuple[float, float]] = (DEFAULT_SWEEP[0], DEFAULT_SWEEP[1])
 
 _T = TypeVar("_T")
 _ABSORBER: Final = ("m_a", "L_C", "k_a", "d_a")
-_RODS: Final = ("rod_diameter", "rod_length", "E_rod")
+_RODS: Final = ("rod_diameter", "rod_length", "E_rod", "k_clamp")
 
 
 def check_free(params: Params, free: Sequence[str]) -> tuple[str, ...]:
@@ -81,7 +82,8 @@ def check_free(params: Params, free: Sequence[str]) -> tuple[str, ...]:
     ------
     ParameterError
         If a key is unknown (the message lists the allowed ones), repeated, an absorber or rod key on a
-        case with a locked absorber, or ``k_a`` together with a rod key (Eq. 26 ties them).
+        case with a locked absorber, or ``k_a`` together with a rod key, ``k_clamp`` included (Eq. 26 ties
+        them; Eq. 26' with the clamp).
 
     Examples
     --------
@@ -106,7 +108,8 @@ def check_free(params: Params, free: Sequence[str]) -> tuple[str, ...]:
         )
     if "k_a" in keys and set(keys) & set(_RODS):
         raise ParameterError(
-            "k_a and the rod keys are tied by Eq. 26 (k_a = n_rods 12 E I / l^3): free one of them"
+            "k_a and the rod keys are tied by Eq. 26 (k_a = n_rods 12 E I / l^3, Eq. 26' with k_clamp): "
+            f"free one of them, not k_a with {', '.join(sorted(set(keys) & set(_RODS)))}"
         )
     return keys
 
