@@ -544,3 +544,98 @@ def test_errors_are_bench_errors() -> None:
     assert issubclass(ParameterError, BenchError)
     assert issubclass(ParameterError, ValueError)
     assert issubclass(InputFormatError, ValueError)
+
+
+# Rod clamp compliance, Eq. (26') of docs/model.md: k_clamp [N m/rad], omitted = perfect clamp.
+
+
+def _clamped_rods(p: Params) -> float:
+    """Total stiffness [N/m] of n rods with the clamp, Eq. (26'): 12 E I / l^3 (1 + phi) / (1 + 4 phi)."""
+    phi = p.E_rod * math.pi * p.rod_diameter**4 / 64.0 / (p.k_clamp * p.rod_length)
+    return _rod_stiffness(p) * (1.0 + phi) / (1.0 + 4.0 * phi)
+
+
+def test_builtin_cases_have_a_perfect_clamp() -> None:
+    for name in builtin_cases():
+        p = load_case(name)
+        assert p.k_clamp is None
+        assert json.loads(json.dumps(p.to_dict(), allow_nan=False))["k_clamp"] is None
+    assert "k_clamp" in ROD_KEYS
+    assert KINDS["k_clamp"] == "angular_stiffness"
+    assert UNITS["k_clamp"] == "N m/rad"
+
+
+def test_with_overrides_k_clamp_re_derives_k_a_and_k_a_re_derives_the_length() -> None:
+    tuned = load_case("tuned")
+    q = tuned.with_overrides(k_clamp=30.0)
+    assert (q.k_clamp, q.rod_length) == (30.0, tuned.rod_length)
+    assert q.k_a == pytest.approx(_clamped_rods(q), rel=1e-12)
+    assert q.k_a == pytest.approx(8 * rod_stiffness(210e9, 2.5e-3, 0.095, 30.0), rel=1e-12)
+    assert q.k_a < tuned.k_a
+    r = q.with_overrides(k_a=EQ_25_K_A)  # the clamp stays, the rods that give k_a with it are shorter
+    assert (r.k_a, r.k_clamp) == (EQ_25_K_A, 30.0)
+    assert r.k_a == pytest.approx(_clamped_rods(r), rel=1e-12)
+    assert r.rod_length < tuned.with_overrides(k_a=EQ_25_K_A).rod_length
+    both = tuned.with_overrides(k_a=EQ_25_K_A, k_clamp=30.0)  # k_a with a new clamp: the length follows
+    assert both.rod_length == pytest.approx(r.rod_length, rel=1e-12)
+    for key, value in (("rod_length", 0.105), ("rod_diameter", 3e-3), ("n_rods", 10), ("E_rod", 200e9)):
+        s = q.with_overrides(**{key: value})
+        assert s.k_a == pytest.approx(_clamped_rods(s), rel=1e-12), key
+    perfect = q.with_overrides(k_clamp=math.inf)
+    assert perfect.k_clamp is None
+    assert perfect.k_a == pytest.approx(_rod_stiffness(perfect), rel=1e-12)
+    locked = load_case("mistuned").with_overrides(k_clamp=30.0)
+    assert (locked.k_a, locked.k_clamp) == (None, 30.0)
+
+
+@pytest.mark.parametrize("value", [0.0, -5.0, math.nan, -math.inf])
+def test_k_clamp_must_be_positive_or_the_perfect_clamp(value: float) -> None:
+    message = r"case 'tuned': k_clamp must be .*\(omit it or give inf for a perfect clamp\), got"
+    with pytest.raises(ParameterError, match=message):
+        load_case("tuned").with_overrides(k_clamp=value)
+
+
+def test_params_with_a_clamp_round_trip_through_json() -> None:
+    p = load_case("tuned").with_overrides(k_clamp=30.0)
+    doc = json.loads(json.dumps(p.to_dict(), allow_nan=False))
+    assert Params(**doc) == p
+    q = load_case("tuned")
+    assert Params(**json.loads(json.dumps(q.to_dict(), allow_nan=False))) == q
+    assert dataclasses.replace(q, k_clamp=math.inf) == q  # inf is stored as None
+
+
+def test_case_file_with_k_clamp(tmp_path: Path) -> None:
+    """A [rods] k_clamp loads; the Eq. 26 check of a stated k_a uses the compliant rods (Eq. 26')."""
+    clamped = TUNED_TOML.replace("E_rod = 210e9\n", "E_rod = 210e9\nk_clamp = 30.0\n")
+    with pytest.raises(
+        ParameterError,
+        match=r"k_a = 38656\.3 N/m disagrees with the rods: Eq\. 26 gives 28\d{3}\.\d N/m for 8 rods of "
+        r"2\.5 mm x 100 mm \(E_rod = 210 GPa, k_clamp = 30 N m/rad \(Eq\. 26'\)\)",
+    ):
+        load_case(_write(tmp_path, clamped))  # the perfect clamp's k_a no longer matches
+    derived = load_case(_write(tmp_path, clamped.replace("k_a = 38656.3\n", ""), "derived.toml"))
+    assert derived.k_clamp == 30.0
+    assert derived.k_a == pytest.approx(_clamped_rods(derived), rel=1e-12)
+    stated = clamped.replace("k_a = 38656.3", f"k_a = {derived.k_a:.1f}")
+    assert load_case(_write(tmp_path, stated, "stated.toml")).k_a == pytest.approx(derived.k_a, abs=0.05)
+    spelled_inf = TUNED_TOML.replace("E_rod = 210e9\n", "E_rod = 210e9\nk_clamp = inf\n")
+    (tmp_path / "omitted").mkdir()
+    with_inf = load_case(_write(tmp_path, spelled_inf, "same.toml"))
+    omitted = load_case(_write(tmp_path / "omitted", TUNED_TOML, "same.toml"))
+    assert dataclasses.replace(with_inf, source="") == dataclasses.replace(omitted, source="")
+    bad = clamped.replace("k_clamp = 30.0", "k_clamp = -1.0").replace("k_a = 38656.3\n", "")
+    with pytest.raises(ParameterError, match=r"k_clamp must be > 0 N m/rad \(omit it or give inf"):
+        load_case(_write(tmp_path, bad, "bad.toml"))
+
+
+def test_set_k_clamp_parses_units_and_inf() -> None:
+    assert parse_override("k_clamp=30") == ("k_clamp", 30.0)
+    assert parse_override("k_clamp=30 N m/rad") == ("k_clamp", 30.0)
+    assert parse_override("k_clamp=inf") == ("k_clamp", math.inf)
+    assert parse_override("k_clamp=Infinity") == ("k_clamp", math.inf)
+    p = apply_overrides(load_case("tuned"), ["k_clamp=30", "k_clamp=inf"])  # the last one wins
+    assert p.k_clamp is None
+    with pytest.raises(ParameterError, match=r"k_clamp needs a finite number in N m/rad, got 'inf Nm'"):
+        parse_override("k_clamp=inf Nm")
+    with pytest.raises(ParameterError, match=r"k_a needs a finite number in N/m, got 'inf'"):
+        parse_override("k_a=inf")  # only the clamp has a meaningful infinity
