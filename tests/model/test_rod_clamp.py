@@ -138,3 +138,20 @@ def test_rod_length_of_a_perfect_clamp_is_unchanged():
     assert rod_length(E, D, 4169.9) == (12.0 * EI / 4169.9) ** (1.0 / 3.0)  # Eq. (26) inverted
     assert rod_length(E, D, 4169.9, math.inf) == rod_length(E, D, 4169.9)
     assert rod_length(E, D, 4169.9, 30.0) < rod_length(E, D, 4169.9)  # a compliant clamp needs shorter rods
+
+
+def test_case_rod_stress_design_and_tuning_use_the_clamp():
+    from bench.cases import load_case
+    from bench.design import evaluate, rod_set_frequency_hz, tuning_rod_length
+    from bench.model.absorber import rod_stress
+
+    p = load_case("tuned").with_overrides(k_clamp=30.0)
+    assert rod_stress(p, 1e-3).stress == rod_bending_stress(E, D, L95, 1e-3, 30.0)
+    assert rod_stress(p, 1e-3).stress < rod_stress(load_case("tuned"), 1e-3).stress  # same deflection
+    e = evaluate([p])
+    assert e.rod_stress[0] == pytest.approx(rod_stress(p, float(e.radius_absorber[0])).stress, rel=1e-12)
+    length = tuning_rod_length(5.0, 13.0, n_rods=8, diameter=D, E=E, k_clamp=30.0)
+    assert rod_set_frequency_hz(5.0, n_rods=8, diameter=D, length=length, E=E, k_clamp=30.0) == pytest.approx(
+        13.0, rel=1e-12
+    )
+    assert length < tuning_rod_length(5.0, 13.0, n_rods=8, diameter=D, E=E)  # 105 mm with a perfect clamp
