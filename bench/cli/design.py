@@ -179,8 +179,8 @@ def design_command(
 ) -> None:
     """Search rod length (and diameter, rods, ring mass, damping where given) under the rod stress limit.
 
-    k_a of every candidate follows from Eq. 26 (n_rods 12 E I / l^3); the search uses the linear response
-    and the chosen design is confirmed with the nonlinear periodic steady state.
+    k_a of every candidate follows from Eq. 26 (n_rods 12 E I / l^3; Eq. 26' with k_clamp); the search uses
+    the linear response and the chosen design is confirmed with the nonlinear periodic steady state.
     """
     check_plot_path(plot_path, overwrite=overwrite)
     params = load_params(case, overrides)
@@ -236,6 +236,11 @@ def _tuning(params: Params) -> dict[str, float]:
     }
 
 
+def _eq26(params: Params) -> str:
+    """The rod equation in force: Eq. 26 (perfect clamp) or Eq. 26' (``k_clamp``, docs/model.md)."""
+    return "Eq. 26" if params.k_clamp is None else f"Eq. 26', k_clamp {params.k_clamp:g} N m/rad"
+
+
 def _print(params: Params, d: Design) -> None:
     t = _tuning(params)
     p = d.params
@@ -243,7 +248,7 @@ def _print(params: Params, d: Design) -> None:
     echo(
         f"tuning       Eq. 25: k_a = {t['tuned_k_a_n_per_m']:,.1f} N/m "
         f"({t['tuned_rod_stiffness_n_per_m']:,.1f} N/m per rod) tunes to {t['spin_hz']:g} Hz; "
-        f"Eq. 26: {1e3 * t['tuned_rod_length_m']:.1f} mm rods; "
+        f"{_eq26(params)}: {1e3 * t['tuned_rod_length_m']:.1f} mm rods; "
         f"the case's {1e3 * t['case_rod_length_m']:g} mm rods give {t['case_omega_a_hz']:.2f} Hz"
     )
     echo(
@@ -258,7 +263,7 @@ def _print(params: Params, d: Design) -> None:
         f"m_a = {p.m_a:g} kg, d_a = {p.d_a:g} N s/m"
     )
     echo(
-        f"             k_a = {p.k_a:,.1f} N/m (Eq. 26), omega_a = {d.omega_a_hz:.2f} Hz, "
+        f"             k_a = {p.k_a:,.1f} N/m ({_eq26(p)}), omega_a = {d.omega_a_hz:.2f} Hz, "
         f"phi'/omega_a = {d.frequency_ratio:.3f}" + (" (in the paper's 11.6-13 Hz window)" if window else "")
     )
     f2, margin = d.second_resonance_hz, d.resonance_margin
