@@ -121,6 +121,15 @@ def test_set_rod_length_re_derives_k_a(bench) -> None:
     assert params["k_a"] != load_case("tuned").k_a
 
 
+def test_set_k_clamp_re_derives_k_a_and_inf_restores_the_perfect_clamp(bench) -> None:
+    params = bench.json("response", "--case", "tuned", "--set", "k_clamp=30 N m/rad")["params"]
+    assert params["k_clamp"] == 30.0
+    assert params["k_a"] == pytest.approx(8 * rod_stiffness(210e9, 2.5e-3, 0.095, 30.0), rel=1e-12)  # Eq. 26'
+    params = bench.json("response", "--case", "tuned", "--set", "k_clamp=inf")["params"]
+    assert params["k_clamp"] is None  # JSON null: the perfect clamp
+    assert params["k_a"] == pytest.approx(8 * rod_stiffness(210e9, 2.5e-3, 0.095), rel=1e-12)
+
+
 @pytest.mark.parametrize(
     ("sets", "needles"),
     [
