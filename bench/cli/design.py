@@ -179,8 +179,8 @@ def design_command(
 ) -> None:
     """Search rod length (and diameter, rods, ring mass, damping where given) under the rod stress limit.
 
-    k_a of every candidate follows from Eq. 26 (n_rods 12 E I / l^3); the search uses the linear response
-    and the chosen design is confirmed with the nonlinear periodic steady state.
+    k_a of every candidate follows from Eq. 26 (n_rods 12 E I / l^3; Eq. 26' with k_clamp); the search uses
+    the linear response and the chosen design is confirmed with the nonlinear periodic steady state.
     """
     check_plot_path(plot_path, overwrite=overwrite)
     params = load_params(case, overrides)
@@ -226,10 +226,19 @@ def _tuning(params: Params) -> dict[str, float]:
         "spin_hz": params.spin_hz,
         "tuned_k_a_n_per_m": k_a,
         "tuned_rod_stiffness_n_per_m": k_a / params.n_rods,
-        "tuned_rod_length_m": tuning_rod_length(m_a, params.spin_hz, n_rods=n, diameter=d, E=E),
+        "tuned_rod_length_m": tuning_rod_length(
+            m_a, params.spin_hz, n_rods=n, diameter=d, E=E, k_clamp=params.k_clamp
+        ),
         "case_rod_length_m": params.rod_length,
-        "case_omega_a_hz": rod_set_frequency_hz(m_a, n_rods=n, diameter=d, length=params.rod_length, E=E),
+        "case_omega_a_hz": rod_set_frequency_hz(
+            m_a, n_rods=n, diameter=d, length=params.rod_length, E=E, k_clamp=params.k_clamp
+        ),
     }
+
+
+def _eq26(params: Params) -> str:
+    """The rod equation in force: Eq. 26 (perfect clamp) or Eq. 26' (``k_clamp``, docs/model.md)."""
+    return "Eq. 26" if params.k_clamp is None else f"Eq. 26', k_clamp {params.k_clamp:g} N m/rad"
 
 
 def _print(params: Params, d: Design) -> None:
@@ -239,7 +248,7 @@ def _print(params: Params, d: Design) -> None:
     echo(
         f"tuning       Eq. 25: k_a = {t['tuned_k_a_n_per_m']:,.1f} N/m "
         f"({t['tuned_rod_stiffness_n_per_m']:,.1f} N/m per rod) tunes to {t['spin_hz']:g} Hz; "
-        f"Eq. 26: {1e3 * t['tuned_rod_length_m']:.1f} mm rods; "
+        f"{_eq26(params)}: {1e3 * t['tuned_rod_length_m']:.1f} mm rods; "
         f"the case's {1e3 * t['case_rod_length_m']:g} mm rods give {t['case_omega_a_hz']:.2f} Hz"
     )
     echo(
@@ -254,7 +263,7 @@ def _print(params: Params, d: Design) -> None:
         f"m_a = {p.m_a:g} kg, d_a = {p.d_a:g} N s/m"
     )
     echo(
-        f"             k_a = {p.k_a:,.1f} N/m (Eq. 26), omega_a = {d.omega_a_hz:.2f} Hz, "
+        f"             k_a = {p.k_a:,.1f} N/m ({_eq26(p)}), omega_a = {d.omega_a_hz:.2f} Hz, "
         f"phi'/omega_a = {d.frequency_ratio:.3f}" + (" (in the paper's 11.6-13 Hz window)" if window else "")
     )
     f2, margin = d.second_resonance_hz, d.resonance_margin
