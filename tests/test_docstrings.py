@@ -23,14 +23,8 @@ RECEIVERS = {"self", "cls"}
 #: still be undocumented (test_pending_gaps_are_still_open), so the set only shrinks; the lead clears it
 #: after merging their branches. Do not add to it.
 PENDING = {
-    "bench.design.space.DesignSpace.around",
     "bench.fit.residuals.Problem.residual",
     "bench.fit.residuals.check_spin",
-    "bench.model.absorber.rod_bending_stress",
-    "bench.sweep.grid.evaluate_chunk",
-    "bench.sweep.grid.parse_vary",
-    "bench.sweep.store.best_rows",
-    "bench.sweep.store.read_sweep",
 }
 
 

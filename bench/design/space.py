@@ -112,6 +112,17 @@ class DesignSpace:
     def around(cls, params: Params, **allowed: Sequence[float]) -> DesignSpace:
         """The space with the case's own value for every variable not given in ``allowed``.
 
+        Parameters
+        ----------
+        params : Params
+            The case (its absorber must be free); supplies the values of the variables not given.
+        **allowed : sequence of float
+            Candidate values per design variable [SI], keyed by the variable's name.
+
+        Returns
+        -------
+        DesignSpace
+
         Raises
         ------
         ParameterError

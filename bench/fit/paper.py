@@ -6,7 +6,8 @@ that "the actual natural frequency of the absorber lies between 15.1 and 13 Hz" 
 of perfect clamping of the rods ... seems to be weak". This module fits the linear model to the measured
 reductions, with the mistuned model as the measured baseline (the paper says the model agrees well there):
 ``omega_a`` alone, ``omega_a`` and ``d_a``, and the rod clamp compliance with ``d_a``, at each unbalance
-and at both, and checks the paper's range of ``omega_a`` directly. ``docs/fit.md`` holds the result
+and at both, and checks the paper's range of ``omega_a`` directly (the clamp, ``k_clamp`` in Eq. 26',
+enters through the rods' stiffness only). ``docs/fit.md`` holds the result
 (``python -m tools.paper_fit`` regenerates it) and ``bench reproduce`` puts it into ``summary.md``.
 
 The paper states no uncertainty for the reductions, which it reads off its orbit plots; the study assumes
@@ -47,6 +48,7 @@ _DAMPING_BOUNDS = (0.1, 500.0)
 MODELS: dict[str, tuple[str, ...]] = {
     "omega_a": ("k_a",),
     "omega_a, d_a": ("k_a", "d_a"),
+    "rod clamp k_clamp": ("k_clamp",),
 }
 #: beyond the question: parameters that move the excitation between the planes, with omega_a
 SHIFTS: dict[str, tuple[str, ...]] = {
@@ -354,6 +356,8 @@ def _verdicts(
     by = {(r.model, r.data): r for r in rows}
     one = [by[("omega_a", d)] for d in ("250 g", "500 g")]
     exact = [by[("omega_a, d_a", d)] for d in ("250 g", "500 g")]
+    clamp = [by[("rod clamp k_clamp", d)] for d in ("250 g", "500 g")]
+    perfect = _omega(load_case("tuned"))
     worst_miss = max(
         abs(m - r.predicted[p]) for r in exact for m, p in ((measured[r.data][q], q) for q in PLANES)
     )
@@ -373,9 +377,12 @@ def _verdicts(
         f"(chi2 = {in_range.chi2:.1f}); the model can reach the measured top reduction only where it "
         "predicts about twice the measured bottom one. The verdict holds unless the reductions were "
         f"uncertain by about {se_pct * math.sqrt(in_range.chi2 / 2):.0f} percentage points or more.",
-        "A compliant rod clamp only lowers the rod stiffness, so it can only move omega_a below the "
-        "perfectly clamped 15.1 Hz: it cannot do better than omega_a alone, and the data want omega_a at "
-        "or above 15.1 Hz.",
+        f"A compliant rod clamp only lowers the rods' stiffness, so it can only move omega_a below the "
+        f"perfectly clamped {perfect:.2f} Hz: at 250 g the fit wants {clamp[0].omega_a_hz:.2f} Hz "
+        f"(k_clamp = {clamp[0].estimates['k_clamp']:.3g} N m/rad per rod, a nearly perfect clamp, and "
+        f"not identifiable: the chi-square hardly changes from there to a rigid joint), at 500 g it runs "
+        f"to the perfect clamp and stays worse than omega_a alone (chi2 = {clamp[1].chi2:.1f} against "
+        f"{one[1].chi2:.1f}). The clamp does not explain the experiment.",
         f"One linear parameter set cannot explain both unbalances: the linear model's reductions do not "
         f"depend on the unbalance, while the measured ones fall as it doubles; any linear model leaves "
         f"chi2 >= {floor:.1f} on both at once. The absorber behaves amplitude-dependently (friction or "

@@ -52,6 +52,18 @@ def parse_vary(text: str, *, count: int = 11) -> tuple[str, tuple[float, ...]]:
     ``m_D=250g,500g``) or are plain SI numbers (``k_a=30000:60000:200``); ``I_P``, ``k_t``, ``d_t`` have
     only their SI spelling.
 
+    Parameters
+    ----------
+    text : str
+        The axis, ``KEY=START:STOP:COUNT`` or ``KEY=V1,V2,...``.
+    count : int
+        Number of points when the text gives ``KEY=START:STOP`` without a count [-].
+
+    Returns
+    -------
+    (str, tuple of float)
+        The key and its values [SI].
+
     Raises
     ------
     ParameterError
@@ -152,6 +164,13 @@ class SweepSpec:
 
 def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray]:
     """Evaluate grid points ``start <= i < stop`` into columns (the unit of work of a task).
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep: base case, varied axes, linear or nonlinear, reference, formulation.
+    start, stop : int
+        First and one-past-last grid index of the chunk [-].
 
     Returns
     -------

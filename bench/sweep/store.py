@@ -225,6 +225,16 @@ def write_table(table: pd.DataFrame, path: Path, *, overwrite: bool) -> None:
 def read_sweep(path: str | os.PathLike[str]) -> pd.DataFrame:
     """Read a sweep written by :func:`run_sweep` (Parquet, HDF5 or CSV); the spec is in ``attrs``.
 
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The sweep's table file (``.parquet``, ``.h5``/``.hdf5`` or ``.csv``).
+
+    Returns
+    -------
+    pandas.DataFrame
+        One row per grid point; ``attrs["spec"]`` holds the sweep's settings.
+
     Raises
     ------
     InputFormatError
@@ -257,7 +267,20 @@ def read_sweep(path: str | os.PathLike[str]) -> pd.DataFrame:
 
 
 def best_rows(table: pd.DataFrame, n: int = 5) -> dict[str, pd.DataFrame]:
-    """The ``n`` best rows for the top plane and for both planes (status ok)."""
+    """The ``n`` best rows for the top plane and for both planes (status ok).
+
+    Parameters
+    ----------
+    table : pandas.DataFrame
+        A sweep table (:func:`read_sweep`).
+    n : int
+        Rows per ranking [-].
+
+    Returns
+    -------
+    dict of str to pandas.DataFrame
+        ``"top"``: by the top plane's reduction; ``"both"``: by the smaller of the two planes' reductions.
+    """
     ok = table[table["status"] == STATUS_OK]
     both = np.minimum(ok["reduction_A"], ok["reduction_B"])
     return {
