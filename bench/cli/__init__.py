@@ -66,6 +66,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "orbits_command",
         "Orbits of both planes from acceleration records (Figs. 8/11): 1X ellipse, Smax, whirl mode.",
     ),
+    "fit": (
+        "bench.cli.fit",
+        "fit_command",
+        "Identify case parameters from measured runs: estimates, 95 % intervals, fitted case.",
+    ),
 }
 
 
