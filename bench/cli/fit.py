@@ -160,10 +160,10 @@ def fit_command(
     observations = [run.observation for run in measured]
     for notebook in notebooks:
         observations += read_observations(notebook)
+    result = fit(params, observations, free, formulation=formulation)
     for run in measured:
         for warning in run.warnings:
             click.echo(f"Warning: {warning}", err=True)
-    result = fit(params, observations, free, formulation=formulation)
     _write_outputs(result, observations, plot_path=plot_path, output=output, overwrite=overwrite)
     if as_json:
         files = {

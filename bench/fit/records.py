@@ -222,8 +222,9 @@ def measure_record(
     revolutions = spin * record.duration
     if revolutions < pipeline.MIN_REVOLUTIONS:
         warnings.append(
-            f"{source}: {revolutions:.1f} revolutions (fewer than {pipeline.MIN_REVOLUTIONS}); the 1X "
-            "errors are stated, but leakage of slow modes is checked on longer records"
+            f"{source}: {revolutions:.1f} revolutions (fewer than {pipeline.MIN_REVOLUTIONS}): the 1X "
+            "standard errors come from a short residual and scatter more (on 1 s records the reduced "
+            "chi-square runs about 10 % high); record longer when you can"
         )
     amps, se = one_times.amplitudes[0], one_times.stderr[0]  # columns bottom-x, bottom-y, top-x, top-y
     m_D = record.unbalance if record.unbalance is not None else unbalance

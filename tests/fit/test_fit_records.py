@@ -28,7 +28,7 @@ SPINS = (12.0, 13.0, 14.0)
 #: the model's own approximations (nonlinear truth, linear fit: 3.5e-5) not to matter
 LOUD = 2e-3 * 9.80665
 #: record length of the coverage trials [s]
-COVERAGE_DURATION = 3.0
+COVERAGE_DURATION = 2.0
 
 
 @pytest.fixture(scope="module")
