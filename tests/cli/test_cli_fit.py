@@ -228,3 +228,14 @@ def test_help_lists_fit_without_importing_it(bench):
     result = bench("fit", "--help")
     assert "--free" in result.stdout
     assert "--runs" in result.stdout
+
+
+def test_progress_bar_over_the_runs_only_when_asked(capsys):
+    from bench.cli.fit import _progress
+
+    with _progress(["a.h5", "b.h5"], show=False) as items:
+        assert list(items) == ["a.h5", "b.h5"]
+    with _progress(["a.h5", "b.h5"], show=True) as items:
+        assert list(items) == ["a.h5", "b.h5"]
+    captured = capsys.readouterr()
+    assert captured.out == ""
