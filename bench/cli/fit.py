@@ -214,28 +214,29 @@ def display(key: str, value: float) -> tuple[str, float]:
     return unit, value * factor
 
 
-def _row(name: str, key: str, estimate: float, stderr: float | None, ci: Sequence[float] | None) -> list[str]:
-    unit, value = display(key, estimate)
-    scale = display(key, 1.0)[1]
+#: keys whose fit gives omega_a (Eq. 25): its row follows the first of them
+_OMEGA_DRIVERS = ("k_a", "m_a", "rod_diameter", "rod_length", "E_rod")
+
+
+def _row(
+    name: str, unit: str, factor: float, estimate: float, stderr: float | None, ci: Sequence[float] | None
+) -> list[str]:
+    """One table row in display units; no number for a parameter that is not identifiable."""
     if ci is None:
         return [name, unit, "not identifiable", "-", "-", "no"]
-    se = "-" if stderr is None else f"{stderr * scale:.3g}"
-    return [name, unit, f"{value:.6g}", se, f"[{ci[0] * scale:.6g}, {ci[1] * scale:.6g}]", "yes"]
+    se = "-" if stderr is None else f"{stderr * factor:.3g}"
+    interval = f"[{ci[0] * factor:.6g}, {ci[1] * factor:.6g}]"
+    return [name, unit, f"{estimate * factor:.6g}", se, interval, "yes"]
 
 
 def _parameter_rows(result: FitResult) -> list[list[str]]:
-    rows = []
+    rows, omega = [], result.omega_a_hz
     for key, est in result.parameters.items():
-        rows.append(_row(key, key, est.estimate, est.stderr, est.ci95 if est.identifiable else None))
-        if key in ("k_a", "m_a", "rod_diameter", "rod_length", "E_rod") and result.omega_a_hz is not None:
-            omega = result.omega_a_hz
-            if not any(row[0] == "omega_a" for row in rows):
-                rows.append(["omega_a", "Hz", f"{omega['estimate']:.6g}", "-", "-", "no"])
-                if omega["ci95"] is not None:
-                    lo, hi = omega["ci95"]
-                    rows[-1][4:] = [f"[{lo:.6g}, {hi:.6g}]", "yes"]
-                else:
-                    rows[-1][2] = "not identifiable"
+        unit, factor = display(key, 1.0)
+        rows.append(_row(key, unit, factor, est.estimate, est.stderr, est.ci95 if est.identifiable else None))
+        if key in _OMEGA_DRIVERS and omega is not None:
+            rows.append(_row("omega_a", "Hz", 1.0, omega["estimate"], None, omega["ci95"]))
+            omega = None
     return rows
 
 

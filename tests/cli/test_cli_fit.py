@@ -239,3 +239,23 @@ def test_progress_bar_over_the_runs_only_when_asked(capsys):
         assert list(items) == ["a.h5", "b.h5"]
     captured = capsys.readouterr()
     assert captured.out == ""
+
+
+def test_a_fit_that_does_not_converge_says_so(bench, runs, monkeypatch):
+    from bench import fit as fit_package
+
+    real = fit_package.fit
+
+    def stalled(*args, **kwargs):
+        res = real(*args, **kwargs)
+        return dataclasses.replace(
+            res, converged=False, message="the maximum number of evaluations is exceeded"
+        )
+
+    monkeypatch.setattr(fit_package, "fit", stalled)
+    result = bench("fit", *_four(runs), "--case", "tuned", "--free", "k_a,d_a")
+    assert result.exit_code == 0
+    assert "converged    NO: the maximum number of evaluations is exceeded" in result.stdout
+    assert "the table shows the best point found, not an estimate" in result.stdout
+    doc = bench.json("fit", *_four(runs), "--case", "tuned", "--free", "k_a,d_a")
+    assert doc["converged"] is False
