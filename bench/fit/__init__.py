@@ -5,8 +5,10 @@ Measured orbits (or lab-notebook numbers) become a fitted case: :mod:`~bench.fit
 unbalance response, weighted by propagated standard errors), :mod:`~bench.fit.estimate` (weighted least
 squares, covariance, identifiability), :mod:`~bench.fit.profile` (profile-likelihood intervals),
 :mod:`~bench.fit.confirm` (nonlinear steady state at the fitted point) and :mod:`~bench.fit.casefile`
-(the fitted case TOML). See ``docs/fit.md``. Imports only bench.cases, bench.model, bench.errors and
-bench.outputs; never click, never plotting.
+(the fitted case TOML). The measurement side: :mod:`~bench.fit.records` (records and exports through the
+orbit pipeline's stages to complex 1X observations, spin and unbalance sources, same-machine check) and
+:mod:`~bench.fit.overlay` (measured vs fitted 1X orbits for the figure); import them from their modules
+(they bring in bench.signal and bench.records). See ``docs/fit.md``. Never click, never plotting.
 
 References
 ----------
