@@ -11,7 +11,8 @@
   13 Hz with the USB-6009's 48 kS/s multiplexer).
 * Gravity: a horizontal accelerometer on a rocking tank senses ``-g`` times the tilt. With two planes of
   sensors the tilt is the difference of their displacements over the spacing, and
-    :func:`correct_gravity_tilt` removes it exactly (both integration routes) (0.1 to
+    :func:`correct_gravity_tilt` (:func:`gravity_tilt_hook` in the spectrum) removes it exactly; both
+  forms add the double integral of the one term :func:`gravity_tilt_acceleration` (0.1 to
   0.3 % of the 1X orbit in the paper's cases).
 
 References
@@ -38,6 +39,8 @@ __all__ = [
     "axis_sign",
     "correct_gravity_tilt",
     "delay_correction",
+    "gravity_tilt_acceleration",
+    "gravity_tilt_hook",
     "response_correction",
     "to_acceleration",
 ]
@@ -168,6 +171,47 @@ def delay_correction(f: NDArray, delay: float) -> NDArray:
     return np.exp(-2j * np.pi * f * delay)
 
 
+def gravity_tilt_acceleration(difference: NDArray, spacing: float) -> NDArray:
+    """The acceleration a tilting tank puts on both planes' horizontal sensors, with its sign undone.
+
+    ``(g / L) (d_top - d_bottom)`` [m/s^2], the one definition of the gravity-tilt term: its double
+    integral is added to both planes' displacement, in the time domain (:func:`correct_gravity_tilt`) or
+    in the spectrum (:func:`gravity_tilt_hook`), so both integration routes correct the same term.
+
+    Parameters
+    ----------
+    difference : numpy.ndarray
+        Displacement of the top plane minus the bottom one, or its spectrum [m].
+    spacing : float
+        Height of the top plane above the bottom one, ``L`` [m].
+    """
+    return difference * (G_N / spacing)
+
+
+def gravity_tilt_hook(spacing: float) -> Callable[[list[NDArray], NDArray, NDArray], None]:
+    """Spectral form of :func:`correct_gravity_tilt` for :func:`~bench.signal.integrate.integrate_frequency`.
+
+    The returned hook takes the displacement spectra ``[D_bottom, D_top]`` of one axis, the frequencies and
+    the integration kernel ``K = -|H_hp|^3 / omega^2`` and adds ``K`` times
+    :func:`gravity_tilt_acceleration` of ``D_top - D_bottom`` to both: no FFT beyond the integration's own
+    (the time-domain form costs two more per axis, half the pipeline's FFT work again on long records).
+
+    Parameters
+    ----------
+    spacing : float
+        Height of the top plane above the bottom one, ``L`` [m].
+    """
+
+    def hook(spectra: list[NDArray], f: NDArray, kernel: NDArray) -> None:
+        bottom, top = spectra
+        term = gravity_tilt_acceleration(top - bottom, spacing)
+        term *= kernel
+        bottom += term
+        top += term
+
+    return hook
+
+
 def correct_gravity_tilt(
     bottom: NDArray,
     top: NDArray,
@@ -197,5 +241,5 @@ def correct_gravity_tilt(
     ``d + g Delta / (omega^2 L)`` on both planes, so the measured difference *is* ``Delta``, and
     ``d = D + II[(g / L) (D_top - D_bottom)]`` exactly, ``II`` being the double integration.
     """
-    term = integrate((G_N / spacing) * (top - bottom))
+    term = integrate(gravity_tilt_acceleration(top - bottom, spacing))
     return bottom + term, top + term

@@ -69,6 +69,9 @@ STAGES = 3
 
 #: frequency multiplier applied to each channel's spectrum, ``correction(f) -> complex array``
 Correction = Callable[[NDArray], NDArray]
+#: a hook run on the spectra of a group of channels before the inverse FFT:
+#: ``hook(spectra, f, kernel)``, modifying ``spectra`` (list of complex arrays) in place
+GroupHook = Callable[[list[NDArray], NDArray, NDArray], None]
 
 
 def check_method(method: str) -> Method:
@@ -303,6 +306,8 @@ def integrate_frequency(
     taper: float = DEFAULT_TAPER,
     response: Correction | None = None,
     delays: Sequence[float] | None = None,
+    groups: Sequence[Sequence[int]] | None = None,
+    group_hook: GroupHook | None = None,
 ) -> NDArray:
     """Displacement from acceleration by omega arithmetic with a magnitude-only high-pass.
 
@@ -324,6 +329,12 @@ def integrate_frequency(
     delays : sequence of float, optional
         Per channel, the delay of its samples after the nominal instant [s], undone exactly
         (:func:`bench.signal.calibrate.delay_correction`).
+    groups : sequence of sequence of int, optional
+        Channels whose spectra are held together (e.g. the x sensors of both planes); default one channel
+        at a time.
+    group_hook : callable, optional
+        ``hook(spectra, f, kernel)`` run on a group's spectra before the inverse FFT (the gravity-tilt
+        correction in its spectral form, :func:`bench.signal.calibrate.gravity_tilt_hook`).
 
     Returns
     -------
@@ -332,7 +343,7 @@ def integrate_frequency(
 
     Notes
     -----
-    ``D(f) = -A(f) |H_hp(f)|^3 / (2 pi f)^2`` on the padded spectrum, one channel at a time (memory of
+    ``D(f) = -A(f) |H_hp(f)|^3 / (2 pi f)^2`` on the padded spectrum, a group of channels at a time (memory of
     a few channel-lengths). The FFT length is the next fast length of ``n + 2 pad``, pads of
     :func:`pad_samples`.
 
@@ -362,13 +373,20 @@ def integrate_frequency(
     s = np.arange(n, dtype=float) - (n - 1) / 2.0
     result = np.empty((n, n_ch), order="F")  # columns contiguous: one channel is written at a time
     buf = np.empty(m)
-    for c in range(n_ch):
-        _prepare_into(buf, acc[:, c], pad, lobe, s)
-        spec = scipy.fft.rfft(buf)
-        spec *= full
-        if delays is not None and delays[c]:
-            spec *= delay_correction(f, delays[c])
-        result[:, c] = scipy.fft.irfft(spec, m, overwrite_x=True)[pad : pad + n]
+    for group in groups if groups is not None else [[c] for c in range(n_ch)]:
+        spectra = []
+        for c in group:
+            _prepare_into(buf, acc[:, c], pad, lobe, s)
+            spec = scipy.fft.rfft(buf)
+            spec *= full
+            if delays is not None and delays[c]:
+                spec *= delay_correction(f, delays[c])
+            spectra.append(spec)
+        if group_hook is not None:
+            group_hook(spectra, f, kernel)
+        for c, spec in zip(group, spectra, strict=True):
+            result[:, c] = scipy.fft.irfft(spec, m, overwrite_x=True)[pad : pad + n]
+        del spectra
     return result
 
 

@@ -307,8 +307,11 @@ def displacement(
 ) -> NDArray:
     """Stage 6: double integration by the chosen route, then the gravity-tilt correction.
 
-    Both routes share one tilt correction (:func:`~bench.signal.calibrate.correct_gravity_tilt`, with the
-    frequency route's double integration of the tilt term), applied when ``tilt_spacing`` is given and the
+    Both routes add the double integral of the one tilt term
+    (:func:`~bench.signal.calibrate.gravity_tilt_acceleration`), integrated by the frequency route's
+    kernel: in the spectrum, in the same pass, on the frequency route
+    (:func:`~bench.signal.calibrate.gravity_tilt_hook`); after the integration on the time route
+    (:func:`~bench.signal.calibrate.correct_gravity_tilt`). Applied when ``tilt_spacing`` is given and the
     columns are ``bottom-x, bottom-y, top-x, top-y``.
 
     Parameters
@@ -338,8 +341,15 @@ def displacement(
     """
     options: dict[str, Any] = {"highpass": highpass, "order": order, "taper": taper}
     if method == "frequency":
-        disp = integrate.integrate_frequency(
-            acc, sample_rate, **options, response=correction.response, delays=correction.delays
+        tilt = tilt_spacing is not None
+        return integrate.integrate_frequency(
+            acc,
+            sample_rate,
+            **options,
+            response=correction.response,
+            delays=correction.delays,
+            groups=[(0, 2), (1, 3)] if tilt else None,
+            group_hook=calibrate.gravity_tilt_hook(tilt_spacing) if tilt_spacing is not None else None,
         )
     else:
         pad = integrate.pad_samples(highpass, sample_rate, order)

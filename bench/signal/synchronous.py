@@ -44,6 +44,10 @@ MIN_SIDE_BINS = 2
 SLOPE_LIMIT = 3.0
 #: polynomial terms of the model besides the harmonics: constant, linear trend, curvature [-]
 TREND_TERMS = 3
+#: longest stretch of residual whose density is estimated [samples] (4.4 min at 1 kHz)
+DENSITY_SAMPLES = 2**18
+#: longest Welch segment [samples] (a resolution of 0.015 Hz at 1 kHz)
+MAX_SEGMENT = 2**16
 #: samples per chunk when the normal equations are accumulated (bounded memory on long records)
 _CHUNK = 2**16
 
@@ -86,7 +90,7 @@ def _residual_density(
     import scipy.signal
 
     n = residual.shape[0]
-    nperseg = max(16, n // 2)
+    nperseg = max(16, min(n // 2, MAX_SEGMENT))
     f, psd = scipy.signal.welch(residual, fs=sample_rate, nperseg=nperseg, axis=0, detrend=False)
     df = f[1] - f[0]
     away = np.all(np.abs(f[:, None] - notches[None, :]) > NOTCH_BINS * df, axis=1)
@@ -212,10 +216,15 @@ def fit_synchronous(
     w = 2.0 * np.pi * speed_hz
     ata, aty = _normal_equations(x, sample_rate, speed_hz, start_time, harmonics)
     beta = np.linalg.solve(ata, aty)
-    residual = np.empty((n, n_ch))
-    for lo in range(0, n, _CHUNK):
-        hi = min(n, lo + _CHUNK)
-        residual[lo:hi] = x[lo:hi] - _design(n, lo, hi, sample_rate, w, start_time, harmonics) @ beta
+    # the noise density is read off a central stretch of at most DENSITY_SAMPLES (a stationary noise's
+    # density needs no more; an hour of data would cost a second copy of itself)
+    first = max(0, (n - DENSITY_SAMPLES) // 2)
+    last = min(n, first + DENSITY_SAMPLES)
+    residual = np.empty((last - first, n_ch))
+    for lo in range(first, last, _CHUNK):
+        hi = min(last, lo + _CHUNK)
+        a = _design(n, lo, hi, sample_rate, w, start_time, harmonics)
+        residual[lo - first : hi - first] = x[lo:hi] - a @ beta
     freqs = speed_hz * np.arange(1, harmonics + 1)
     density = _residual_density(residual, sample_rate, freqs, notches=freqs)
     inv = np.linalg.inv(ata)
