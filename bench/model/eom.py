@@ -102,6 +102,36 @@ def unbalance_force_b2(params: Params, t: ArrayLike, *, phase: float = 0.0) -> N
     return amplitude * np.stack([np.cos(angle), np.sin(angle), np.zeros_like(angle)], axis=-1)
 
 
+def unbalance_force_spin(params: Params, angle: ArrayLike, rate: ArrayLike, accel: ArrayLike) -> NDArray:
+    """Unbalance force at a varying spin, B2 components [N], shape (..., 3) (docs/model.md, Eq. 8').
+
+    ``m_D e_D (phi'^2 r_hat - phi'' t_hat)`` with ``r_hat = (cos phi, sin phi, 0)`` and ``t_hat =
+    (-sin phi, cos phi, 0)``: the inertial reaction of the unbalance mass to its acceleration relative to
+    the tank axis; the tangential term is what Eq. (8) omits (``phi'' = 0``).
+
+    Parameters
+    ----------
+    params : Params
+        The case; ``m_D`` [kg] and ``e_D`` [m] are used.
+    angle, rate, accel : array_like
+        Basket angle ``phi`` [rad], spin ``phi'`` [rad/s] and angular acceleration ``phi''`` [rad/s^2].
+
+    Returns
+    -------
+    numpy.ndarray, shape (..., 3)
+        The force on the basket [N].
+
+    References
+    ----------
+    Eq. (8) of DOI 10.1007/s40430-014-0161-1 and Eq. (8') in docs/model.md.
+    """
+    phi, rate, accel = np.broadcast_arrays(*(np.asarray(v, dtype=float) for v in (angle, rate, accel)))
+    c, s = np.cos(phi), np.sin(phi)
+    md = params.m_D * params.e_D
+    radial, tangential = md * rate**2, -md * accel  # Eq. (8')
+    return np.stack([radial * c - tangential * s, radial * s + tangential * c, np.zeros_like(phi)], axis=-1)
+
+
 def _vec(x: ArrayLike, y: ArrayLike, z: ArrayLike) -> NDArray:
     x, y, z = np.broadcast_arrays(np.asarray(x), np.asarray(y), np.asarray(z))
     return np.stack([x, y, z], axis=-1)
@@ -116,6 +146,7 @@ def residual(
     *,
     formulation: Formulation = "paper",
     unbalance: bool = True,
+    spin: tuple[ArrayLike, ArrayLike, ArrayLike] | None = None,
 ) -> NDArray:
     """Residual of the equations of motion, zero along every solution.
 
@@ -131,6 +162,9 @@ def residual(
         See the module docstring.
     unbalance : bool
         Apply the unbalance force (set False for free motion and energy checks).
+    spin : (phi, phi', phi''), optional
+        A varying spin: basket angle [rad], speed [rad/s] and angular acceleration [rad/s^2] at ``t``
+        (:mod:`bench.model.transient`; docs/model.md, Eq. 8'). None: the constant ``params.spin``.
 
     Returns
     -------
@@ -153,13 +187,19 @@ def residual(
     v_a = _vec(qd[..., 0], qd[..., 1], zero)  # point A (Eq. 3)
     a_a = _vec(qdd[..., 0], qdd[..., 1], zero)
     inertia = np.array([p.I_T, p.I_T, p.I_P])  # _B2 I_A, principal axes (section 4)
-    spin_axis = _vec(zero, zero, zero + p.spin)
+    rate = p.spin if spin is None else np.asarray(spin[1], dtype=float)
+    spin_axis = _vec(zero, zero, zero + rate)
     omega = omega2 + spin_axis  # Eq. (11): basket angular velocity, B2 components
 
     # Forces on the tank+basket, inertial components (Eqs. 6-8)
     w_i = _vec(zero, zero, zero - p.m * G)  # Eq. (6)
     f_s = -_vec(q[..., 0], q[..., 1], zero) * p.k - v_a * p.d  # Eq. (7), d kept in translation
-    f_d_b2 = unbalance_force_b2(p, np.broadcast_to(t, beta.shape)) * (1.0 if unbalance else 0.0)
+    if spin is None:
+        f_d_b2 = unbalance_force_b2(p, np.broadcast_to(t, beta.shape)) * (1.0 if unbalance else 0.0)
+    else:
+        f_d_b2 = unbalance_force_spin(p, *(np.broadcast_to(v, beta.shape) for v in spin)) * (
+            1.0 if unbalance else 0.0
+        )  # Eq. (8')
     f_d = mv(rot, f_d_b2)  # Eq. (8)
 
     # Suspension moment (Eq. 12), inertial components then B2
@@ -207,6 +247,8 @@ def residual(
     trans = p.m * cg.acceleration - (w_i + f_s + f_d + force_reaction)
     # Eqs. (2)/(23) with the transport term: I Omega' + Omega x I omega + m r x a_A = M_A
     lhs = inertia * omega2_dot + cross(omega2, inertia * omega) + p.m * cross(r_cg, mtv(rot, a_a))
+    if spin is not None:  # I_A phi'' k2, the spin's own angular acceleration (docs/model.md, Eq. 23')
+        lhs = lhs + _vec(zero, zero, zero + p.I_P * np.asarray(spin[2], dtype=float))
     moment = lhs - (moment_ext + moment_reaction)
     if formulation == "paper":
         rot_rows = [moment[..., 0], moment[..., 1]]  # x2 and y2 components, as Eq. (13)
@@ -223,6 +265,7 @@ def mass_matrix_and_rhs(
     *,
     formulation: Formulation = "paper",
     unbalance: bool = True,
+    spin: tuple[ArrayLike, ArrayLike, ArrayLike] | None = None,
 ) -> tuple[NDArray, NDArray]:
     """Mass matrix ``B(q)`` and right-hand side ``p(q, q', t)`` of Eqs. (14)/(24).
 
@@ -241,6 +284,8 @@ def mass_matrix_and_rhs(
         See the module docstring.
     unbalance : bool, optional
         Apply the unbalance force (set False for free motion and energy checks).
+    spin : (phi, phi', phi''), optional
+        A varying spin [rad, rad/s, rad/s^2] at ``t``, as in :func:`residual`.
 
     Returns
     -------
@@ -262,6 +307,7 @@ def mass_matrix_and_rhs(
         t,
         formulation=formulation,
         unbalance=unbalance,
+        spin=spin,
     )
     rhs = -res[0]
     b = np.moveaxis(res[1:] + rhs, 0, -1)  # column j is residual(e_j) - residual(0)
@@ -275,6 +321,7 @@ def state_derivative(
     *,
     formulation: Formulation = "paper",
     unbalance: bool = True,
+    spin: tuple[ArrayLike, ArrayLike, ArrayLike] | None = None,
 ) -> NDArray:
     """First-order form ``d/dt (q, q') = (q', B^-1 p)`` for the integrators; ``state`` shape (..., 2n).
 
@@ -290,6 +337,8 @@ def state_derivative(
         See the module docstring.
     unbalance : bool, optional
         Apply the unbalance force.
+    spin : (phi, phi', phi''), optional
+        A varying spin [rad, rad/s, rad/s^2] at ``t``, as in :func:`residual`.
 
     Returns
     -------
@@ -299,7 +348,7 @@ def state_derivative(
     state = np.asarray(state, dtype=float)
     n = state.shape[-1] // 2
     q, qd = state[..., :n], state[..., n:]
-    b, rhs = mass_matrix_and_rhs(params, q, qd, t, formulation=formulation, unbalance=unbalance)
+    b, rhs = mass_matrix_and_rhs(params, q, qd, t, formulation=formulation, unbalance=unbalance, spin=spin)
     qdd = np.linalg.solve(b, rhs[..., None])[..., 0]
     return np.concatenate([qd, qdd], axis=-1)
 

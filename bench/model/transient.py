@@ -1,0 +1,474 @@
+"""The machine through a whole spin: the nonlinear EOM under a speed program, from rest.
+
+The equations of :mod:`bench.model.eom` (either formulation) with the spin of a
+:class:`~bench.model.profile.SpeedProfile`: the basket angle ``phi(t)`` is the integral of the speed
+(Eq. 27'), the unbalance force has its tangential part ``-m_D e_D phi'' t_hat`` (Eq. 8') and the
+moment law its ``I_P phi'' k2`` term (Eq. 23'); docs/model.md, "Varying spin". The machine starts at
+rest in its gravity equilibrium (:func:`gravity_equilibrium`).
+
+Integrator (:func:`simulate_transient`): the trapezoidal rule on the first-order form ``x' = f(t, x)``
+over the whole time grid at once, solved by a quasi-Newton iteration whose matrix is the linearized
+machine at the instant's spin, ``A(phi') = A_0 + phi' A_1 + phi'^2 A_2`` (the nonlinear remainder is
+small: mm orbits, mrad tilts). Each iteration evaluates ``f`` at every node in one vectorized call and
+solves the block-bidiagonal Newton system as a linear recursion, chunked so that its sequential part is
+``O(sqrt(N))`` numpy calls. Two grids (``h`` and ``h/2``) combined by Richardson extrapolation make it
+fourth order. ``benchmarks/runup.py`` measures it against ``scipy.integrate.solve_ivp`` (RK45) at equal
+state error against a tight reference (:func:`integrate_reference`).
+
+References
+----------
+Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1, Eqs. (8), (14), (23), (24); Hairer, Norsett &
+Wanner, "Solving ODEs I", sec. II.9 (Richardson extrapolation of the trapezoidal rule).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import ArrayLike, NDArray
+
+from bench.cases import Params
+from bench.errors import ParameterError, SimulationError
+from bench.model.eom import Formulation, check_formulation, mass_matrix_and_rhs, residual, state_derivative
+from bench.model.profile import SpeedProfile
+from bench.model.steady import SteadyMotion
+
+__all__ = [
+    "Transient",
+    "gravity_equilibrium",
+    "integrate_reference",
+    "linear_recursion",
+    "simulate_transient",
+]
+
+#: nodes per window of the global trapezoidal solve (memory and progress granularity)
+WINDOW_NODES = 4096
+#: quasi-Newton tolerance on the correction, relative to the window's largest state component [-]
+NEWTON_TOL = 1e-11
+#: quasi-Newton iterations per window before SimulationError
+MAX_NEWTON = 40
+
+Progress = Callable[[float], None]
+
+
+@dataclass(frozen=True)
+class Transient:
+    """The machine's motion through a speed program, on a uniform time grid."""
+
+    params: Params
+    formulation: Formulation
+    profile: SpeedProfile
+    #: time [s], shape (n_times,)
+    t: NDArray
+    #: coordinates x, y [m], beta, gamma [rad] (then x_a, y_a [m]), shape (n_times, n_dof)
+    q: NDArray
+    #: velocities, shape (n_times, n_dof)
+    qd: NDArray
+    #: accelerations, shape (n_times, n_dof)
+    qdd: NDArray
+    #: grid step [s]
+    dt: float
+    #: integrator description (method, step, iterations)
+    info: dict[str, Any]
+
+    @property
+    def angle(self) -> NDArray:
+        """Basket angle ``phi`` [rad] at :attr:`t`."""
+        return self.profile.angle(self.t)
+
+    @property
+    def speed_hz(self) -> NDArray:
+        """Spin [Hz] at :attr:`t`."""
+        return self.profile.speed(self.t)
+
+    def evaluate(self, t: ArrayLike) -> SteadyMotion:
+        """The motion at arbitrary instants inside the grid, by quintic Hermite interpolation.
+
+        ``q`` from the values, rates and accelerations at the two neighbouring nodes (sixth-order
+        accurate); its derivatives give ``q'`` and ``q''``.
+
+        Parameters
+        ----------
+        t : array_like, shape (n,)
+            Instants [s] within ``[t[0], t[-1]]``.
+
+        Returns
+        -------
+        SteadyMotion
+            ``t``, ``q``, ``qd``, ``qdd`` at the instants (the same container as the steady state).
+        """
+        tq = np.asarray(t, dtype=float)
+        h = self.dt
+        k = np.clip(((tq - self.t[0]) / h).astype(int), 0, len(self.t) - 2)
+        s = ((tq - self.t[k]) / h)[:, None]
+        q0, q1 = self.q[k], self.q[k + 1]
+        v0, v1 = self.qd[k] * h, self.qd[k + 1] * h
+        a0, a1 = self.qdd[k] * h * h, self.qdd[k + 1] * h * h
+        # quintic Hermite basis on [0, 1]: values, first and second derivatives at both ends
+        c = _quintic(q0, v0, a0, q1, v1, a1)
+        pos = sum(c[i] * s**i for i in range(6))
+        vel = sum(i * c[i] * s ** (i - 1) for i in range(1, 6)) / h
+        acc = sum(i * (i - 1) * c[i] * s ** (i - 2) for i in range(2, 6)) / (h * h)
+        return SteadyMotion(t=tq, q=pos, qd=vel, qdd=acc)
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe provenance: method, step, iterations, formulation, profile."""
+        return {**self.info, "formulation": self.formulation, "profile": self.profile.to_dict()}
+
+
+def _quintic(q0: NDArray, v0: NDArray, a0: NDArray, q1: NDArray, v1: NDArray, a1: NDArray) -> list[NDArray]:
+    """Monomial coefficients of the quintic with the given end values and scaled derivatives."""
+    d = q1 - q0 - v0 - a0 / 2
+    e = v1 - v0 - a0
+    f = a1 - a0
+    c3 = 10 * d - 4 * e + f / 2
+    c4 = -15 * d + 7 * e - f
+    c5 = 6 * d - 3 * e + f / 2
+    return [q0, v0, a0 / 2, c3, c4, c5]
+
+
+def gravity_equilibrium(params: Params, *, formulation: Formulation = "paper") -> NDArray:
+    """Coordinates of the machine at rest under gravity [m, rad], shape (n_dof,).
+
+    Newton on ``residual(q, 0, 0) = 0`` with the unbalance off and the basket at rest (spin 0).
+
+    Parameters
+    ----------
+    params : Params
+        The case (paper symbols, SI).
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+
+    Raises
+    ------
+    SimulationError
+        If Newton does not converge (an unstable machine at rest).
+    """
+    n = params.n_dof
+    q = np.zeros(n)
+    zero = np.zeros(n)
+    rest = (0.0, 0.0, 0.0)
+    for _ in range(50):
+        r = residual(params, q, zero, zero, formulation=formulation, unbalance=False, spin=rest)
+        eps = 1e-7
+        jac = np.stack(
+            [
+                (
+                    residual(
+                        params, q + eps * e, zero, zero, formulation=formulation, unbalance=False, spin=rest
+                    )
+                    - r
+                )
+                / eps
+                for e in np.eye(n)
+            ],
+            axis=-1,
+        )
+        dq = np.linalg.solve(jac, -r)
+        q = q + dq
+        if np.max(np.abs(dq)) < 1e-15:
+            return q
+    raise SimulationError(f"case {params.name!r}: no gravity equilibrium at rest (Newton did not converge)")
+
+
+def _spin(profile: SpeedProfile, t: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    return profile.angle(t), 2.0 * math.pi * profile.speed(t), profile.acceleration(t)
+
+
+def _jacobian_model(params: Params, formulation: Formulation, x_eq: NDArray, max_rate: float) -> NDArray:
+    """``(A_0, A_1, A_2)`` with ``df/dx`` at the equilibrium ``= A_0 + w A_1 + w^2 A_2`` [1/s...]."""
+    m = len(x_eq)
+    rates = np.array([0.0, 0.5, 1.0]) * max(max_rate, 1.0)
+    eps = 1e-7
+    mats = []
+    for w in rates:
+        xs = x_eq + eps * np.concatenate([np.eye(m), -np.eye(m)])
+        spin = (np.zeros(2 * m), np.full(2 * m, w), np.zeros(2 * m))
+        f = state_derivative(params, 0.0, xs, formulation=formulation, unbalance=False, spin=spin)
+        mats.append(((f[:m] - f[m:]) / (2 * eps)).T)
+    vander = np.vander(rates, 3, increasing=True)
+    coef = np.linalg.solve(vander, np.stack(mats).reshape(3, -1))
+    return coef.reshape(3, m, m)
+
+
+def linear_recursion(phi: NDArray, g: NDArray) -> NDArray:
+    """``y_i = phi_i y_{i-1} + g_i``, ``y_{-1} = 0``, for i = 0 ... N-1, with O(sqrt N) numpy calls.
+
+    The sequence is cut into chunks; each chunk's response to its own inputs (and the product of its
+    matrices) is computed for all chunks at once, the chunk boundaries are then propagated one after
+    another, and a second pass over the chunks adds the boundary states.
+
+    Parameters
+    ----------
+    phi : numpy.ndarray, shape (N, m, m)
+        Transition matrices [-].
+    g : numpy.ndarray, shape (N, m)
+        Inputs (any unit; ``y`` has the same).
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, m)
+
+    Examples
+    --------
+    >>> phi = np.full((5, 1, 1), 0.5)
+    ... g = np.ones((5, 1))
+    >>> linear_recursion(phi, g)[:, 0].tolist()
+    [1.0, 1.5, 1.75, 1.875, 1.9375]
+    """
+    n, m = g.shape
+    length = max(1, math.isqrt(n))
+    n_chunks = -(-n // length)
+    pad = n_chunks * length - n
+    if pad:
+        phi = np.concatenate([phi, np.broadcast_to(np.eye(m), (pad, m, m))])
+        g = np.concatenate([g, np.zeros((pad, m))])
+    phi_c = phi.reshape(n_chunks, length, m, m)
+    g_c = g.reshape(n_chunks, length, m)
+    y = np.zeros((n_chunks, m))
+    prod = np.broadcast_to(np.eye(m), (n_chunks, m, m)).copy()
+    for k in range(length):  # pass 1: every chunk from a zero start, and its matrix product
+        y = np.einsum("cij,cj->ci", phi_c[:, k], y) + g_c[:, k]
+        prod = phi_c[:, k] @ prod
+    starts = np.zeros((n_chunks, m))
+    for c in range(1, n_chunks):  # the boundary states, in order
+        starts[c] = prod[c - 1] @ starts[c - 1] + y[c - 1]
+    out = np.empty((n_chunks, length, m))
+    y = starts
+    for k in range(length):  # pass 2: from the true starts
+        y = np.einsum("cij,cj->ci", phi_c[:, k], y) + g_c[:, k]
+        out[:, k] = y
+    return out.reshape(-1, m)[:n]
+
+
+def _trapezoid(
+    resid: Callable[[NDArray, NDArray, NDArray, NDArray], NDArray],
+    jac: Callable[[NDArray], NDArray],
+    b0_inv: NDArray,
+    t: NDArray,
+    x0: NDArray,
+    progress: Progress | None,
+    share: tuple[float, float],
+) -> tuple[NDArray, NDArray, int]:
+    """States and accelerations on the grid ``t`` by the trapezoidal rule, window by window.
+
+    The accelerations are iterated with the states: ``a <- a - B_0^-1 residual(q, q', a)`` (one
+    residual per node and iteration instead of the ``n + 1`` that ``B(q)^-1 p`` needs; ``B(q) - B_0`` is
+    tiny), then the trapezoid's states by the quasi-Newton step of the module docstring.
+    """
+    m = len(x0)
+    n_dof = m // 2
+    h = float(t[1] - t[0])
+    eye = np.eye(m)
+    x = np.empty((len(t), m))
+    acc = np.empty((len(t), n_dof))
+    x[0] = x0
+    iterations = 0
+    start = 0
+    n = len(t) - 1
+    a_start = np.zeros(n_dof)
+    while start < n:
+        stop = min(start + WINDOW_NODES, n)
+        tt = t[start : stop + 1]
+        xw = np.repeat(x[start : start + 1], len(tt), axis=0)
+        aw = np.repeat(a_start[None], len(tt), axis=0)
+        jw = jac(tt)
+        left = np.linalg.inv(eye - 0.5 * h * jw[1:])
+        phi = left @ (eye + 0.5 * h * jw[:-1])
+        for it in range(MAX_NEWTON):
+            res = resid(tt, xw[:, :n_dof], xw[:, n_dof:], aw)
+            da = -res @ b0_inv.T
+            aw = aw + da
+            f = np.concatenate([xw[:, n_dof:], aw], axis=1)
+            r = xw[1:] - xw[:-1] - 0.5 * h * (f[:-1] + f[1:])
+            dx = linear_recursion(phi, -np.einsum("nij,nj->ni", left, r))
+            xw[1:] += dx
+            scale = np.max(np.abs(xw), axis=0) + 1e-300
+            a_scale = np.max(np.abs(aw), axis=0) + 1e-300
+            if np.max(np.abs(dx) / scale) < NEWTON_TOL and np.max(np.abs(da) / a_scale) < NEWTON_TOL:
+                iterations = max(iterations, it + 1)
+                break
+        else:
+            raise SimulationError(
+                f"transient: the trapezoidal quasi-Newton did not converge in {MAX_NEWTON} iterations "
+                f"near t = {tt[0]:g} s"
+            )
+        if not np.all(np.isfinite(xw)):
+            raise SimulationError(f"transient: the solution is not finite near t = {tt[0]:g} s")
+        x[start + 1 : stop + 1] = xw[1:]
+        acc[start : stop + 1] = aw
+        a_start = aw[-1]
+        start = stop
+        if progress is not None:
+            progress(share[0] + share[1] * stop / n)
+    return x, acc, iterations
+
+
+def simulate_transient(
+    params: Params,
+    profile: SpeedProfile,
+    *,
+    formulation: Formulation = "paper",
+    dt: float = 2e-3,
+    t_end: float | None = None,
+    richardson: bool = True,
+    progress: Progress | None = None,
+) -> Transient:
+    """Integrate the nonlinear EOM through a speed program, from rest in the gravity equilibrium.
+
+    Parameters
+    ----------
+    params : Params
+        The case, with its unbalance; ``spin_hz`` is ignored (the profile gives the spin).
+    profile : SpeedProfile
+        The speed program; the motion starts at ``profile.start``.
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+    dt : float, optional
+        Output grid step [s] (the fine grid is ``dt / 2``); at most 5 ms.
+    t_end : float, optional
+        End time [s] (default: the end of the profile; beyond it the last speed is held).
+    richardson : bool, optional
+        Combine the ``dt`` and ``dt / 2`` solutions (fourth order); False: the ``dt`` grid alone
+        (second order, for checks).
+    progress : callable, optional
+        Called with the fraction done, 0 to 1.
+
+    Returns
+    -------
+    Transient
+        Coordinates, rates and accelerations on the grid ``profile.start + k dt``.
+
+    Raises
+    ------
+    ParameterError
+        For a bad step or end time.
+    SimulationError
+        If the quasi-Newton iteration fails or the motion blows up.
+
+    References
+    ----------
+    Eqs. (14), (24), (8') and (23') (docs/model.md); DOI 10.1007/s40430-014-0161-1.
+    """
+    formulation = check_formulation(formulation)
+    if not (math.isfinite(dt) and 0 < dt <= 5e-3):
+        raise ParameterError(f"transient step must be in (0, 5 ms], got {dt!r} s")
+    end = profile.time[-1] if t_end is None else float(t_end)
+    if not (math.isfinite(end) and end > profile.start + 4 * dt):
+        raise ParameterError(
+            f"transient end time {end!r} s must lie after the profile's start {profile.start:g} s"
+        )
+    n_steps = math.ceil(round((end - profile.start) / dt, 9))
+    x_eq = np.concatenate([gravity_equilibrium(params, formulation=formulation), np.zeros(params.n_dof)])
+    a0, a1, a2 = _jacobian_model(params, formulation, x_eq, 2 * math.pi * profile.max_speed_hz)
+
+    def resid(tt: NDArray, q: NDArray, qd: NDArray, qdd: NDArray) -> NDArray:
+        return residual(params, q, qd, qdd, tt, formulation=formulation, spin=_spin(profile, tt))
+
+    b0, _ = mass_matrix_and_rhs(params, x_eq[: params.n_dof], x_eq[params.n_dof :], spin=(0.0, 0.0, 0.0))
+    b0_inv = np.linalg.inv(b0)
+
+    def jac(tt: NDArray) -> NDArray:
+        w = 2 * math.pi * profile.speed(tt)[:, None, None]
+        return a0 + w * a1 + w * w * a2
+
+    grid = profile.start + dt * np.arange(n_steps + 1)
+    if richardson:
+        fine = profile.start + 0.5 * dt * np.arange(2 * n_steps + 1)
+        xc, ac, it_c = _trapezoid(resid, jac, b0_inv, grid, x_eq, progress, (0.0, 1.0 / 3.0))
+        xf, af, it_f = _trapezoid(resid, jac, b0_inv, fine, x_eq, progress, (1.0 / 3.0, 2.0 / 3.0))
+        x = xf[::2] + (xf[::2] - xc) / 3.0  # Richardson: trapezoid error ~ c h^2 + O(h^4)
+        acc = af[::2] + (af[::2] - ac) / 3.0
+        iterations = max(it_c, it_f)
+    else:
+        x, acc, iterations = _trapezoid(resid, jac, b0_inv, grid, x_eq, progress, (0.0, 1.0))
+    n = params.n_dof
+    for _ in range(2):  # the accelerations of the extrapolated states: residual(q, q', q'') = 0
+        acc = (
+            acc
+            - residual(
+                params, x[:, :n], x[:, n:], acc, grid, formulation=formulation, spin=_spin(profile, grid)
+            )
+            @ b0_inv.T
+        )
+    info = {
+        "method": "trapezoid+richardson" if richardson else "trapezoid",
+        "step_s": dt,
+        "newton_iterations": iterations,
+        "message": "converged",
+    }
+    return Transient(
+        params=params,
+        formulation=formulation,
+        profile=profile,
+        t=grid,
+        q=x[:, :n],
+        qd=x[:, n:],
+        qdd=acc,
+        dt=dt,
+        info=info,
+    )
+
+
+def integrate_reference(
+    params: Params,
+    profile: SpeedProfile,
+    t_eval: ArrayLike,
+    *,
+    formulation: Formulation = "paper",
+    method: str = "RK45",
+    rtol: float = 1e-10,
+    atol: float = 1e-13,
+) -> NDArray:
+    """States ``(q, q')`` by ``scipy.integrate.solve_ivp`` (the baseline and the tight reference).
+
+    Parameters
+    ----------
+    params : Params
+        The case with its unbalance.
+    profile : SpeedProfile
+        The speed program; integration starts at ``profile.start`` from the gravity equilibrium.
+    t_eval : array_like, shape (n,)
+        Output instants [s], increasing.
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+    method : str, optional
+        ``solve_ivp`` method.
+    rtol, atol : float, optional
+        Tolerances [-] and [m, rad, m/s, rad/s].
+
+    Returns
+    -------
+    numpy.ndarray, shape (n, 2 n_dof)
+
+    Raises
+    ------
+    SimulationError
+        With the solver's message, if it fails.
+    """
+    from scipy.integrate import solve_ivp
+
+    t_eval = np.asarray(t_eval, dtype=float)
+    x_eq = np.concatenate([gravity_equilibrium(params, formulation=formulation), np.zeros(params.n_dof)])
+
+    def fun(t: float, x: NDArray) -> NDArray:
+        tt = np.array(t)
+        spin = (profile.angle(tt), 2 * math.pi * profile.speed(tt), profile.acceleration(tt))
+        return state_derivative(params, t, x, formulation=formulation, spin=spin)
+
+    out = np.empty((len(t_eval), len(x_eq)))
+    x, t_now = x_eq, profile.start
+    breaks = [b for b in profile.time[1:] if t_now < b < t_eval[-1]] + [float(t_eval[-1])]
+    for stop in breaks:  # one solve per segment: the angular acceleration jumps at the breakpoints
+        inside = (t_eval >= t_now) & (t_eval <= stop)
+        want = np.union1d(t_eval[inside], [stop])
+        sol = solve_ivp(fun, (t_now, stop), x, method=method, t_eval=want, rtol=rtol, atol=atol)
+        if not sol.success:
+            raise SimulationError(f"solve_ivp ({method}) failed: {sol.message}")
+        out[inside] = sol.y.T[np.searchsorted(want, t_eval[inside])]
+        x, t_now = np.asarray(sol.y[:, -1]), stop
+    return out
