@@ -63,13 +63,13 @@ def modal_chain(chain: ChannelChain) -> ModalChain:
     ModalChain
         Residues ``r_j = k prod_i (p_j - z_i) / prod_{i != j} (p_j - p_i)`` (docs/daq.md, Eq. D1).
     """
-    z, p, k = chain.analog.zpk()
-    z, p = list(np.asarray(z, complex)), list(np.asarray(p, complex))
+    z0, p0, k = chain.analog.zpk()
+    zeros, poles = list(np.asarray(z0, complex)), list(np.asarray(p0, complex))
     if chain.analog.iepe_tau > 0:
-        z.append(0.0 + 0.0j)
-        p.append(-1.0 / chain.analog.iepe_tau + 0.0j)
+        zeros.append(0.0 + 0.0j)
+        poles.append(-1.0 / chain.analog.iepe_tau + 0.0j)
     gain = chain.sensitivity * chain.gain * k
-    zz, pp = np.array(z, complex), np.array(p, complex)
+    zz, pp = np.array(zeros, complex), np.array(poles, complex)
     direct = gain if len(zz) == len(pp) else 0.0
     residues = np.array(
         [gain * np.prod(pj - zz) / np.prod(np.delete(pj - pp, j)) for j, pj in enumerate(pp)], dtype=complex
