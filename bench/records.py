@@ -143,6 +143,10 @@ class Truth:
     plane_displacement: NDArray
     #: absorber's displacement relative to the basket (x_a, y_a) [m], shape (n_samples, 2); NaN if locked
     absorber_displacement: NDArray
+    #: time series of a run whose speed changes (``/truth/series/<name>``, unit in the name's suffix:
+    #: ``speed_hz``, ``angle_rad``, ``rod_stress_pa``), each shape (n_samples,), at the nominal instants;
+    #: empty for constant-speed records
+    series: Mapping[str, NDArray] = field(default_factory=dict)
 
 
 @dataclass(frozen=True)
@@ -417,6 +421,10 @@ def _write_truth(tg: Any, tr: Truth) -> None:
         ds = tg.create_dataset(key, data=arr)
         ds.attrs["unit"] = unit
     tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
+    if tr.series:
+        sg = tg.create_group("series")
+        for key, arr in tr.series.items():
+            sg.create_dataset(key, data=np.asarray(arr, dtype=float)).attrs["unit"] = key.rsplit("_", 1)[-1]
 
 
 def _require(cond: bool, path: Path, what: str) -> None:
@@ -505,6 +513,7 @@ def _read_open(f: Any, path: Path) -> Record:
             sensor_acceleration=tg["sensor_acceleration"][...],
             plane_displacement=tg["plane_displacement"][...],
             absorber_displacement=tg["absorber_displacement"][...],
+            series={k: v[...] for k, v in tg["series"].items()} if "series" in tg else {},
         )
     metadata = attrs.get("metadata", {})
     typed = from_attrs(Record, attrs, where="root")

@@ -89,6 +89,14 @@ def orbits_command(
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
+    if "profile" in record.metadata and record.spin_hz is None:  # a bench record --profile run
+        from bench.errors import ParameterError
+
+        text = record.metadata["profile"].get("text", "")
+        raise ParameterError(
+            f"{input_path}: the speed changes in this record (profile {text!r}); bench orbits needs a "
+            "constant speed (order tracking, bench track, is not built yet)"
+        )
     orbits = record_orbits(
         record,
         method=method,

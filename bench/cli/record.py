@@ -125,6 +125,21 @@ def _range(text: str) -> float | None:
     show_default=True,
     help="Sensor radius on the tank wall.",
 )
+@click.option(
+    "--profile",
+    "profile_spec",
+    default=None,
+    metavar="PROFILE",
+    help="Speed program instead of a steady spin: ramp:0Hz:13Hz:10s,hold:5s,... or a CSV/TOML of "
+    "(time, speed); the record spans it (--duration and --spin are ignored).",
+)
+@click.option(
+    "--gap",
+    type=Quantity("length", positive=True),
+    default="25mm",
+    show_default=True,
+    help="Tub-to-cabinet gap for the run-up summary's clearance margin (with --profile).",
+)
 @overwrite_option
 @json_option
 @verbosity_option
@@ -149,6 +164,8 @@ def record_command(
     gain_tolerance: float,
     phase_tolerance: float,
     radius: float,
+    profile_spec: str | None,
+    gap: float,
     overwrite: bool,
     as_json: bool,
 ) -> None:
@@ -184,6 +201,11 @@ def record_command(
         phase_tolerance_deg=phase_tolerance,
         sensor_radius=radius,
     )
+    if profile_spec is not None:
+        from bench.cli.runup import record_runup
+
+        record_runup(params, profile_spec, config, formulation, seed, target, overwrite, gap, as_json)
+        return
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
     for warning in rec.warnings:

@@ -1,0 +1,338 @@
+"""The virtual bench through a whole spin: case + speed profile -> transient motion -> DAQ -> Record.
+
+What ``bench record --profile`` calls. The machine starts at rest in its gravity equilibrium and follows
+the speed program (:mod:`bench.model.transient`); each channel senses the specific force along its axis
+at the internal rate (the record's rate times ``oversample``), on a grid shifted by its multiplexer
+delay; seeded sensor noise is added; the analog chain runs in the time domain from rest
+(:mod:`bench.daq.timechain`); every ``oversample``-th value is quantized and clipped by the 14-bit
+USB-6009. The record has ``spin_hz`` None (the speed changes), the profile in ``metadata["profile"]`` and
+the truth with its time series (speed, angle, rod stress; :class:`~bench.records.Truth`). The summary
+(:class:`RunupSummary`) gives the peak orbit of each plane during the passage, the clearance margin
+against the tub-to-cabinet gap, and the peak rod stress with the first instant above yield.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench import __version__
+from bench.cases import Params
+from bench.daq import usb6009
+from bench.daq.chain import ChannelChain
+from bench.daq.config import DaqConfig
+from bench.daq.sensors import displacement, paper_layout, sensed, specific_force
+from bench.daq.timechain import filter_signal, white_noise
+from bench.errors import ParameterError
+from bench.model.absorber import DEFAULT_YIELD, rod_bending_stress
+from bench.model.eom import Formulation
+from bench.model.kinematics import point_motion
+from bench.model.profile import SpeedProfile
+from bench.model.transient import Transient, simulate_transient
+from bench.records import ChannelInfo, Record, Truth
+
+__all__ = ["DEFAULT_GAP", "RunupSummary", "simulate_runup", "summarize_runup"]
+
+#: tub-to-cabinet clearance of a vertical washer [m] (a typical value; configurable)
+DEFAULT_GAP = 0.025
+#: instants evaluated at once at the internal rate (memory)
+CHUNK = 1 << 18
+
+Progress = Callable[[float], None]
+
+
+@dataclass(frozen=True)
+class RunupSummary:
+    """What a run-up record says about the machine (SI units)."""
+
+    #: per plane ("bottom", "top"): peak distance of the plane centre from rest [m], its time [s] and
+    #: the speed then [Hz]
+    peak: dict[str, dict[str, float]]
+    #: tub-to-cabinet gap [m]
+    gap: float
+    #: gap minus the larger peak of the two planes [m] (negative: the tub hits the cabinet)
+    clearance_margin: float
+    #: peak rod bending stress [Pa] (NaN for a locked absorber), its time [s] and speed [Hz]
+    peak_stress: float
+    peak_stress_time: float
+    peak_stress_speed_hz: float
+    #: yield strength used [Pa]
+    yield_strength: float
+    #: first time the rod stress reaches yield [s], None if it never does
+    first_yield_time: float | None
+    #: the speed then [Hz], None if never
+    first_yield_speed_hz: float | None
+
+    def to_dict(self) -> dict[str, Any]:
+        """JSON-safe summary, SI units, keys with their unit."""
+        return {
+            "peak": {
+                plane: {"radius_m": v["radius"], "time_s": v["time"], "speed_hz": v["speed_hz"]}
+                for plane, v in self.peak.items()
+            },
+            "gap_m": self.gap,
+            "clearance_margin_m": self.clearance_margin,
+            "peak_rod_stress_pa": None if math.isnan(self.peak_stress) else self.peak_stress,
+            "peak_rod_stress_time_s": self.peak_stress_time,
+            "peak_rod_stress_speed_hz": self.peak_stress_speed_hz,
+            "yield_strength_pa": self.yield_strength,
+            "first_yield_time_s": self.first_yield_time,
+            "first_yield_speed_hz": self.first_yield_speed_hz,
+        }
+
+
+def summarize_runup(
+    t: NDArray,
+    speed_hz: NDArray,
+    planes: NDArray,
+    rod_stress: NDArray | None,
+    *,
+    gap: float = DEFAULT_GAP,
+    yield_strength: float = DEFAULT_YIELD,
+) -> RunupSummary:
+    """Peak orbits, clearance margin and rod stress of a run-up from its truth.
+
+    Parameters
+    ----------
+    t : numpy.ndarray, shape (n,)
+        Time [s].
+    speed_hz : numpy.ndarray, shape (n,)
+        Spin [Hz].
+    planes : numpy.ndarray, shape (n, 2, 3)
+        Displacement of the plane centres A and B from rest [m].
+    rod_stress : numpy.ndarray or None, shape (n,)
+        Peak rod bending stress [Pa]; None for a locked absorber.
+    gap : float, optional
+        Tub-to-cabinet gap [m], > 0.
+    yield_strength : float, optional
+        Rod yield strength [Pa].
+
+    Returns
+    -------
+    RunupSummary
+    """
+    if not (math.isfinite(gap) and gap > 0):
+        raise ParameterError(f"gap must be > 0 m, got {gap!r}")
+    peak = {}
+    for i, plane in enumerate(("bottom", "top")):
+        radius = np.hypot(planes[:, i, 0], planes[:, i, 1])
+        k = int(np.argmax(radius))
+        peak[plane] = {"radius": float(radius[k]), "time": float(t[k]), "speed_hz": float(speed_hz[k])}
+    margin = gap - max(v["radius"] for v in peak.values())
+    if rod_stress is None:
+        stress, ts, fs, first, first_f = math.nan, math.nan, math.nan, None, None
+    else:
+        k = int(np.argmax(rod_stress))
+        stress, ts, fs = float(rod_stress[k]), float(t[k]), float(speed_hz[k])
+        above = np.flatnonzero(rod_stress >= yield_strength)
+        first = float(t[above[0]]) if above.size else None
+        first_f = float(speed_hz[above[0]]) if above.size else None
+    return RunupSummary(
+        peak=peak,
+        gap=gap,
+        clearance_margin=float(margin),
+        peak_stress=stress,
+        peak_stress_time=ts,
+        peak_stress_speed_hz=fs,
+        yield_strength=yield_strength,
+        first_yield_time=first,
+        first_yield_speed_hz=first_f,
+    )
+
+
+def _channel_volts(
+    tr: Transient, sensor: Any, t0: float, n: int, m: int, fs: float, chain: ChannelChain, noise: NDArray
+) -> tuple[NDArray, NDArray, NDArray]:
+    """Volts at the channel's samples, and the truth (displacement, specific force) there."""
+    t_int = t0 + np.arange(n * m) / (m * fs)
+    u = np.empty(n * m)
+    disp = np.empty((n, 3))
+    acc = np.empty(n)
+    for a in range(0, n * m, CHUNK):
+        b = min(a + CHUNK, n * m)
+        motion = tr.evaluate(t_int[a:b])
+        u[a:b] = sensed(motion, sensor)
+        first = -(-a // m) * m  # the samples (every m-th instant) in this chunk
+        pick = slice(first - a, b - a, m)
+        idx = slice(first // m, first // m + len(range(first, b, m)))
+        sub = type(motion)(t=motion.t[pick], q=motion.q[pick], qd=motion.qd[pick], qdd=motion.qdd[pick])
+        disp[idx] = displacement(sub, sensor)
+        acc[idx] = specific_force(sub, sensor) @ np.asarray(sensor.axis)
+    volts = filter_signal(u + noise, m * fs, chain)[::m]
+    return volts, disp, acc
+
+
+def simulate_runup(
+    params: Params,
+    profile: SpeedProfile,
+    *,
+    config: DaqConfig | None = None,
+    formulation: Formulation = "paper",
+    seed: int = 0,
+    dt: float = 2e-3,
+    progress: Progress | None = None,
+) -> Record:
+    """Simulate a four-accelerometer recording of the machine through a speed program.
+
+    Parameters
+    ----------
+    params : Params
+        The case with its unbalance; its ``spin_hz`` is ignored.
+    profile : SpeedProfile
+        The speed program; the record spans it (``config.duration`` is ignored).
+    config : DaqConfig, optional
+        Acquisition settings (rate, chain, noise, range, multiplexer, tolerances).
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+    seed : int, optional
+        Seed of the noise and the calibration tolerances.
+    dt : float, optional
+        Step of the transient integrator [s] (:func:`bench.model.transient.simulate_transient`).
+    progress : callable, optional
+        Called with the fraction done, 0 to 1.
+
+    Returns
+    -------
+    Record
+        ``spin_hz`` None; ``metadata["profile"]``; truth with ``series`` ``speed_hz``, ``angle_rad`` and
+        ``rod_stress_pa`` (absent for a locked absorber).
+    """
+    base = DaqConfig() if config is None else config
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
+    fs, m = base.sample_rate, base.oversample
+    n = math.floor(round(profile.duration * fs, 6)) + 1
+    cfg = DaqConfig(**{**base.__dict__, "duration": n / fs, "start_time": profile.start})
+    sensors = paper_layout(params, radius=cfg.sensor_radius, transverse=cfg.transverse)
+    n_ch = len(sensors)
+    delays = usb6009.channel_delays(n_ch, fs, cfg.mux)
+    seq = np.random.SeedSequence(seed).spawn(n_ch + 1)
+    rng_tol, rng_noise = np.random.default_rng(seq[0]), [np.random.default_rng(s) for s in seq[1:]]
+    gains = 1.0 + rng_tol.uniform(-cfg.gain_tolerance, cfg.gain_tolerance, n_ch)
+    phases = np.radians(rng_tol.uniform(-cfg.phase_tolerance_deg, cfg.phase_tolerance_deg, n_ch))
+    t_nom = profile.start + np.arange(n) / fs
+    t_end = t_nom[-1] + float(delays[-1]) + 2.0 / fs
+
+    def sub(a: float, b: float) -> Progress | None:
+        return None if progress is None else (lambda x: progress(a + b * x))
+
+    tr = simulate_transient(
+        params, profile, formulation=formulation, dt=dt, t_end=t_end, progress=sub(0, 0.7)
+    )
+    volts = np.empty((n, n_ch))
+    truth_disp = np.empty((n, n_ch, 3))
+    truth_acc = np.empty((n, n_ch))
+    for c, sensor in enumerate(sensors):
+        chain = ChannelChain(sensitivity=cfg.sensitivity, gain=gains[c], phase=phases[c], analog=cfg.chain)
+        noise = white_noise(rng_noise[c], n * m, m * fs, density=cfg.noise_density, corner=cfg.noise_corner)
+        volts[:, c], truth_disp[:, c], truth_acc[:, c] = _channel_volts(
+            tr, sensor, profile.start + float(delays[c]), n, m, fs, chain, noise
+        )
+        if progress is not None:
+            progress(0.7 + 0.3 * (c + 1) / n_ch)
+    range_v = cfg.range_v if cfg.range_v is not None else usb6009.choose_range(float(np.max(np.abs(volts))))
+    codes = np.empty((n, n_ch), dtype=np.int16)
+    infos, warnings = [], []
+    for c, sensor in enumerate(sensors):
+        qz = usb6009.quantize(volts[:, c], range_v)
+        codes[:, c] = qz.codes
+        if qz.clipped:
+            warnings.append(f"channel {sensor.name}: {qz.clipped} samples clipped at +-{range_v:g} V")
+        infos.append(
+            ChannelInfo(
+                name=sensor.name,
+                unit="m/s^2",
+                position=sensor.position,
+                axis=sensor.axis,
+                sensitivity=cfg.sensitivity,
+                range_v=range_v,
+                code_scale=qz.step,
+                delay=float(delays[c]),
+                clipped=qz.clipped,
+                extra={
+                    "transverse": sensor.transverse,
+                    "gain_error": float(gains[c] - 1.0),
+                    "phase_error_deg": float(np.degrees(phases[c])),
+                },
+            )
+        )
+    data = codes.astype(float) * usb6009.code_step(range_v) / cfg.sensitivity
+    motion = tr.evaluate(t_nom)
+    planes = np.empty((n, 2, 3))
+    for i, z in enumerate((0.0, params.L_B)):
+        r = np.broadcast_to([0.0, 0.0, z], (n, 3))
+        planes[:, i] = point_motion(motion.q, motion.qd, motion.qdd, r).position - np.array([0.0, 0.0, z])
+    series = {"speed_hz": profile.speed(t_nom), "angle_rad": profile.angle(t_nom)}
+    if params.absorber:
+        absorber = motion.q[:, 4:6]
+        deflection = np.hypot(absorber[:, 0], absorber[:, 1])
+        series["rod_stress_pa"] = np.asarray(
+            rod_bending_stress(
+                params.E_rod, params.rod_diameter, params.rod_length, deflection, params.k_clamp
+            )
+        )  # Eq. (26')
+    else:
+        absorber = np.full((n, 2), np.nan)
+    case = {k: v for k, v in params.to_dict().items() if v is not None and k != "spin_hz"}
+    metadata: dict[str, Any] = {
+        "case": {**case, "formulation": formulation},
+        "solver": tr.info,
+        "profile": profile.to_dict(),
+        "daq": {**cfg.to_dict(), "range_v": range_v, "mux_delay_s": float(delays[1] if n_ch > 1 else 0.0)},
+        "seed": int(seed),
+        "time_origin": "t = 0 at the start of the speed profile, machine at rest, unbalance along x2",
+        "warnings": warnings,
+        "created_by": f"bench {__version__} simulate_runup",
+    }
+    truth = Truth(
+        sensor_displacement=truth_disp,
+        sensor_acceleration=truth_acc,
+        plane_displacement=planes,
+        absorber_displacement=absorber,
+        series=series,
+    )
+    return Record(
+        data=data,
+        channels=tuple(infos),
+        sample_rate=fs,
+        source="simulation",
+        start_time=profile.start,
+        codes=codes,
+        chain=cfg.chain,
+        spin_hz=None,
+        unbalance=params.m_D,
+        metadata=metadata,
+        truth=truth,
+    )
+
+
+def record_summary(
+    record: Record, *, gap: float = DEFAULT_GAP, yield_strength: float = DEFAULT_YIELD
+) -> RunupSummary:
+    """:func:`summarize_runup` of a simulated run-up record (from its truth).
+
+    Parameters
+    ----------
+    record : Record
+        Made by :func:`simulate_runup` (its truth has the ``speed_hz`` series).
+    gap : float, optional
+        Tub-to-cabinet gap [m].
+    yield_strength : float, optional
+        Rod yield strength [Pa].
+    """
+    if record.truth is None or "speed_hz" not in record.truth.series:
+        raise ParameterError("the record has no run-up truth (made by bench record --profile)")
+    tr = record.truth
+    return summarize_runup(
+        record.time,
+        np.asarray(tr.series["speed_hz"]),
+        tr.plane_displacement,
+        np.asarray(tr.series["rod_stress_pa"]) if "rod_stress_pa" in tr.series else None,
+        gap=gap,
+        yield_strength=yield_strength,
+    )

@@ -1,0 +1,72 @@
+"""Run-up records: truth series, round trip, summary (the 105 mm rods yield during the ramp), CLI."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+from click.testing import CliRunner
+from numpy.testing import assert_allclose
+
+from bench.cases import load_case, with_unbalance
+from bench.cli import cli
+from bench.daq.config import DaqConfig
+from bench.model.profile import parse_profile
+from bench.records import read_record, write_record
+from bench.runup import record_summary, simulate_runup
+
+
+@pytest.fixture(scope="module")
+def record_105() -> object:
+    p = with_unbalance(load_case("tuned-105mm"), 0.5)
+    return simulate_runup(p, parse_profile("ramp:0Hz:13Hz:10s,hold:2s"), config=DaqConfig(oversample=10))
+
+
+def test_truth_series_and_round_trip(record_105: object, tmp_path: Path) -> None:
+    rec = record_105
+    assert rec.spin_hz is None  # type: ignore[attr-defined]
+    tr = rec.truth  # type: ignore[attr-defined]
+    assert_allclose(tr.series["speed_hz"][[0, 5000, 10000, -1]], [0.0, 6.5, 13.0, 13.0])
+    assert_allclose(tr.series["angle_rad"][10000] / (2 * np.pi), 65.0)
+    back = read_record(write_record(rec, tmp_path / "r.h5"))  # type: ignore[arg-type]
+    assert back.truth is not None
+    assert_allclose(back.truth.series["rod_stress_pa"], tr.series["rod_stress_pa"])
+    assert back.metadata["profile"]["text"] == "ramp:0Hz:13Hz:10s,hold:2s"
+
+
+def test_105mm_yields_during_the_ramp(record_105: object) -> None:
+    s = record_summary(record_105)  # type: ignore[arg-type]
+    assert s.first_yield_time is not None
+    assert 8.0 < s.first_yield_time < 10.0  # before the spin speed is reached
+    assert s.peak_stress > s.yield_strength
+    # the passage through the suspension resonance (~1.4 Hz at rest, higher while spinning)
+    assert 1.0 < s.peak["top"]["speed_hz"] < 4.0
+    assert s.clearance_margin == pytest.approx(0.025 - max(v["radius"] for v in s.peak.values()))
+
+
+def test_cli_profile(tmp_path: Path) -> None:
+    out = tmp_path / "r.h5"
+    args = ["record", "--case", "tuned", "--profile", "ramp:0Hz:5Hz:2s", "-o", str(out), "--json"]
+    res = CliRunner().invoke(cli, args)
+    assert res.exit_code == 0, res.output
+    doc = json.loads(res.output)
+    assert doc["runup"]["gap_m"] == 0.025
+    assert doc["runup"]["first_yield_time_s"] is None
+    res = CliRunner().invoke(cli, ["orbits", str(out)])
+    assert res.exit_code == 2
+    assert "speed changes" in res.output
+
+
+@pytest.mark.parametrize(
+    ("profile", "match"),
+    [("ramp:0Hz:35Hz:10s", "validity"), ("ramp:0Hz:13Hz:5s,hold:0.2s", "too short"), ("ramp:0:nan:1s", "")],
+)
+def test_cli_bad_profile(tmp_path: Path, profile: str, match: str) -> None:
+    res = CliRunner().invoke(
+        cli, ["record", "--case", "tuned", "--profile", profile, "-o", str(tmp_path / "x.h5")]
+    )
+    assert res.exit_code == 2
+    assert match in res.output
+    assert res.output.count("\n") == 1
