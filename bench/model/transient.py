@@ -216,7 +216,7 @@ def linear_recursion(phi: NDArray, g: NDArray) -> NDArray:
     Examples
     --------
     >>> phi = np.full((5, 1, 1), 0.5)
-    ... g = np.ones((5, 1))
+    >>> g = np.ones((5, 1))
     >>> linear_recursion(phi, g)[:, 0].tolist()
     [1.0, 1.5, 1.75, 1.875, 1.9375]
     """
