@@ -6,4 +6,5 @@ a run lists the directories in an unlucky order. They hold no doctests, so they 
 modules (pytest still loads them as conftests).
 """
 
+collect_ignore = ["conftest.py"]
 collect_ignore_glob = ["*/conftest.py"]
