@@ -14,6 +14,7 @@ from __future__ import annotations
 import hashlib
 import mmap
 import os
+from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
 from pathlib import Path
@@ -29,11 +30,14 @@ from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.provenance import apply_bench_notes, apply_x0_delays, bench_notes
 from bench.replay.segments import choose_segment
-from bench.replay.text import Progress, canonical_unit, parse_stamp
+from bench.replay.text import canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
 from bench.units import COLUMN_ACCELERATION_UNITS
 
-__all__ = ["import_file", "read_export", "to_record"]
+__all__ = ["Progress", "import_file", "read_export", "to_record"]
+
+#: ``progress(done_bytes, total_bytes)``, told when the file has been read
+Progress = Callable[[int, int], None]
 
 #: what each format calls its stated sample interval
 INTERVAL_NAMES = {"signalexpress-text": "dt", "nicsv": "Interval", "tdms": "wf_increment"}
@@ -49,7 +53,7 @@ def read_export(
 ) -> Export:
     """Read a lab export with the reader of its (detected or given) format.
 
-    ``progress(done_bytes, total_bytes)`` is called while a large text file is read in chunks.
+    ``progress(done_bytes, total_bytes)`` is called once the text file has been read.
 
     Parameters
     ----------
@@ -84,7 +88,9 @@ def read_export(
     name = fmt or detect_format(path)
     if name == "tdms":
         return read_tdms(path)
-    tf = read_text(path, progress=progress)
+    tf = read_text(path)
+    if progress is not None:
+        progress(len(tf.lines.data), len(tf.lines.data))
     if not tf.lines:
         raise InputFormatError(f"{path}: line 1: empty file")
     if name in ("lvm", "lvm-noheader"):
@@ -123,7 +129,7 @@ def import_file(
         1-based segment to import; by default the first segment (with the compatible segments that
         follow it joined), or the one holding the mapped columns.
     progress : callable, optional
-        ``progress(done_bytes, total_bytes)``, called as a large file is read (the CLI's progress bar).
+        ``progress(done_bytes, total_bytes)``, called once the file has been read (the CLI's progress bar).
 
     Returns
     -------

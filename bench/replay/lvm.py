@@ -14,6 +14,7 @@ blocks, empty cells (NaN), and ``X0`` written as an absolute time string (Signal
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
 from pathlib import Path
@@ -173,6 +174,21 @@ def _is_stop(line: str, sep: str) -> bool:
     return head in (MAGIC, END, "***Start_Special***", "X_Value") or head in SEGMENT_TAGS
 
 
+def _block_end(st: _State, i: int) -> int | None:
+    """Index of the first line from ``i`` on that ends the rows (:func:`_is_stop`), found in the bytes;
+    None for the end of the file, or when lone CRs make line counting by LF unsafe."""
+    lines = st.tf.lines
+    if lines.lone_cr:
+        return None
+    sep = re.escape(st.sep.encode())
+    heads = (MAGIC, END, "***Start_Special***", "X_Value", *SEGMENT_TAGS)
+    tags = b"|".join(re.escape(t.encode()) for t in heads)
+    pattern = re.compile(rb"^(?:[" + sep + rb" ]*\r?$|(?:" + tags + rb")(?:" + sep + rb"|\r?$))", re.M)
+    a = lines.offset(i)
+    m = pattern.search(lines.data, a)
+    return None if m is None else i + lines.data.count(b"\n", a, m.start())
+
+
 def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     """Read the data rows of a segment from line index ``i``; return the index after them."""
     lines = st.tf.lines
@@ -236,7 +252,7 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
         return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
 
-    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow)
+    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow, stop=_block_end(st, i))
     i = rows.stop
     if appended:
         notes.append(

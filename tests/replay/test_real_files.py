@@ -104,7 +104,7 @@ def test_appended_runs_two_sessions(realdata: Path) -> None:
 
 def test_signalexpress_start_times(realdata: Path) -> None:
     shelf = import_file(realdata / "jrbrodie77_shelf_inverted.txt")
-    assert shelf.start_datetime == "2014-12-10T17:10:50.318083"  # from the X0 time string
+    assert shelf.start_datetime == "2014-12-10T17:10:50.318084"  # from the X0 time string, rounded
     assert [ch.unit for ch in shelf.channels] == ["g", "g"]
     vib = import_file(realdata / "jrbrodie77_vibedata.csv")
     assert vib.start_datetime == ""  # 12/31/03 16:00:00 is the unset 1904 epoch
