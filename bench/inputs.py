@@ -61,6 +61,7 @@ def open_input(
         raise InputFormatError(f"{path}: no such file")
     if fmt is None and is_hdf5(path):
         return read_record(path)
+    from bench.export.notes import restore
     from bench.replay import import_file
 
-    return import_file(path, channel_map=channels, fmt=fmt, rate=rate)
+    return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))

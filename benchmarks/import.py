@@ -27,9 +27,9 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
+from bench.export.writers import export_record
 from bench.records import ChannelInfo, Record
 from bench.replay import import_file, read_export
-from bench.replay.writers import export_record
 
 
 def best(func, repeat: int) -> tuple[float, object]:

@@ -10,8 +10,8 @@ import click
 
 from bench.cli.helpers import echo, echo_json
 from bench.cli.options import json_option, output_option, overwrite_option, verbosity, verbosity_option
+from bench.export.writers import ExportFormat
 from bench.outputs import check_output
-from bench.replay.writers import ExportFormat
 
 #: rows above which a progress bar is shown (about 8 MB of text for four channels)
 PROGRESS_ROWS = 100_000
@@ -34,9 +34,9 @@ def export_command(
     record_path: str, fmt: ExportFormat, output: str | None, overwrite: bool, as_json: bool
 ) -> None:
     """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision."""
+    from bench.export.writers import export_record
     from bench.inputs import open_input
     from bench.replay.timeaxis import analyse_time, print_resolution
-    from bench.replay.writers import export_record
 
     source = Path(record_path)
     target = Path(output) if output is not None else Path(f"{source.stem}.{fmt}")

@@ -59,6 +59,7 @@ def import_command(
     as_json: bool,
 ) -> None:
     """Read a lab export (LVM, SignalExpress, NI CSV, Excel CSV, TDMS) into a record, samples unchanged."""
+    from bench.export.notes import restore
     from bench.records import write_record
     from bench.replay import import_file
 
@@ -79,6 +80,7 @@ def import_command(
             )
     else:
         record = import_file(source, channel_map=channel_map, fmt=fmt, rate=rate, segment=segment)
+    record = restore(record)  # bench's own notes in an LVM it exported
     write_record(record, target, overwrite=overwrite)
     meta = record.metadata["import"]
     channels = [

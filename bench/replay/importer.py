@@ -28,7 +28,7 @@ from bench.records import SENSOR_NAMES, ChannelInfo, PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
 from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Channel, Export, Segment
-from bench.replay.provenance import apply_bench_notes, apply_x0_delays, bench_notes
+from bench.replay.provenance import apply_x0_delays
 from bench.replay.segments import choose_segment
 from bench.replay.text import canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
@@ -417,12 +417,6 @@ def _to_record(
     warnings += x0_warnings
     metadata: dict[str, Any] = {"import": meta}
     fields: dict[str, Any] = {}
-    saved = bench_notes(seg.header)
-    if saved is not None:
-        restored = apply_bench_notes(infos, saved)
-        infos, fields = restored.channels, restored.fields
-        metadata.update(restored.metadata)
-        notes += restored.notes
     if channel_map is not None and channel_map.geometry:
         g = channel_map.geometry
         fields["geometry"] = PlaneGeometry(bottom_z=g.get("bottom_z_m"), top_z=g.get("top_z_m"))

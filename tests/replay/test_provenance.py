@@ -6,10 +6,11 @@ import numpy as np
 import pytest
 
 from bench.cases import load_case, with_unbalance
+from bench.export.notes import restore
+from bench.export.writers import export_record
 from bench.records import ChannelInfo, write_record
 from bench.replay import import_file
 from bench.replay.provenance import apply_x0_delays
-from bench.replay.writers import export_record
 from bench.signal.pipeline import record_orbits
 from bench.simulate import DaqConfig, simulate_record
 
@@ -32,7 +33,7 @@ def test_an_exported_record_is_processed_as_the_original(tmp_path: Path) -> None
     rec = simulate_record(p, config=DaqConfig(mux="round-robin"))
     write_record(rec, tmp_path / "r.h5")
     export_record(rec, tmp_path / "r.lvm", fmt="lvm")
-    back = import_file(tmp_path / "r.lvm")
+    back = restore(import_file(tmp_path / "r.lvm"))
     np.testing.assert_array_equal(back.data, rec.data)
     assert [ch.delay for ch in back.channels] == [ch.delay for ch in rec.channels]
     assert back.metadata["daq"] == rec.metadata["daq"]

@@ -8,9 +8,9 @@ import pytest
 from numpy.testing import assert_array_equal
 
 from bench.errors import OutputExistsError, ParameterError
+from bench.export.writers import export_record, write_csv
 from bench.records import ChannelInfo, Record
 from bench.replay import import_file
-from bench.replay.writers import export_record, write_csv
 
 
 def record(data: np.ndarray, names=("a", "b"), units=("V", "g"), rate=1000.0, start=0.0, dt="") -> Record:
@@ -109,7 +109,7 @@ def test_writer_errors(tmp_path: Path) -> None:
 
 
 def test_progress_reports_rows(monkeypatch: pytest.MonkeyPatch) -> None:
-    import bench.replay.writers as writers
+    import bench.export.writers as writers
 
     monkeypatch.setattr(writers, "CHUNK_ROWS", 4)
     seen: list[tuple[int, int]] = []

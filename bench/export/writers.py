@@ -18,8 +18,8 @@ print (LabVIEW's 6 digits) and would widen the window of its rate estimate.
   ``X_Value<TAB>names...<TAB>Comment`` and the rows; CRLF line ends, as LabVIEW writes. NaN and
   infinities are ``NaN``/``Inf``/``-Inf``. The record's facts that LVM has no tag for (source,
   rate, each channel's sensitivity, axis, range, codes scale; the record's metadata) are one JSON
-  object in the segment's ``Notes`` field, which the import keeps in
-  ``metadata/import/segment_header/Notes``.
+  object in the segment's ``Notes`` field (:mod:`bench.export.notes`), which the import keeps in
+  ``metadata/import/segment_header/Notes`` and :func:`bench.export.notes.restore` applies.
 
 Writing is atomic (:func:`bench.outputs.write_atomic`) and streams the rows in chunks, reporting
 ``progress(done_rows, total_rows)``.
@@ -29,19 +29,19 @@ from __future__ import annotations
 
 import csv
 import io
-import json
 import os
 import re
 from collections.abc import Callable, Iterator
 from pathlib import Path
-from typing import IO, Any, Final, Literal
+from typing import IO, Final, Literal
 
 import numpy as np
 
 from bench import __version__
 from bench.errors import ParameterError
-from bench.outputs import jsonable, write_atomic
-from bench.records import Record, typed_facts
+from bench.export.notes import notes_text
+from bench.outputs import write_atomic
+from bench.records import Record
 
 __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "lvm_text_rows", "write_csv", "write_lvm"]
 
@@ -53,8 +53,6 @@ EXPORT_FORMATS: Final[dict[str, str]] = {
 }
 #: rows formatted per chunk
 CHUNK_ROWS = 65536
-#: the record metadata kept in the LVM Notes is cut beyond this many characters of JSON
-MAX_NOTES_CHARS = 200_000
 
 RowProgress = Callable[[int, int], None]
 _ISO = re.compile(r"^(\d{4})-(\d{2})-(\d{2})T(\d{2}):(\d{2}):(\d{2})(?:\.(\d+))?")
@@ -152,24 +150,6 @@ def _stamp(iso: str) -> tuple[str, str]:
     return f"{m[1]}/{m[2]}/{m[3]}", f"{m[4]}:{m[5]}:{m[6]}{frac}"
 
 
-def _notes(record: Record) -> str:
-    facts: dict[str, Any] = {
-        "bench_export": f"bench {__version__}",
-        "source": record.source,
-        "sample_rate_hz": record.sample_rate,
-        "start_time_s": record.start_time,
-        "start_datetime": record.start_datetime,
-        "channels": [ch.to_dict() for ch in record.channels],
-        **typed_facts(record),
-        "metadata": record.metadata,
-    }
-    text = json.dumps(jsonable(facts), separators=(",", ":"), ensure_ascii=True)
-    if len(text) > MAX_NOTES_CHARS:
-        facts["metadata"] = {"omitted": f"{len(text)} characters of JSON, over {MAX_NOTES_CHARS}"}
-        text = json.dumps(jsonable(facts), separators=(",", ":"), ensure_ascii=True)
-    return text
-
-
 def write_lvm(record: Record, out: IO[str], *, progress: RowProgress | None = None) -> None:
     """Write ``record`` as a LabVIEW Measurement File to the text stream ``out`` (module docstring).
 
@@ -211,7 +191,7 @@ def write_lvm(record: Record, out: IO[str], *, progress: RowProgress | None = No
         f"Time\t{clock}\r\n",
         "***End_of_Header***\t\r\n",
         "\t\r\n",
-        f"Notes\t{_notes(record)}\t\r\n",
+        f"Notes\t{notes_text(record)}\t\r\n",
         row("Channels", [str(n_ch)] + [""] * (n_ch - 1)),
         row("Samples", [str(record.n_samples)] * n_ch),
         row("Date", [date] * n_ch),
