@@ -79,11 +79,23 @@ class ChannelMap:
         """An error naming the map, the line of ``spec`` and ``message``."""
         return InputFormatError(f"{self.path}: line {spec.line}: [channels.{spec.column!r}]: {message}")
 
-    def resolve(self, names: Sequence[str], *, source: Path) -> dict[int, ChannelSpec]:
+    def resolve(
+        self, names: Sequence[str], *, source: Path, aliases: Sequence[str] = ()
+    ) -> dict[int, ChannelSpec]:
         """Channel index -> spec for the channel ``names`` of an export (``source``).
 
-        A name matches exactly, else ignoring case and ``/`` versus ``_`` (``Dev1/ai0`` is
-        SignalExpress's ``Dev1_ai0``) when that is unambiguous.
+        A name matches exactly, or one of ``aliases`` does (a TDMS channel's ``group/channel``), else
+        a name ignoring case and ``/`` versus ``_`` (``Dev1/ai0`` is SignalExpress's ``Dev1_ai0``)
+        when that is unambiguous.
+
+        Parameters
+        ----------
+        names : sequence of str
+            The segment's channel names.
+        source : pathlib.Path
+            The export, for messages.
+        aliases : sequence of str, optional
+            Another name of each channel (TDMS: ``group/channel``).
 
         Raises
         ------
@@ -101,6 +113,8 @@ class ChannelMap:
                     )
             elif spec.column in names:
                 index = list(names).index(spec.column)
+            elif spec.column in aliases:
+                index = list(aliases).index(spec.column)
             else:
                 loose = [i for i, n in enumerate(names) if _loose(n) == _loose(spec.column)]
                 if len(loose) != 1:

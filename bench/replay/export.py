@@ -50,6 +50,8 @@ class Channel:
     code_offset: float = 0.0
     #: the file's per-channel header fields, as written
     header: Mapping[str, str] = field(default_factory=dict)
+    #: the TDMS group holding the channel ("" for text files); ``group/channel`` names it in a map
+    group: str = ""
 
     @property
     def n_finite(self) -> int:
@@ -81,6 +83,13 @@ class Segment:
     notes: tuple[str, ...] = ()
     #: problems the user should know about (kept in the record)
     warnings: tuple[str, ...] = ()
+    #: rows appended under the previous segment's header (LVM one-header-only): continuity is given
+    continues: bool = False
+
+    @property
+    def aliases(self) -> tuple[str, ...]:
+        """Channel names qualified by their TDMS group (``group/channel``), else the names."""
+        return tuple(f"{ch.group}/{ch.name}" if ch.group else ch.name for ch in self.channels)
 
     @property
     def n_rows(self) -> int:

@@ -34,7 +34,7 @@ from bench.replay.text import canonical_unit, parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
 from bench.units import COLUMN_ACCELERATION_UNITS
 
-__all__ = ["Progress", "import_file", "read_export", "to_record"]
+__all__ = ["NoTimeAxisError", "Progress", "import_file", "read_export", "to_record"]
 
 #: ``progress(done_bytes, total_bytes)``, told when the file has been read
 Progress = Callable[[int, int], None]
@@ -164,6 +164,14 @@ def _rate(
         name = INTERVAL_NAMES.get(export.format, "Delta_X")
         step = rate_from_step(live[0].delta_x, live[0].delta_x_text, name)
     from_x = report.rate if report is not None else None
+    if time is not None and from_x is None and rate is None:
+        warnings.append("the X column never advances: it gives no rate")
+    if rate is None and from_x is None and step is not None and _default_interval(step, seg):
+        where = seg.label if export.format == "tdms" else f"line {seg.first_line or 1}"
+        raise NoTimeAxisError(
+            f"{export.path}: {where}: {step.source} 1 with no other timing is LabVIEW's 'no timing' "
+            "default, not a real 1 Hz; give the sample rate with --rate"
+        )
     if rate is not None:
         chosen = RateEstimate(rate, "--rate", rate, 0.0, False, f"{rate:.10g} Hz given by --rate")
         for other in (from_x, step):
@@ -179,11 +187,20 @@ def _rate(
         where = f"{seg.label}" if export.format == "tdms" else f"line {seg.first_line or 1}"
         damaged = [w for w in export.warnings if "less data than expected" in w or "not a multiple" in w]
         cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
-        raise InputFormatError(
+        raise NoTimeAxisError(
             f"{export.path}: {where}: no time axis (no X column, no stated interval){cause}; "
             "give the sample rate with --rate"
         )
     return chosen, warnings
+
+
+class NoTimeAxisError(InputFormatError):
+    """The export has no usable time axis: ``--rate`` is needed (``bench info`` still describes it)."""
+
+
+def _default_interval(step: RateEstimate, seg: Segment) -> bool:
+    """An interval of exactly 1 s with nothing else timing the samples: LabVIEW's unset default."""
+    return step.estimate_hz == 1.0 and not any(ch.start_datetime for ch in seg.channels)
 
 
 def _nan_count(values: NDArray) -> int:
@@ -463,7 +480,9 @@ def _time_base(export: Export, seg: Segment, rate: float | None) -> _TimeBase:
 
 def _channels(export: Export, seg: Segment, channel_map: ChannelMap | None) -> _Channels:
     """Record channels of the segment: names, units and sensors from the map, clipping and gaps."""
-    specs = {} if channel_map is None else channel_map.resolve(seg.names, source=export.path)
+    specs = (
+        {} if channel_map is None else channel_map.resolve(seg.names, source=export.path, aliases=seg.aliases)
+    )
     infos, warnings, notes = [], [], []
     for i, ch in enumerate(seg.channels):
         clipped = _clipping(ch.values, ch.codes)
@@ -522,7 +541,7 @@ def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
 
 def _axis_facts(base: _TimeBase) -> dict[str, Any]:
     """How the time axis was read, and how far its values are from the nominal instants."""
-    axis: dict[str, Any] = {"source": "X column" if base.time is not None else base.rate.source}
+    axis: dict[str, Any] = {"source": base.rate.source}  # the source actually used
     finite_t = _finite_time(base.time)
     if base.report is not None:
         axis.update(base.report.to_dict())

@@ -269,6 +269,7 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
         file_header=dict(st.file_header),
         comments=tuple(comments),
         notes=tuple(notes),
+        continues=appended,
     )
     st.segments.extend(split_by_time_base(seg))
     return i

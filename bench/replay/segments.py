@@ -21,16 +21,35 @@ __all__ = ["choose_segment"]
 
 
 def _compatible(a: Segment, b: Segment) -> bool:
+    """Whether ``b`` continues ``a``: same channels, units and interval, and timing that proves it."""
     same = a.names == b.names and all(
         x.unit_label == y.unit_label and x.delta_x_text == y.delta_x_text and x.delta_x == y.delta_x
         for x, y in zip(a.channels, b.channels, strict=True)
     )
     if not same or (a.time is None) != (b.time is None):
         return False
+    return b.continues or _continuous(a, b)
+
+
+def _continuous(a: Segment, b: Segment) -> bool:
+    """``b`` starts one sample after ``a`` ends: by the X columns, else by X0 / start times + n * interval."""
     if a.time is not None and b.time is not None:
         ta, tb = a.time[~np.isnan(a.time)], b.time[~np.isnan(b.time)]
-        return bool(ta.size and tb.size and tb[0] > ta[-1])
-    return True
+        if ta.size < 2 or not tb.size:
+            return False
+        step = float(np.median(np.diff(ta)))
+        return bool(step > 0 and 0 < tb[0] - ta[-1] <= 1.5 * step)
+    ca, cb = a.channels[0], b.channels[0]
+    dx = ca.delta_x
+    if not dx or dx <= 0:
+        return False
+    span = a.n_rows * dx
+    if ca.start_datetime and cb.start_datetime:  # absolute starts (TDMS wf_start_time)
+        gap = (np.datetime64(cb.start_datetime) - np.datetime64(ca.start_datetime)) / np.timedelta64(1, "us")
+        return bool(abs(float(gap) * 1e-6 - span) <= dx / 2)
+    if ca.x0 is not None and cb.x0 is not None and not (ca.start_datetime or cb.start_datetime):
+        return abs(cb.x0 - (ca.x0 + span)) <= dx / 2
+    return False
 
 
 def _join(parts: list[Segment]) -> Segment:
@@ -112,7 +131,7 @@ def choose_segment(
         errors: list[InputFormatError] = []
         for k, seg in enumerate(segs):
             try:
-                cmap.resolve(seg.names, source=export.path)
+                cmap.resolve(seg.names, source=export.path, aliases=seg.aliases)
             except InputFormatError as err:
                 errors.append(err)
                 continue
@@ -143,7 +162,7 @@ def _mixed_rates(export: Export, cmap: ChannelMap) -> None:
     where: dict[str, str] = {}
     for spec in cmap.channels:
         for seg in export.segments:
-            if spec.column in seg.names:
+            if spec.column in seg.names or spec.column in seg.aliases:
                 where[spec.column] = seg.label
                 break
     if len(where) == len(cmap.channels) and len(set(where.values())) > 1:

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import logging
 from collections.abc import Mapping
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -46,13 +47,46 @@ def _linear_scale(props: Mapping[str, Any]) -> tuple[float, float] | None:
         return None
 
 
-def _channel(ch: Any, index: int) -> tuple[Channel, list[str]]:
-    notes: list[str] = []
-    props = dict(ch.properties)
+def _stamp(value: Any) -> str:
+    """A TDMS time stamp as ISO 8601 (UTC), rounded to the microsecond; "" for LabVIEW's 1904 epoch."""
+    if hasattr(value, "second_fractions"):  # npTDMS's raw time stamp: s since 1904 + 2^-64 fractions
+        us = (int(value.second_fractions) * 1_000_000 + 2**63) // 2**64  # rounded, not truncated
+        stamp = np.datetime64("1904-01-01T00:00:00", "us") + np.timedelta64(
+            int(value.seconds) * 10**6 + us, "us"
+        )
+    elif isinstance(value, np.datetime64):
+        ns = value.astype("datetime64[ns]").astype(np.int64)
+        stamp = np.datetime64((int(ns) + 500) // 1000, "us")
+    else:
+        return ""
+    return "" if stamp.astype("datetime64[Y]").astype(int) + 1970 <= 1904 else str(stamp)
+
+
+def _values(ch: Any) -> tuple[np.ndarray | None, str]:
+    """The channel's samples as float64 and a note, or None and the reason it is skipped."""
+    data = ch[:]
+    kind = getattr(data, "dtype", np.dtype(float)).kind
+    if kind in "MV":
+        return None, f"channel {ch.name!r} holds time stamps, not samples: skipped"
+    if kind in "OUS":  # numbers written as text, or text
+        try:
+            return np.array(
+                [float(v) for v in data], dtype=float
+            ), f"channel {ch.name!r}: numbers stored as text, read as numbers"
+        except (TypeError, ValueError):
+            return None, f"channel {ch.name!r} holds text, not numbers: skipped"
     try:
-        values = np.asarray(ch[:], dtype=float)
+        return np.asarray(data, dtype=float), ""
     except (TypeError, ValueError) as err:
-        raise InputFormatError(f"channel {ch.name!r} does not hold numbers: {err}") from err
+        return None, f"channel {ch.name!r} does not hold numbers ({err}): skipped"
+
+
+def _channel(ch: Any, index: int, group: str, start_default: str) -> tuple[Channel | None, list[str]]:
+    props = dict(ch.properties)
+    values, said = _values(ch)
+    notes = [said] if said else []
+    if values is None:
+        return None, notes
     codes = scale = None
     offset = 0.0
     linear = _linear_scale(props) if props.get("NI_Scaling_Status") == "unscaled" else None
@@ -68,10 +102,7 @@ def _channel(ch: Any, index: int) -> tuple[Channel, list[str]]:
                 notes.append(
                     f"{ch.name!r}: scaled values differ from codes * slope + intercept; codes dropped"
                 )
-    start = props.get("wf_start_time")
-    start_text = ""
-    if isinstance(start, np.datetime64) and start.astype("datetime64[Y]").astype(int) + 1970 > 1904:
-        start_text = str(start.astype("datetime64[us]"))
+    start_text = _stamp(props.get("wf_start_time")) or start_default
     inc = props.get("wf_increment")
     unit = str(props.get("unit_string", props.get("NI_UnitDescription", "")))
     channel = Channel(
@@ -87,6 +118,7 @@ def _channel(ch: Any, index: int) -> tuple[Channel, list[str]]:
         code_scale=scale,
         code_offset=offset,
         header={k: _text(v) for k, v in props.items()},
+        group=group,
     )
     return channel, notes
 
@@ -124,7 +156,7 @@ def read_tdms(path: Path) -> Export:
         logging.getLogger(name).handlers.clear()
     logger.addHandler(logged)
     try:
-        tdms = TdmsFile.read(path)
+        tdms = TdmsFile.read(path, raw_timestamps=True)
     except Exception as err:  # npTDMS raises ValueError, KeyError, struct.error... on damaged files
         raise InputFormatError(
             f"{path}: byte 0: not a readable TDMS file: {type(err).__name__}: {err}"
@@ -134,31 +166,35 @@ def read_tdms(path: Path) -> Export:
         for name, handlers in muted.items():
             logging.getLogger(name).handlers[:] = handlers
     said = f" (npTDMS: {'; '.join(logged.messages)})" if logged.messages else ""
+    # an experiment's start (big-endian and other files with wf_start_time at the 1904 epoch)
+    file_start = _stamp(tdms.properties.get("NI_ExpStartTimeStamp"))
     segments: list[Segment] = []
     notes: list[str] = []
+    warnings: list[str] = []
     index = 0
     for group in tdms.groups():
         chans = []
+        start = _stamp(group.properties.get("NI_ExpStartTimeStamp")) or file_start
         for ch in group.channels():
             try:
-                channel, ch_notes = _channel(ch, index)
-            except InputFormatError as err:
-                raise InputFormatError(f"{path}: group {group.name!r}: {err}") from err
+                channel, ch_notes = _channel(ch, index, str(group.name), start)
             except Exception as err:
                 raise InputFormatError(
                     f"{path}: group {group.name!r}, channel {ch.name!r}: cannot read: {err}"
                 ) from err
+            (notes if channel is not None else warnings).extend(
+                f"group {group.name!r}: {n}" for n in ch_notes
+            )
+            if channel is None:
+                continue
             chans.append(channel)
-            notes += ch_notes
             index += 1
         if not chans:
             continue
         lengths = {c.values.shape[0] for c in chans}
         if len(lengths) > 1:
             n = max(lengths)
-            chans = [
-                c if c.values.shape[0] == n else _pad(c, n) for c in chans
-            ]  # split below by the padded length's true interval
+            chans = [c if c.values.shape[0] == n else _pad(c, n) for c in chans]
         seg = Segment(
             channels=tuple(chans),
             label=f"group {group.name!r}",
@@ -166,18 +202,48 @@ def read_tdms(path: Path) -> Export:
             file_header={k: _text(v) for k, v in tdms.properties.items()},
         )
         segments.extend(split_by_time_base(seg))
+    segments = _parallel(segments, notes)
     if not segments:
         raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
     header = {k: _text(v) for k, v in tdms.properties.items()}
-    warnings = tuple(f"npTDMS: {m}" for m in logged.messages)
+    warnings += [f"npTDMS: {m}" for m in logged.messages]
     return Export(
         path=path,
         format="tdms",
         segments=tuple(segments),
         header=header,
         notes=tuple(notes),
-        warnings=warnings,
+        warnings=tuple(warnings),
     )
+
+
+def _parallel(segments: list[Segment], notes: list[str]) -> list[Segment]:
+    """Groups recorded at the same time (equal, set start times; same length and interval) become the
+    parallel channels of one segment, named ``group/channel``."""
+    out: list[Segment] = []
+    for seg in segments:
+        first = seg.channels[0]
+        key = (first.start_datetime, first.delta_x, seg.n_rows)
+        match = next(
+            (
+                k
+                for k, o in enumerate(out)
+                if first.start_datetime
+                and key == (o.channels[0].start_datetime, o.channels[0].delta_x, o.n_rows)
+            ),
+            None,
+        )
+        if match is None:
+            out.append(seg)
+            continue
+        base = out[match]
+        both = (*base.channels, *seg.channels)
+        joined = [
+            c if c.name.startswith(f"{c.group}/") else replace(c, name=f"{c.group}/{c.name}") for c in both
+        ]
+        out[match] = replace(base, channels=tuple(joined), label=f"{base.label} + {seg.label} (parallel)")
+        notes.append(f"{base.label} and {seg.label} start at the same time: read as parallel channels")
+    return out
 
 
 class _Collect(logging.Handler):
@@ -194,8 +260,6 @@ class _Collect(logging.Handler):
 
 def _pad(ch: Channel, n: int) -> Channel:
     """A shorter channel of a group, padded with NaN to ``n`` samples (its codes dropped)."""
-    from dataclasses import replace
-
     values = np.concatenate([ch.values, np.full(n - ch.values.shape[0], np.nan)])
     header = {**ch.header, "samples_in_file": str(ch.values.shape[0])}
     return replace(ch, values=values, codes=None, code_scale=None, header=header)

@@ -475,7 +475,9 @@ def window_warnings(
         )
     if speed.method != "given":
         lo, hi = speed.band_hz
-        if min(f1 - lo, hi - f1) < 2 * sample_rate / n_samples:
+        if not lo <= f1 <= hi:
+            warnings.append(f"the speed {f1:.3f} Hz lies outside the search band {lo:g}-{hi:g} Hz")
+        elif min(f1 - lo, hi - f1) < 2 * sample_rate / n_samples:
             warnings.append(f"the speed {f1:.3f} Hz lies at the edge of the search band {lo:g}-{hi:g} Hz")
     return warnings
 
