@@ -18,8 +18,13 @@ from bench.units import G_N
 def info_command(path: str, as_json: bool) -> None:
     """Summarize a record or an export: channels, rate, samples, duration, case, source, clipping."""
     from bench.inputs import open_input
+    from bench.replay.importer import NoTimeAxisError
 
-    rec = open_input(path)
+    try:
+        rec = open_input(path)
+    except NoTimeAxisError as err:  # still described: what is there, and what is missing
+        _describe_export(path, str(err), as_json)
+        return
     if as_json:
         echo_json(rec.describe())
         return
@@ -50,6 +55,20 @@ def info_command(path: str, as_json: bool) -> None:
         echo(line)
     for warning in rec.warnings:
         echo(f"warning: {warning}")
+
+
+def _describe_export(path: str, missing: str, as_json: bool) -> None:
+    """An export without a time axis: its segments, channels and rows, and that --rate is needed."""
+    from bench.replay.describe import describe_export
+
+    facts = describe_export(path, missing=missing)
+    if as_json:
+        echo_json(facts)
+        return
+    echo(f"{path}: {facts['format']} export, not importable as it is: {missing.split(': ', 2)[-1]}")
+    for seg in facts["segments"]:
+        names = ", ".join(f"{c['name']} ({c['unit'] or '?'})" for c in seg["channels"])
+        echo(f"{seg['label']}: {seg['rows']} rows, {len(seg['channels'])} channels: {names}")
 
 
 def _import_lines(rec: Any, imported: dict[str, Any]) -> None:

@@ -33,7 +33,7 @@ __all__ = ["MAP_UNITS", "ChannelMap", "ChannelSpec", "load_channel_map"]
 
 #: units a map may give a column (``unit = ...``): :data:`bench.units.COLUMN_UNITS`
 MAP_UNITS: Final = COLUMN_UNITS
-_CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit")
+_CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range")
 _GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
 
 
@@ -55,6 +55,8 @@ class ChannelSpec:
     unit: str | None
     #: line of the map where this table starts
     line: int
+    #: the input range, +-range in the column's unit (``range = 10``): clipping is judged against it
+    range: float | None = None
 
     @property
     def position(self) -> int | None:
@@ -224,6 +226,11 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
             raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
         if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
             raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
+        stated = table.get("range")
+        if stated is not None and (
+            isinstance(stated, bool) or not isinstance(stated, int | float) or stated <= 0
+        ):
+            raise InputFormatError(f"{where}: range must be a positive number (+-range, column's unit)")
         specs.append(
             ChannelSpec(
                 column=column,
@@ -233,6 +240,7 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
                 sign=int(sign),
                 unit=unit,
                 line=line,
+                range=None if stated is None else float(stated),
             )
         )
     geometry: dict[str, float] = {}

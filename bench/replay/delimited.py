@@ -15,17 +15,19 @@ from __future__ import annotations
 
 import csv
 import re
+from collections.abc import Sequence
+from dataclasses import replace
 
 import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.table import scan_rows
-from bench.replay.text import NAN, TextFile, canonical_unit
+from bench.replay.text import NAN, Lines, TextFile, canonical_unit
 from bench.replay.timeaxis import check_forward, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
 
-__all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter"]
+__all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter", "whitespace_columns"]
 
 #: first-column names that mean "time" (case-insensitive; units in brackets are ignored)
 TIME_NAMES = frozenset(
@@ -50,6 +52,30 @@ def sniff_delimiter(lines: list[str]) -> str | None:
         if sample and min(counts) > 0 and len(counts) <= 2:
             return delimiter
     return None
+
+
+def whitespace_columns(lines: Sequence[str]) -> bool:
+    """Whether the sample lines are split by runs of spaces into the same number (> 1) of cells.
+
+    Examples
+    --------
+    >>> whitespace_columns(["  0.0   1.5  -2", "  0.1   1.25  3"]), whitespace_columns(["a b", "c"])
+    (True, False)
+    """
+    sample = [line.split() for line in lines[:50] if line.strip()]
+    body = sample[1:] or sample  # the first line may be the names
+    if not body or len({len(cells) for cells in body}) != 1 or len(body[0]) < 2:
+        return False
+    return all(_is_numeric_row(cells, ".") or _is_numeric_row(cells, ",") for cells in body)
+
+
+def _spaces_to_tabs(tf: TextFile) -> TextFile:
+    """The file with each run of spaces and tabs made one tab (line ends and line count kept)."""
+    data = re.sub(rb"(?m)^[ \t]+|[ \t]+(?=\r?$)", b"", tf.lines.data)
+    data = re.sub(rb"[ \t]+", b"\t", data)
+    return replace(
+        tf, lines=Lines(data, tf.lines.encoding), notes=[*tf.notes, "cells split by runs of spaces"]
+    )
 
 
 def _number(cell: str, decimal: str) -> float:
@@ -103,10 +129,13 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         offset = 1
     head = list(lines[offset : offset + 200])
     delimiter = delimiter or sniff_delimiter(head)
+    if delimiter is None and whitespace_columns(head[2:] or head):
+        tf = _spaces_to_tabs(tf)
+        return read_delimited(tf, delimiter="\t")
     if delimiter is None:
         raise InputFormatError(
-            f"{path}: line {offset + 1}: unknown layout: no tab, ';' or ',' splits the lines into columns "
-            "(give --format)"
+            f"{path}: line {offset + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the lines "
+            "into the same number of columns; save it from the software as CSV or LVM"
         )
     quoted = any('"' in line for line in head[:50])
 
@@ -135,6 +164,8 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         while start < n_lines and not lines[start].strip():
             start += 1
     texts: list[str] = []
+    ambiguous: list[tuple[int, str]] = []  # (line, cell): '1.234' in a decimal-comma file
+    warnings: list[str] = []
     width = None if names is None else len(names)
     if width is None and start < n_lines:
         width = len(split(lines[start]))
@@ -154,6 +185,8 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
                 raise InputFormatError(
                     f"{path}: line {number}: ragged row: {len(cells)} cells, expected {width}"
                 )
+            if decimal == "," and len(ambiguous) < 100:
+                ambiguous.extend((number, c.strip()) for c in cells if "." in c and "," not in c)
             try:
                 rows.append([_number(c, decimal) for c in cells])
             except ValueError:
@@ -171,13 +204,25 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         rows = scan_rows(lines, start, sep=delimiter, width=width, decimal=decimal, slow=slow)
     if rows is None or not rows.values.shape[0] or width is None:
         raise InputFormatError(f"{path}: line {n_lines}: no data rows")
-    for i in rows.lines[:100]:
-        texts.append(split(lines[int(i) - 1])[0].strip())
     row_lines = rows.lines
     table = rows.values
     lines_arr = row_lines
     had_names = names is not None
     units = units or [""] * width
+    dropped = 0
+    if width > 1 and not (names and names[0]) and np.isnan(table[:, 0]).all():
+        table, width = table[:, 1:], width - 1  # LabVIEW's empty X placeholder (X_Columns No)
+        names, units = (None if names is None else names[1:]), units[1:]
+        dropped = 1
+        notes.append("the first column is empty in every row (LabVIEW's X placeholder): dropped")
+    for i in rows.lines[:100]:
+        texts.append(split(lines[int(i) - 1])[dropped].strip())
+    if ambiguous:
+        warnings.append(
+            f"line {ambiguous[0][0]}: {ambiguous[0][1]!r} read as {_number(ambiguous[0][1], decimal)!r}: in "
+            f"this decimal-comma file a '.' is taken as a thousands separator ({len(ambiguous)} such cells "
+            "in the first rows read; a decimal point would have meant otherwise)"
+        )
     labels = [u or _unit_in_name(n) for u, n in zip(units, names or [""] * width, strict=False)]
     time_col = _time_column(names, labels, table)
     if names is None:  # "#N" counts channels, the time column excluded, as in the channel map
@@ -210,6 +255,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         time_resolution=print_resolution(texts) if time_col else 0.0,
         lines=lines_arr,
         notes=tuple(seg_notes),
+        warnings=tuple(warnings),
     )
     notes.append(f"line ends {tf.newline}")
     return Export(path=path, format="delimited", segments=(seg,), notes=tuple(notes))

@@ -13,7 +13,7 @@ from pathlib import Path
 from typing import Final
 
 from bench.errors import InputFormatError
-from bench.replay.delimited import sniff_delimiter
+from bench.replay.delimited import sniff_delimiter, whitespace_columns
 from bench.replay.lvm import MAGIC, SEGMENT_TAGS
 from bench.replay.tdms import TDMS_SIGNATURES
 from bench.replay.text import decode
@@ -97,7 +97,10 @@ def detect_format(path: Path) -> str:
     body = content[1:] if first.lower().startswith("sep=") else content
     if len(body) >= 1 and sniff_delimiter(body[2:] or body) is not None:
         return "delimited"
+    if len(body) >= 1 and whitespace_columns(body[2:] or body):
+        return "delimited"
+    # no hint to give --format: no reader would take this layout either
     raise InputFormatError(
         f"{path}: line 1: unknown layout (starts {first[:40]!r}); not LVM, SignalExpress, NI CSV, TDMS or a "
-        f"delimited table; give --format, one of {', '.join(FORMATS)}"
+        "table split by tabs, ';', ',' or spaces; save it from the software as CSV or LVM"
     )

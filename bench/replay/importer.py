@@ -43,6 +43,8 @@ Progress = Callable[[int, int], None]
 INTERVAL_NAMES = {"signalexpress-text": "dt", "nicsv": "Interval", "tdms": "wf_increment"}
 #: longest run of identical extreme values that is still not called clipping
 CLIP_RUN = 3
+#: a run at an extreme longer than this fraction of the samples is a plateau, not clipping
+CLIP_PLATEAU = 0.2
 #: comment cells kept in the metadata (the count is always kept)
 MAX_COMMENTS = 200
 _ACCEL_UNITS = COLUMN_ACCELERATION_UNITS
@@ -166,7 +168,7 @@ def _rate(
     from_x = report.rate if report is not None else None
     if time is not None and from_x is None and rate is None:
         warnings.append("the X column never advances: it gives no rate")
-    if rate is None and from_x is None and step is not None and _default_interval(step, seg):
+    if rate is None and from_x is None and step is not None and _default_interval(step, seg, time):
         where = seg.label if export.format == "tdms" else f"line {seg.first_line or 1}"
         raise NoTimeAxisError(
             f"{export.path}: {where}: {step.source} 1 with no other timing is LabVIEW's 'no timing' "
@@ -198,9 +200,11 @@ class NoTimeAxisError(InputFormatError):
     """The export has no usable time axis: ``--rate`` is needed (``bench info`` still describes it)."""
 
 
-def _default_interval(step: RateEstimate, seg: Segment) -> bool:
-    """An interval of exactly 1 s with nothing else timing the samples: LabVIEW's unset default."""
-    return step.estimate_hz == 1.0 and not any(ch.start_datetime for ch in seg.channels)
+def _default_interval(step: RateEstimate, seg: Segment, time: NDArray | None) -> bool:
+    """An interval of exactly 1 s with nothing else timing the samples (an X column that never
+    advances, or no start time): LabVIEW's unset default."""
+    unset = time is not None or not any(ch.start_datetime for ch in seg.channels)
+    return step.estimate_hz == 1.0 and unset
 
 
 def _nan_count(values: NDArray) -> int:
@@ -210,23 +214,26 @@ def _nan_count(values: NDArray) -> int:
     return int(np.count_nonzero(np.isnan(values)))
 
 
-def _clipping(values: NDArray, codes: NDArray | None) -> int:
-    """Samples at the range limit: codes at the integer type's ends, else flat tops at the extremes.
+def _clipping(values: NDArray, codes: NDArray | None, stated: float | None = None) -> int:
+    """Samples at the range limit: codes at the integer type's ends, samples at or beyond a stated
+    range (+-``stated``), else flat tops at the extremes.
 
-    Without codes the range is unknown, so an extreme value counts as a limit only when it recurs
-    in at least two runs of ``CLIP_RUN`` or more samples (a saturated oscillation), not in one
-    plateau of a slow signal.
+    Without codes or range the range is unknown, so an extreme value counts as a limit only when it
+    recurs in at least two runs of ``CLIP_RUN`` or more samples, each run short (at most
+    :data:`CLIP_PLATEAU` of the samples: the flat tops of a saturated oscillation, not a plateau),
+    in a channel of more than two values (not a binary 0/1 channel).
     """
     if codes is not None and np.issubdtype(codes.dtype, np.integer):
         info = np.iinfo(codes.dtype)
         return int(np.count_nonzero((codes == info.min) | (codes == info.max)))
-    high, low = values.max(initial=-np.inf), values.min(initial=np.inf)
-    v = values
-    if np.isnan(high):  # NaN cells: the runs are counted over the samples that are there
-        v = values[~np.isnan(values)]
-        high, low = v.max(initial=-np.inf), v.min(initial=np.inf)
-    if v.size < 2 * CLIP_RUN or high == low:
+    if stated is not None:
+        return int(np.count_nonzero(np.abs(values) >= stated))
+    v = values[~np.isnan(values)] if _nan_count(values) else values
+    if v.size < 2 * CLIP_RUN:
         return 0
+    high, low = v.max(), v.min()
+    if np.count_nonzero((v == high) | (v == low)) == v.size:
+        return 0  # a binary (0/1) or constant channel
     count = 0
     for extreme in (high, low):
         at = np.flatnonzero(v == extreme)
@@ -235,7 +242,7 @@ def _clipping(values: NDArray, codes: NDArray | None) -> int:
         # runs of consecutive positions: a new run starts where the position jumps
         starts = np.concatenate([[0], np.flatnonzero(np.diff(at) != 1) + 1, [at.size]])
         runs = np.diff(starts)
-        if np.count_nonzero(runs >= CLIP_RUN) >= 2:
+        if np.count_nonzero(runs >= CLIP_RUN) >= 2 and runs.max() <= CLIP_PLATEAU * v.size:
             count += int(at.size)
     return count
 
@@ -293,6 +300,7 @@ def _channel_info(
         sensitivity=None if spec is None else spec.sensitivity,
         code_scale=ch.code_scale,
         code_offset=ch.code_offset,
+        range_v=spec.range if spec is not None and unit == "V" else None,
         clipped=clipped,
         extra={k: v for k, v in extra.items() if v is not None},
     )
@@ -485,10 +493,11 @@ def _channels(export: Export, seg: Segment, channel_map: ChannelMap | None) -> _
     )
     infos, warnings, notes = [], [], []
     for i, ch in enumerate(seg.channels):
-        clipped = _clipping(ch.values, ch.codes)
+        spec = specs.get(i)
+        clipped = _clipping(ch.values, ch.codes, None if spec is None else spec.range)
         n_nan = _nan_count(ch.values)
         warnings += _channel_warnings(ch, clipped, n_nan)
-        infos.append(_channel_info(export, channel_map, specs.get(i), ch, clipped, n_nan))
+        infos.append(_channel_info(export, channel_map, spec, ch, clipped, n_nan))
     infos, renamed = _unique(infos)
     warnings += renamed
     if channel_map is not None:

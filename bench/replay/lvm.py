@@ -17,6 +17,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
@@ -259,20 +260,45 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             f"rows at lines {first + 1}-{i} follow a blank line without a header: appended with the "
             f"layout of the column line at line {layout.column_line}"
         )
-    seg = _build_segment(st, layout, rows.values, rows.lines, sample_rows)
-    if not appended:
-        notes += _header_notes(layout.rows, seg, layout.header_line)
-    seg = replace(
-        seg,
-        label=f"segment {len(st.segments) + 1}",
-        header={k: st.sep.join(v[1:]).rstrip(st.sep) for k, v in layout.rows.items()},
-        file_header=dict(st.file_header),
-        comments=tuple(comments),
-        notes=tuple(notes),
-        continues=appended,
-    )
-    st.segments.extend(split_by_time_base(seg))
+    if layout.x_cols and rows.values.size and np.isnan(rows.values[:, layout.x_cols]).all():
+        notes.append(
+            "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
+        )
+    blocks = _restarts(rows.values, layout)
+    if len(blocks) > 1:
+        notes.append(
+            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, lines "
+            f"{', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}...): each block is a segment"
+        )
+    label = len(st.segments) + 1
+    for k, (a, b) in enumerate(blocks):
+        seg = _build_segment(st, layout, rows.values[a:b], rows.lines[a:b], sample_rows)
+        if not appended and k == 0:
+            notes += _header_notes(layout.rows, seg, layout.header_line)
+        seg = replace(
+            seg,
+            label=f"segment {label}" + (f", block {k + 1}" if len(blocks) > 1 else ""),
+            header={t: st.sep.join(v[1:]).rstrip(st.sep) for t, v in layout.rows.items()},
+            file_header=dict(st.file_header),
+            comments=tuple(comments) if k == 0 else (),
+            notes=tuple(notes),
+            continues=appended and k == 0,
+        )
+        st.segments.extend(split_by_time_base(seg))
     return i
+
+
+def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:
+    """Row ranges of the blocks of a table whose (single) X column falls back to its first value."""
+    n = values.shape[0]
+    if len(layout.x_cols) != 1 or n < 2:
+        return [(0, n)]
+    x = values[:, layout.x_cols[0]]
+    back = np.flatnonzero(np.diff(x) < 0) + 1
+    edges = [0, *back.tolist(), n]
+    if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
+        return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
+    return list(pairwise(edges))
 
 
 def _parse_table(

@@ -95,7 +95,7 @@ def test_lvm_unexpected_line(tmp_path: Path, write) -> None:
 
 def test_unknown_layout(tmp_path: Path, write) -> None:
     path = write("notes.txt", "Dear lab,\nhere are the results\n")
-    _raises(path, "line 1", "unknown layout", "--format")
+    _raises(path, "line 1", "unknown layout", "save it from the software as CSV or LVM")
 
 
 def test_empty_file(tmp_path: Path, write) -> None:

@@ -1,0 +1,145 @@
+"""Issue 12, failure classes of text exports, each on a small file written here (classes 4-11, 13, 14)."""
+
+import json
+from pathlib import Path
+
+import numpy as np
+import pytest
+import replay_support
+from click.testing import CliRunner
+from numpy.testing import assert_array_equal
+
+from bench.errors import InputFormatError
+from bench.replay import import_file, load_channel_map
+
+write = replay_support.write
+
+LVM_HEAD = (
+    "LabVIEW Measurement\t\nWriter_Version\t2\nReader_Version\t2\nSeparator\tTab\nDecimal_Separator\t.\n"
+    "Multi_Headings\tNo\nX_Columns\t{xcols}\nTime_Pref\tRelative\nDate\t2024/05/01\nTime\t10:00:00\n"
+    "***End_of_Header***\t\n\t\nChannels\t1\t\nDate\t2024/05/01\t\nTime\t10:00:00\t\n"
+    "X0\t0.0000000000000000E+0\t\nDelta_X\t{dx}\t\n***End_of_Header***\t\t\nX_Value\ta\tComment\n"
+)
+
+
+def test_class4_x_column_restarting_is_read_as_blocks(write) -> None:
+    rows = "".join(f"{k * 0.001:.6f}\t{b * 10 + k}\n" for b in range(3) for k in range(4))
+    path = write("loop.lvm", LVM_HEAD.format(xcols="One", dx="0.001") + rows)
+    record = import_file(path)  # not "time goes backwards"
+    assert_array_equal(record.data[:, 0], [0, 1, 2, 3])
+    assert record.sample_rate == 1000.0
+    assert record.metadata["import"]["segments_in_file"] == 3
+    assert any("restarts" in n for n in record.metadata["import"]["notes"])
+    assert_array_equal(import_file(path, segment=3).data[:, 0], [20, 21, 22, 23])
+
+
+def test_class5_lone_cr_ends_the_name_row(write) -> None:
+    path = write("glued.csv", "time,a,b\r0,1,2\n0.001,3,4\n0.002,5,6\n")
+    record = import_file(path)
+    assert record.channel_names == ("a", "b")
+    assert_array_equal(record.data, [[1, 2], [3, 4], [5, 6]])
+    assert any("lone CR" in n for n in record.metadata["import"]["notes"])
+
+
+def test_class6_runs_of_spaces_are_read(write) -> None:
+    path = write(
+        "spaces.txt", "  time    a      b\n  0.000   1.5   -2\n  0.001   2.5    3e-3\n  0.002  -1     4\n"
+    )
+    record = import_file(path)
+    assert record.channel_names == ("a", "b")
+    assert_array_equal(record.data, [[1.5, -2.0], [2.5, 3e-3], [-1.0, 4.0]])
+
+
+def test_class6_an_unknown_layout_gives_no_hint_that_fails_again(write) -> None:
+    path = write("prose.txt", "Dear lab,\nhere are the results\n")
+    with pytest.raises(InputFormatError, match="unknown layout") as err:
+        import_file(path)
+    assert "--format" not in str(err.value)
+
+
+def test_class7_empty_first_column_is_dropped(write) -> None:
+    path = write("xno.txt", "\t1.5\t2\n\t0.5\t3\n\t3.5\t4\n")
+    record = import_file(path, rate=100.0)
+    assert record.data.shape[1] == 2
+    assert_array_equal(record.data, [[1.5, 2], [0.5, 3], [3.5, 4]])
+    assert any("empty in every row" in n for n in record.metadata["import"]["notes"])
+    lvm = write("xno.lvm", LVM_HEAD.format(xcols="No", dx="0.001") + "\t1\n\t2\n\t3\n")
+    rec = import_file(lvm)
+    assert rec.data.shape[1] == 1
+    assert any("X_Value column is empty" in n for n in rec.metadata["import"]["notes"])
+
+
+def test_class8_info_describes_a_file_without_time_axis(write) -> None:
+    from bench.cli import cli
+
+    path = write("notime.csv", "a;b\n1;2\n3;4\n5;6\n")
+    runner = CliRunner()
+    result = runner.invoke(cli, ["info", str(path)])
+    assert result.exit_code == 0, result.output
+    assert "2 channels" in result.output
+    assert "3 rows" in result.output
+    assert "--rate" in result.output
+    facts = json.loads(runner.invoke(cli, ["info", "--json", str(path)]).output)
+    assert facts["segments"][0]["rows"] == 3
+    assert "--rate" in facts["missing"]
+    refused = runner.invoke(cli, ["import", str(path), "-o", str(path.with_suffix(".h5"))])
+    assert refused.exit_code == 2
+    assert "--rate" in refused.output
+
+
+def test_class9_delta_x_one_with_a_still_x_column_asks_for_rate(write) -> None:
+    path = write("still.lvm", LVM_HEAD.format(xcols="One", dx="1.000000") + "0\t1\n0\t2\n0\t3\n")
+    with pytest.raises(InputFormatError, match=r"Delta_X 1 .* not a real 1 Hz; give .* --rate"):
+        import_file(path)
+    record = import_file(path, rate=250.0)
+    assert record.sample_rate == 250.0
+    assert record.metadata["import"]["time_axis"]["source"] == "--rate"
+
+
+def test_class10_one_rate_policy_and_the_source_used(write) -> None:
+    rows = "".join(f"{k * 0.002:.6f}\t{k}\n" for k in range(10))  # X column: 500 Hz
+    path = write("disagree.lvm", LVM_HEAD.format(xcols="One", dx="0.001") + rows)
+    record = import_file(path)
+    assert record.sample_rate == 500.0
+    assert record.metadata["import"]["time_axis"]["source"] == "X column"
+    assert record.metadata["import"]["rate"]["derived_from"] == "X column"
+    assert any("Delta_X disagrees with the X column" in w for w in record.warnings)
+    forced = import_file(path, rate=800.0)
+    assert forced.metadata["import"]["time_axis"]["source"] == "--rate"
+    assert any("overrides the file" in w for w in forced.warnings)
+
+
+def test_class11_map_range_sets_the_clipping_limit(write, tmp_path: Path) -> None:
+    values = np.clip(np.sin(np.linspace(0, 20, 200)) * 1.5, -1, 1)
+    path = write(
+        "sat.csv", "time,v [V]\n" + "".join(f"{k / 1000!r},{v!r}\n" for k, v in enumerate(values.tolist()))
+    )
+    assert import_file(path).channels[0].clipped > 0  # flat tops at the extremes
+    cmap = tmp_path / "map.toml"
+    cmap.write_text('[channels."v"]\nrange = 10\n')
+    mapped = import_file(path, channel_map=load_channel_map(cmap))
+    assert mapped.channels[0].clipped == 0  # far inside +-10 V
+    assert mapped.channels[0].range_v == 10.0
+
+
+def test_class13_speed_outside_the_band_is_not_at_the_edge() -> None:
+    from bench.signal.pipeline import window_warnings
+    from bench.signal.speed import SpeedEstimate
+
+    outside = SpeedEstimate(20.0, 20.0, "sine-fit", (5.0, 15.0), 3, 1000)
+    window = slice(1000, 9000)
+    said = window_warnings(10000, 1000.0, window, highpass=1.0, taper=0.1, speed=outside)
+    assert any("outside the search band" in w for w in said)
+    assert not any("at the edge" in w for w in said)
+    edge = SpeedEstimate(14.9, 14.9, "sine-fit", (5.0, 15.0), 3, 1000)
+    said = window_warnings(10000, 1000.0, window, highpass=1.0, taper=0.1, speed=edge)
+    assert any("at the edge" in w for w in said)
+
+
+def test_class14_ptbr_point_read_as_thousands_is_said(write) -> None:
+    path = write("ptbr.csv", "sep=;\ntempo;a\n0,000;1.234\n0,001;2,5\n0,002;1.234,5\n")
+    record = import_file(path)
+    assert_array_equal(record.data[:, 0], [1234.0, 2.5, 1234.5])
+    (said,) = [w for w in record.warnings if "thousands separator" in w]
+    assert "line 3" in said
+    assert "'1.234' read as 1234.0" in said
