@@ -1,20 +1,21 @@
-"""``bench import`` of a large plain CSV against ``pandas.read_csv`` on the same file. Not a test.
+"""``bench import`` of a large plain CSV against ``pandas.read_csv`` and pyarrow's reader. Not a test.
 
 Run: ``.venv/bin/python benchmarks/import.py [--rows 1000000] [--repeat 3]``.
 
-The file is what ``bench export --format csv`` writes for a four-channel record (time + 4 columns
-of full-precision doubles, a names row and a units row), made once in a temporary folder. Timed,
-best of ``--repeat``, in the same run:
+The file is a plain CSV of ``--rows`` rows x (time + 4 channels) of full-precision doubles (``repr``)
+under one names row, 95 MB for a million rows: what every reader takes with its default options.
+Timed, best of ``--repeat``, in the same run:
 
-* **bench read**: :func:`bench.replay.read_export` (detection, chunked parsing of the numeric block
-  in :data:`bench.replay.table.THREADS` threads);
+* **bench read**: :func:`bench.replay.read_export` (detection, the header, the numeric block parsed
+  by pyarrow's CSV reader, the time column checked);
 * **bench import**: :func:`bench.replay.import_file` (the above plus SHA-256 of the file, hashed in
   a thread meanwhile, the time axis analysis, clipping and NaN counts: what ``bench import`` does
   before writing the record);
-* **pandas**: ``pandas.read_csv(path, skiprows=[1])`` to a float64 array.
+* **pandas**: ``pandas.read_csv(path)`` with default options, to a float64 array;
+* **pyarrow**: ``pyarrow.csv.read_csv(path)`` with default options, to a float64 array.
 
-Both results are checked bit for bit against the doubles written. Target: bench import no slower
-than pandas (ratio >= 1).
+Every result is checked bit for bit (uint64 views) against the doubles written. Target: bench import
+no slower than pandas (ratio >= 1).
 """
 
 from __future__ import annotations
@@ -26,9 +27,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
+import pyarrow as pa
+from pyarrow import csv
 
-from bench.export.writers import export_record
-from bench.records import ChannelInfo, Record
 from bench.replay import import_file, read_export
 
 
@@ -42,6 +43,12 @@ def best(func, repeat: int) -> tuple[float, object]:
     return min(times), result
 
 
+def exact(values: np.ndarray, data: np.ndarray) -> bool:
+    """Bit for bit equal (uint64 views)."""
+    got = np.ascontiguousarray(values, dtype=np.float64)
+    return got.shape == data.shape and np.array_equal(got.view(np.uint64), data.view(np.uint64))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--rows", type=int, default=1_000_000)
@@ -49,36 +56,34 @@ def main() -> None:
     args = parser.parse_args()
     rng = np.random.default_rng(0)
     data = rng.standard_normal((args.rows, 4)) * np.array([10.0, 3.0, 20.0, 5.0])
-    record = Record(
-        data=data,
-        channels=tuple(ChannelInfo(name, "m/s^2") for name in ("bottom-x", "bottom-y", "top-x", "top-y")),
-        sample_rate=1000.0,
-        source="simulation",
-    )
+    time_s = np.arange(args.rows) / 1000.0
     with tempfile.TemporaryDirectory() as tmp:
         path = Path(tmp) / "big.csv"
-        t0 = time.perf_counter()
-        export_record(record, path, fmt="csv")
-        t_write = time.perf_counter() - t0
+        with path.open("w") as f:
+            f.write("time,bottom-x,bottom-y,top-x,top-y\n")
+            for t, row in zip(time_s.tolist(), data.tolist(), strict=True):
+                f.write(f"{t!r},{row[0]!r},{row[1]!r},{row[2]!r},{row[3]!r}\n")
         mb = path.stat().st_size / 1e6
-        print(f"file: {args.rows} rows x (time + 4 channels), {mb:.1f} MB")
-        print(f"bench export  {t_write:6.2f} s  {mb / t_write:6.0f} MB/s  (writing it)")
+        print(f"file: {args.rows} rows x (time + 4 channels), {mb:.1f} MB, one names row")
 
         t_read, export = best(lambda: read_export(path), args.repeat)
         t_import, rec = best(lambda: import_file(path), args.repeat)
-        t_pandas, frame = best(lambda: pd.read_csv(path, skiprows=[1]), args.repeat)
+        t_pandas, frame = best(lambda: pd.read_csv(path), args.repeat)
+        t_arrow, table = best(lambda: csv.read_csv(path), args.repeat)
 
-        got = rec.data  # type: ignore[attr-defined]
-        exact = np.array_equal(got.view(np.uint64), data.view(np.uint64))
-        values = frame.to_numpy(dtype=float)[:, 1:]  # type: ignore[attr-defined]
-        exact_pd = np.array_equal(values.view(np.uint64), data.view(np.uint64))
         assert export is not None
+        bench_ok = exact(rec.data, data)  # type: ignore[attr-defined]
+        pandas_ok = exact(frame.to_numpy(dtype=float)[:, 1:], data)  # type: ignore[attr-defined]
+        arrow = np.column_stack([c.to_numpy() for c in table.columns[1:]])  # type: ignore[attr-defined]
+        arrow_ok = exact(arrow, data)
         print(f"bench read    {t_read:6.2f} s  {mb / t_read:6.0f} MB/s")
-        print(f"bench import  {t_import:6.2f} s  {mb / t_import:6.0f} MB/s  (bit-exact: {exact})")
-        print(f"pandas        {t_pandas:6.2f} s  {mb / t_pandas:6.0f} MB/s  (bit-exact: {exact_pd})")
-        print(f"pandas {pd.__version__}, numpy {np.__version__}")
+        print(f"bench import  {t_import:6.2f} s  {mb / t_import:6.0f} MB/s  (bit-exact: {bench_ok})")
+        print(f"pandas        {t_pandas:6.2f} s  {mb / t_pandas:6.0f} MB/s  (bit-exact: {pandas_ok})")
+        print(f"pyarrow       {t_arrow:6.2f} s  {mb / t_arrow:6.0f} MB/s  (bit-exact: {arrow_ok})")
+        print(f"pandas {pd.__version__}, pyarrow {pa.__version__}, numpy {np.__version__}")
         print(f"ratio bench import / pandas speed: {t_pandas / t_import:.2f} (target >= 1); "
-              f"bench read / pandas: {t_pandas / t_read:.2f}")  # fmt: skip
+              f"bench read / pandas: {t_pandas / t_read:.2f}; "
+              f"bench import / pyarrow: {t_arrow / t_import:.2f}")  # fmt: skip
 
 
 if __name__ == "__main__":

@@ -62,10 +62,12 @@ class Lines(Sequence[str]):
         #: codec of :attr:`data`
         self.encoding = encoding
         self._view = np.frombuffer(data, dtype=np.uint8)
-        lf = data.count(b"\n")
-        self.crlf = data.count(b"\r\n") if b"\r" in data else 0
-        self.lone_cr = data.count(b"\r") - self.crlf if self.crlf or b"\r" in data else 0
-        ends = lf + self.lone_cr
+        #: line ends: LF (alone or after a CR), CR LF pairs, CR alone
+        self.lf = data.count(b"\n")
+        has_cr = b"\r" in data
+        self.crlf = data.count(b"\r\n") if has_cr else 0
+        self.lone_cr = data.count(b"\r") - self.crlf if has_cr else 0
+        ends = self.lf + self.lone_cr
         self._count = ends + (1 if data and data[-1:] not in (b"\n", b"\r") else 0)
         self._starts = np.zeros(1, dtype=np.int64)  # starts of lines 0 .. k-1 known
         self._scanned = 0  # bytes scanned for line ends
@@ -202,7 +204,7 @@ def read_text(path: Path) -> TextFile:
         raw = raw[len(BOM) :]
     encoding = _encoding(raw)
     lines = Lines(raw, encoding)
-    lf = raw.count(b"\n") - lines.crlf
+    lf = lines.lf - lines.crlf
     kinds = [k for k, n in (("LF", lf), ("CRLF", lines.crlf), ("CR", lines.lone_cr)) if n]
     newline = "none" if not kinds else (kinds[0] if len(kinds) == 1 else "mixed " + "/".join(kinds))
     out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
