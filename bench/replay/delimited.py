@@ -16,13 +16,13 @@ from __future__ import annotations
 import csv
 import re
 from collections.abc import Sequence
-from dataclasses import replace
+from dataclasses import dataclass, replace
 
 import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
-from bench.replay.table import scan_rows
+from bench.replay.table import Rows, SlowReader, scan_rows
 from bench.replay.text import NAN, Lines, TextFile, canonical_unit
 from bench.replay.timeaxis import check_forward, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
@@ -100,6 +100,93 @@ def _is_numeric_row(cells: list[str], decimal: str) -> bool:
     return any(c.strip() for c in cells)
 
 
+@dataclass(frozen=True)
+class _Layout:
+    """How a delimited file is laid out: its cells, decimal mark, header rows and first data line."""
+
+    delimiter: str
+    quoted: bool
+    decimal: str
+    names: list[str] | None
+    units: list[str] | None
+    start: int  # 0-based index of the first data line
+    width: int
+    name_line: int  # 1-based line of the names row (0: none)
+
+    def split(self, line: str) -> list[str]:
+        """The cells of a line."""
+        return (
+            next(csv.reader([line], delimiter=self.delimiter)) if self.quoted else line.split(self.delimiter)
+        )
+
+
+def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
+    """Sniff quoting, the decimal mark and up to two header rows (names, units) from the file's head."""
+    lines = tf.lines
+    head = lines[offset : offset + 200]
+    quoted = any('"' in line for line in head[:50])
+    probe = _Layout(delimiter, quoted, ".", None, None, 0, 0, 0)
+    first = [offset + k for k, line in enumerate(head) if line.strip()][:60]
+    comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for i in first for c in probe.split(lines[i]))
+    decimal = "," if comma else "."
+    header: list[list[str]] = []
+    start = first[0] if first else len(lines)
+    while (
+        len(header) < 2
+        and start < len(lines)
+        and not _is_numeric_row(cells := probe.split(lines[start]), decimal)
+    ):
+        header.append([c.strip() for c in cells])
+        start += 1
+        while start < len(lines) and not lines[start].strip():
+            start += 1
+    names = header[0] if header else None
+    if start >= len(lines):
+        raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
+    width = len(names) if names is not None else len(probe.split(lines[start]))
+    units = header[1] if len(header) > 1 else None
+    return _Layout(delimiter, quoted, decimal, names, units, start, width, first[0] + 1 if names else 0)
+
+
+def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> SlowReader:
+    """The line-by-line reading of the block: blank lines skipped, thousands grouping, messages."""
+
+    def read(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
+        rows: list[list[float]] = []
+        row_lines: list[int] = []
+        for k, line in enumerate(chunk):
+            if not line.strip():
+                continue
+            number = base + k + 1  # 1-based line in the file
+            cells = lay.split(line)
+            while len(cells) > lay.width and not cells[-1].strip():
+                cells.pop()
+            if len(cells) != lay.width:
+                raise InputFormatError(
+                    f"{tf.path}: line {number}: ragged row: {len(cells)} cells, expected {lay.width}"
+                )
+            if lay.decimal == "," and len(ambiguous) < 100:
+                ambiguous.extend((number, c.strip()) for c in cells if "." in c and "," not in c)
+            try:
+                rows.append([_number(c, lay.decimal) for c in cells])
+            except ValueError:
+                col, bad = next(
+                    (i, c) for i, c in enumerate(cells) if c.strip() and not _is_numeric_row([c], lay.decimal)
+                )
+                label = lay.names[col] if lay.names and col < len(lay.names) else f"#{col}"
+                raise InputFormatError(
+                    f"{tf.path}: line {number}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
+                ) from None
+            row_lines.append(number)
+        return (
+            np.asarray(rows, dtype=float).reshape(-1, lay.width),
+            np.asarray(row_lines, dtype=np.int64),
+            None,
+        )
+
+    return read
+
+
 def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     """Read a delimited text export (see the module docstring for what is accepted).
 
@@ -108,7 +195,8 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     tf : TextFile
         The decoded file, from :func:`~bench.replay.text.read_text`.
     delimiter : str or None, optional
-        The cell separator; None to take it from an Excel ``sep=`` line or sniff tab, ``;`` or ``,``.
+        The cell separator; None to take it from an Excel ``sep=`` line or sniff tab, ``;``, ``,`` or
+        runs of spaces.
 
     Returns
     -------
@@ -120,145 +208,84 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         Naming file, line and cause: no delimiter found, ragged rows, text in a numeric cell, a time
         column that goes backwards, no data rows.
     """
-    path, lines = tf.path, tf.lines
-    notes = list(tf.notes)
-    offset = 0
+    lines, notes, offset = tf.lines, list(tf.notes), 0
     if lines and lines[0].lower().startswith("sep=") and len(lines[0].strip()) == 5:
         delimiter = lines[0].strip()[4]
         notes.append(f"Excel 'sep={delimiter}' line")
         offset = 1
-    head = list(lines[offset : offset + 200])
+    head = lines[offset : offset + 200]
     delimiter = delimiter or sniff_delimiter(head)
     if delimiter is None and whitespace_columns(head[2:] or head):
-        tf = _spaces_to_tabs(tf)
-        return read_delimited(tf, delimiter="\t")
+        return read_delimited(_spaces_to_tabs(tf), delimiter="\t")
     if delimiter is None:
         raise InputFormatError(
-            f"{path}: line {offset + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the lines "
-            "into the same number of columns; save it from the software as CSV or LVM"
+            f"{tf.path}: line {offset + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the "
+            "lines into the same number of columns; save it from the software as CSV or LVM"
         )
-    quoted = any('"' in line for line in head[:50])
-
-    def split(line: str) -> list[str]:
-        return next(csv.reader([line], delimiter=delimiter)) if quoted else line.split(delimiter)
-
-    first = [offset + k for k, line in enumerate(head) if line.strip()][:60]
-    body_cells = [c for i in first for c in split(lines[i])]
-    comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for c in body_cells)
-    decimal = "," if comma else "."
-    names: list[str] | None = None
-    units: list[str] | None = None
-    n_lines = len(lines)
-    start = first[0] if first else n_lines
-    for _ in range(2):
-        if start >= n_lines:
-            break
-        cells = split(lines[start])
-        if _is_numeric_row(cells, decimal):
-            break
-        if names is None:
-            names = [c.strip() for c in cells]
-        else:
-            units = [c.strip() for c in cells]
-        start += 1
-        while start < n_lines and not lines[start].strip():
-            start += 1
-    texts: list[str] = []
+    lay = _layout(tf, delimiter, offset)
     ambiguous: list[tuple[int, str]] = []  # (line, cell): '1.234' in a decimal-comma file
-    warnings: list[str] = []
-    width = None if names is None else len(names)
-    if width is None and start < n_lines:
-        width = len(split(lines[start]))
+    rows = scan_rows(
+        lines, lay.start, sep=delimiter, width=lay.width, decimal=lay.decimal, slow=_slow(tf, lay, ambiguous)
+    )
+    if not rows.values.shape[0]:
+        raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
+    warnings = []
+    if ambiguous:
+        line, cell = ambiguous[0]
+        warnings.append(
+            f"line {line}: {cell!r} read as {_number(cell, lay.decimal)!r}: in this decimal-comma file a "
+            f"'.' is taken as a thousands separator ({len(ambiguous)} such cells in the first rows read; "
+            "a decimal point would have meant otherwise)"
+        )
+    seg = _segment(tf, lay, rows, notes)
+    seg = replace(seg, warnings=tuple(warnings))
+    notes.append(f"line ends {tf.newline}")
+    return Export(path=tf.path, format="delimited", segments=(seg,), notes=tuple(notes))
 
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        assert width is not None
-        rows: list[list[float]] = []
-        row_lines: list[int] = []
-        for k, line in enumerate(chunk):
-            if not line.strip():
-                continue
-            number = base + k + 1  # 1-based line in the file
-            cells = split(line)
-            while len(cells) > width and not cells[-1].strip():
-                cells.pop()
-            if len(cells) != width:
-                raise InputFormatError(
-                    f"{path}: line {number}: ragged row: {len(cells)} cells, expected {width}"
-                )
-            if decimal == "," and len(ambiguous) < 100:
-                ambiguous.extend((number, c.strip()) for c in cells if "." in c and "," not in c)
-            try:
-                rows.append([_number(c, decimal) for c in cells])
-            except ValueError:
-                bad = next(c for c in cells if not _is_numeric_row([c], decimal) and c.strip())
-                col = cells.index(bad)
-                label = names[col] if names and col < len(names) else f"#{col}"
-                raise InputFormatError(
-                    f"{path}: line {number}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
-                ) from None
-            row_lines.append(number)
-        return np.asarray(rows, dtype=float).reshape(-1, width), np.asarray(row_lines, dtype=np.int64), None
 
-    rows = None
-    if width is not None:
-        rows = scan_rows(lines, start, sep=delimiter, width=width, decimal=decimal, slow=slow)
-    if rows is None or not rows.values.shape[0] or width is None:
-        raise InputFormatError(f"{path}: line {n_lines}: no data rows")
-    row_lines = rows.lines
-    table = rows.values
-    lines_arr = row_lines
-    had_names = names is not None
-    units = units or [""] * width
+def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segment:
+    """The channels (and time column) of the table read."""
+    table, names, units, width = rows.values, lay.names, lay.units or [""] * lay.width, lay.width
     dropped = 0
     if width > 1 and not (names and names[0]) and np.isnan(table[:, 0]).all():
-        table, width = table[:, 1:], width - 1  # LabVIEW's empty X placeholder (X_Columns No)
+        table, width, dropped = table[:, 1:], width - 1, 1  # LabVIEW's empty X placeholder (X_Columns No)
         names, units = (None if names is None else names[1:]), units[1:]
-        dropped = 1
         notes.append("the first column is empty in every row (LabVIEW's X placeholder): dropped")
-    for i in rows.lines[:100]:
-        texts.append(split(lines[int(i) - 1])[dropped].strip())
-    if ambiguous:
-        warnings.append(
-            f"line {ambiguous[0][0]}: {ambiguous[0][1]!r} read as {_number(ambiguous[0][1], decimal)!r}: in "
-            f"this decimal-comma file a '.' is taken as a thousands separator ({len(ambiguous)} such cells "
-            "in the first rows read; a decimal point would have meant otherwise)"
-        )
     labels = [u or _unit_in_name(n) for u, n in zip(units, names or [""] * width, strict=False)]
     time_col = _time_column(names, labels, table)
     if names is None:  # "#N" counts channels, the time column excluded, as in the channel map
         names = ["time"] * time_col + [f"#{k}" for k in range(width - time_col)]
     else:  # "bottom-x (V)" is channel "bottom-x" in V
         names = [_NAME_UNIT.sub(r"\1", n) if _unit_in_name(n) else n for n in names]
-    seg_notes = [f"delimiter {delimiter!r}, decimal {decimal!r}, data from line {int(row_lines[0])}"]
-    time = None
+    seg_notes = [f"delimiter {lay.delimiter!r}, decimal {lay.decimal!r}, data from line {int(rows.lines[0])}"]
+    time, resolution = None, 0.0
     if time_col:
         time = table[:, 0]
-        check_forward(time, lines_arr, path, what=f"{names[0]!r}")
-        why = f"named {names[0]!r}" if had_names else "it rises on every row"
+        check_forward(time, rows.lines, tf.path, what=f"{names[0]!r}")
+        why = f"named {names[0]!r}" if lay.names is not None else "it rises on every row"
         seg_notes.append(f"the first column is the time axis ({why})")
-    channels = []
-    for c in range(1 if time_col else 0, width):
-        channels.append(
-            Channel(
-                name=names[c] or f"#{c}",
-                values=table[:, c],
-                unit_label=labels[c] if c < len(labels) else "",
-                index=c - (1 if time_col else 0),
-                line=first[0] + 1 if had_names else 0,
-            )
+        resolution = print_resolution(
+            [lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in rows.lines[:100]]
         )
+    channels = [
+        Channel(
+            name=names[c] or f"#{c}",
+            values=table[:, c],
+            unit_label=labels[c] if c < len(labels) else "",
+            index=c - (1 if time_col else 0),
+            line=lay.name_line,
+        )
+        for c in range(1 if time_col else 0, width)
+    ]
     if not channels:
-        raise InputFormatError(f"{path}: line {int(row_lines[0])}: only a time column, no channel")
-    seg = Segment(
+        raise InputFormatError(f"{tf.path}: line {int(rows.lines[0])}: only a time column, no channel")
+    return Segment(
         channels=tuple(channels),
         time=time,
-        time_resolution=print_resolution(texts) if time_col else 0.0,
-        lines=lines_arr,
+        time_resolution=resolution,
+        lines=rows.lines,
         notes=tuple(seg_notes),
-        warnings=tuple(warnings),
     )
-    notes.append(f"line ends {tf.newline}")
-    return Export(path=path, format="delimited", segments=(seg,), notes=tuple(notes))
 
 
 def _unit_in_name(name: str) -> str:
