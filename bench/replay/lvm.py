@@ -24,7 +24,7 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import scan_rows
+from bench.replay.table import Rows, SlowReader, scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
 from bench.replay.timeaxis import check_forward, print_resolution
 
@@ -219,6 +219,21 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
         notes.append(f"no Decimal_Separator line; data decimal sniffed as {decimal!r}")
     comments: list[str] = []
 
+    slow = _slow(st, layout, decimal, comments)
+    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow, stop=_block_end(st, i))
+    if appended:
+        notes.append(
+            f"rows at lines {first + 1}-{rows.stop} follow a blank line without a header: appended with the "
+            f"layout of the column line at line {layout.column_line}"
+        )
+    _add_segments(st, layout, rows, sample_rows, notes, comments, appended=appended)
+    return rows.stop
+
+
+def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> SlowReader:
+    """The line-by-line reading of a segment's rows: the block's end, comments, ragged rows, text."""
+    width = layout.width
+
     def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
         table: list[list[str]] = []
         row_lines: list[int] = []
@@ -253,13 +268,20 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
         return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
 
-    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow, stop=_block_end(st, i))
-    i = rows.stop
-    if appended:
-        notes.append(
-            f"rows at lines {first + 1}-{i} follow a blank line without a header: appended with the "
-            f"layout of the column line at line {layout.column_line}"
-        )
+    return slow
+
+
+def _add_segments(
+    st: _State,
+    layout: _Layout,
+    rows: Rows,
+    sample_rows: list[list[str]],
+    notes: list[str],
+    comments: list[str],
+    *,
+    appended: bool,
+) -> None:
+    """The segments of a table read: one, or one per block when the X column restarts."""
     if layout.x_cols and rows.values.size and np.isnan(rows.values[:, layout.x_cols]).all():
         notes.append(
             "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
@@ -285,7 +307,6 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             continues=appended and k == 0,
         )
         st.segments.extend(split_by_time_base(seg))
-    return i
 
 
 def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:

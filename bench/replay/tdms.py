@@ -166,11 +166,28 @@ def read_tdms(path: Path) -> Export:
         for name, handlers in muted.items():
             logging.getLogger(name).handlers[:] = handlers
     said = f" (npTDMS: {'; '.join(logged.messages)})" if logged.messages else ""
+    notes: list[str] = []
+    warnings: list[str] = []
+    segments = _parallel(_groups(tdms, path, notes, warnings), notes)
+    if not segments:
+        raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
+    header = {k: _text(v) for k, v in tdms.properties.items()}
+    warnings += [f"npTDMS: {m}" for m in logged.messages]
+    return Export(
+        path=path,
+        format="tdms",
+        segments=tuple(segments),
+        header=header,
+        notes=tuple(notes),
+        warnings=tuple(warnings),
+    )
+
+
+def _groups(tdms: Any, path: Path, notes: list[str], warnings: list[str]) -> list[Segment]:
+    """One segment per group (and time base); skipped channels are warned about."""
     # an experiment's start (big-endian and other files with wf_start_time at the 1904 epoch)
     file_start = _stamp(tdms.properties.get("NI_ExpStartTimeStamp"))
     segments: list[Segment] = []
-    notes: list[str] = []
-    warnings: list[str] = []
     index = 0
     for group in tdms.groups():
         chans = []
@@ -202,19 +219,7 @@ def read_tdms(path: Path) -> Export:
             file_header={k: _text(v) for k, v in tdms.properties.items()},
         )
         segments.extend(split_by_time_base(seg))
-    segments = _parallel(segments, notes)
-    if not segments:
-        raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
-    header = {k: _text(v) for k, v in tdms.properties.items()}
-    warnings += [f"npTDMS: {m}" for m in logged.messages]
-    return Export(
-        path=path,
-        format="tdms",
-        segments=tuple(segments),
-        header=header,
-        notes=tuple(notes),
-        warnings=tuple(warnings),
-    )
+    return segments
 
 
 def _parallel(segments: list[Segment], notes: list[str]) -> list[Segment]:
