@@ -19,6 +19,7 @@ import numpy as np
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.lvm import read_lvm
+from bench.replay.table import scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
 
 __all__ = ["TEXT_BLOCKS", "read_signalexpress_csv", "read_signalexpress_text"]
@@ -91,33 +92,35 @@ def read_signalexpress_text(tf: TextFile) -> Export:
     dts = values["dt:"]
     starts = values["start times:"]
     data_start = i
-    rows: list[list[str]] = []
-    row_lines: list[int] = []
-    for j in range(i, len(lines)):
-        line = lines[j]
-        if not line.strip():
-            continue
-        cells = line.split("\t")
-        while len(cells) > n_ch and not cells[-1].strip():
-            cells.pop()
-        if len(cells) != n_ch:
-            raise InputFormatError(
-                f"{path}: line {j + 1}: ragged row: {len(cells)} cells for {n_ch} channel(s)"
-            )
-        rows.append(cells)
-        row_lines.append(j + 1)
-    if not rows:
-        raise InputFormatError(f"{path}: line {data_start}: 'data:' is followed by no values")
-    decimal = sniff_decimal([c for r in rows[:200] for c in r])
-    table = np.empty((len(rows), n_ch))
-    for r, cells in enumerate(rows):
-        for c, cell in enumerate(cells):
-            try:
-                table[r, c] = cell_number(cell, decimal) if cell.strip() else NAN
-            except ValueError:
+    decimal = sniff_decimal([c for line in lines[i : i + 200] for c in line.split("\t") if c.strip()])
+
+    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
+        table: list[list[float]] = []
+        row_lines: list[int] = []
+        for k, line in enumerate(chunk):
+            if not line.strip():
+                continue
+            cells = line.split("\t")
+            while len(cells) > n_ch and not cells[-1].strip():
+                cells.pop()
+            if len(cells) != n_ch:
                 raise InputFormatError(
-                    f"{path}: line {row_lines[r]}: text {cell!r} in a numeric cell (channel {names[c]!r})"
+                    f"{path}: line {base + k + 1}: ragged row: {len(cells)} cells for {n_ch} channel(s)"
+                )
+            try:
+                table.append([cell_number(c, decimal) for c in cells])
+            except ValueError:
+                c, bad = next((c, x) for c, x in enumerate(cells) if not _number_like(x, decimal))
+                raise InputFormatError(
+                    f"{path}: line {base + k + 1}: text {bad!r} in a numeric cell (channel {names[c]!r})"
                 ) from None
+            row_lines.append(base + k + 1)
+        return np.asarray(table, dtype=float).reshape(-1, n_ch), np.asarray(row_lines, dtype=np.int64), None
+
+    rows = scan_rows(lines, i, sep="\t", width=n_ch, decimal=decimal, slow=slow)
+    if not rows.values.shape[0]:
+        raise InputFormatError(f"{path}: line {data_start}: 'data:' is followed by no values")
+    table, row_lines = rows.values, rows.lines
     channels = []
     for k, name in enumerate(names):
         dt_text = dts[k] if k < len(dts) else dts[0]
@@ -148,15 +151,21 @@ def read_signalexpress_text(tf: TextFile) -> Export:
             "unit taken from the quantity in the channel name "
             "(SignalExpress: Acceleration in g, Voltage in V)"
         )
-    seg = Segment(
-        channels=tuple(channels), lines=np.asarray(row_lines, dtype=np.int64), notes=tuple(seg_notes)
-    )
+    seg = Segment(channels=tuple(channels), lines=row_lines, notes=tuple(seg_notes))
     notes = (
         *tf.notes,
         f"line ends {tf.newline}",
         "SignalExpress text export (channel names:/start times:/dt:/data:)",
     )
     return Export(path=path, format="signalexpress-text", segments=(seg,), notes=notes)
+
+
+def _number_like(cell: str, decimal: str) -> bool:
+    try:
+        cell_number(cell, decimal)
+    except ValueError:
+        return False
+    return True
 
 
 def _unit_from_name(name: str) -> str:
