@@ -5,9 +5,11 @@ One reader per layout (:mod:`~bench.replay.lvm`, :mod:`~bench.replay.signalexpre
 sniffing in :mod:`~bench.replay.detect`, the TOML channel map in :mod:`~bench.replay.channelmap`,
 and :mod:`~bench.replay.importer`, which turns what a reader found (an
 :class:`~bench.replay.export.Export`) into a :class:`~bench.records.Record` (``source="import"``)
-with the samples kept bit for bit. Shared rules: :mod:`~bench.replay.text` (decoding, number cells,
-time stamps, unit labels), :mod:`~bench.replay.timeaxis` (direction, uniformity, rate snapping),
-:mod:`~bench.replay.segments` (which segments make the record).
+with the samples kept bit for bit. Shared rules: :mod:`~bench.replay.text` (decoding, lines, number
+cells, time stamps, unit labels), :mod:`~bench.replay.table` (numeric blocks, parsed by pyarrow),
+:mod:`~bench.replay.timeaxis` (direction, uniformity, rate snapping), :mod:`~bench.replay.segments`
+(which segments make the record), :mod:`~bench.replay.channels` (units, sensors, clipping). The
+writing direction (``bench export``) is :mod:`bench.export`.
 What each reader accepts: ``docs/replay.md``; the map: ``docs/channel-map.md``.
 """
 

@@ -5,7 +5,7 @@ import math
 import numpy as np
 import pytest
 
-from bench.replay.importer import CLIP_PLATEAU, CLIP_RUN, _clipping, _nan_count
+from bench.replay.channels import CLIP_PLATEAU, CLIP_RUN, _clipping, _nan_count
 
 
 def _clipping_loop(values: list[float]) -> int:
