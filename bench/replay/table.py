@@ -75,7 +75,7 @@ def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str
                 check_utf8=False,
             ),
         )
-    except (pa.ArrowInvalid, pa.ArrowNotImplementedError):
+    except pa.ArrowException:  # refused (or not supported): the reader reads the lines itself
         return None
     out = np.empty((table.num_rows, width), order="F")
     blank: NDArray | None = None
