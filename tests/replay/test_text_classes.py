@@ -143,3 +143,21 @@ def test_class14_ptbr_point_read_as_thousands_is_said(write) -> None:
     (said,) = [w for w in record.warnings if "thousands separator" in w]
     assert "line 3" in said
     assert "'1.234' read as 1234.0" in said
+
+
+def _two_segments(second_x: list[float]) -> str:
+    seg = "Channels\t1\t\nDelta_X\t0.001\t\n***End_of_Header***\t\t\nX_Value\ta\tComment\n"
+    first = "".join(f"{k * 0.001:.6f}\t{k}\n" for k in range(4))
+    rest = "".join(f"{x:.6f}\t{10 + k}\n" for k, x in enumerate(second_x))
+    return LVM_HEAD.format(xcols="One", dx="0.001") + first + "\n" + seg + rest
+
+
+@pytest.mark.parametrize(
+    ("second_x", "joined"),
+    [([0.004, 0.005], True), ([0.5, 0.501], False), ([0.0, 0.001], False)],
+    ids=["continues", "gap", "restarts"],
+)
+def test_class1_lvm_segments_join_only_when_their_x_continues(write, second_x, joined) -> None:
+    record = import_file(write("segs.lvm", _two_segments(second_x)))
+    assert record.n_samples == (6 if joined else 4)
+    assert ("joined" in record.metadata["import"]["segment"]) is joined
