@@ -14,15 +14,17 @@ blocks, empty cells (NaN), and ``X0`` written as an absolute time string (Signal
 
 from __future__ import annotations
 
+import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field, replace
+from itertools import pairwise
 from pathlib import Path
 
 import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import scan_rows
+from bench.replay.table import Rows, SlowReader, scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
 from bench.replay.timeaxis import check_forward, print_resolution
 
@@ -173,6 +175,21 @@ def _is_stop(line: str, sep: str) -> bool:
     return head in (MAGIC, END, "***Start_Special***", "X_Value") or head in SEGMENT_TAGS
 
 
+def _block_end(st: _State, i: int) -> int | None:
+    """Index of the first line from ``i`` on that ends the rows (:func:`_is_stop`), found in the bytes;
+    None for the end of the file, or when lone CRs make line counting by LF unsafe."""
+    lines = st.tf.lines
+    if lines.lone_cr:
+        return None
+    sep = re.escape(st.sep.encode())
+    heads = (MAGIC, END, "***Start_Special***", "X_Value", *SEGMENT_TAGS)
+    tags = b"|".join(re.escape(t.encode()) for t in heads)
+    pattern = re.compile(rb"^(?:[" + sep + rb" ]*\r?$|(?:" + tags + rb")(?:" + sep + rb"|\r?$))", re.M)
+    a = lines.offset(i)
+    m = pattern.search(lines.data, a)
+    return None if m is None else i + lines.data.count(b"\n", a, m.start())
+
+
 def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     """Read the data rows of a segment from line index ``i``; return the index after them."""
     lines = st.tf.lines
@@ -201,6 +218,21 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     elif st.decimal is None:
         notes.append(f"no Decimal_Separator line; data decimal sniffed as {decimal!r}")
     comments: list[str] = []
+
+    slow = _slow(st, layout, decimal, comments)
+    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow, stop=_block_end(st, i))
+    if appended:
+        notes.append(
+            f"rows at lines {first + 1}-{rows.stop} follow a blank line without a header: appended with the "
+            f"layout of the column line at line {layout.column_line}"
+        )
+    _add_segments(st, layout, rows, sample_rows, notes, comments, appended=appended)
+    return rows.stop
+
+
+def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> SlowReader:
+    """The line-by-line reading of a segment's rows: the block's end, comments, ragged rows, text."""
+    width = layout.width
 
     def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
         table: list[list[str]] = []
@@ -236,26 +268,58 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
         return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
 
-    rows = scan_rows(lines, i, sep=st.sep, width=width, decimal=decimal, slow=slow)
-    i = rows.stop
-    if appended:
+    return slow
+
+
+def _add_segments(
+    st: _State,
+    layout: _Layout,
+    rows: Rows,
+    sample_rows: list[list[str]],
+    notes: list[str],
+    comments: list[str],
+    *,
+    appended: bool,
+) -> None:
+    """The segments of a table read: one, or one per block when the X column restarts."""
+    if layout.x_cols and rows.values.size and np.isnan(rows.values[:, layout.x_cols]).all():
         notes.append(
-            f"rows at lines {first + 1}-{i} follow a blank line without a header: appended with the "
-            f"layout of the column line at line {layout.column_line}"
+            "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
         )
-    seg = _build_segment(st, layout, rows.values, rows.lines, sample_rows)
-    if not appended:
-        notes += _header_notes(layout.rows, seg, layout.header_line)
-    seg = replace(
-        seg,
-        label=f"segment {len(st.segments) + 1}",
-        header={k: st.sep.join(v[1:]).rstrip(st.sep) for k, v in layout.rows.items()},
-        file_header=dict(st.file_header),
-        comments=tuple(comments),
-        notes=tuple(notes),
-    )
-    st.segments.extend(split_by_time_base(seg))
-    return i
+    blocks = _restarts(rows.values, layout)
+    if len(blocks) > 1:
+        notes.append(
+            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, lines "
+            f"{', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}...): each block is a segment"
+        )
+    label = len(st.segments) + 1
+    for k, (a, b) in enumerate(blocks):
+        seg = _build_segment(st, layout, rows.values[a:b], rows.lines[a:b], sample_rows)
+        if not appended and k == 0:
+            notes += _header_notes(layout.rows, seg, layout.header_line)
+        seg = replace(
+            seg,
+            label=f"segment {label}" + (f", block {k + 1}" if len(blocks) > 1 else ""),
+            header={t: st.sep.join(v[1:]).rstrip(st.sep) for t, v in layout.rows.items()},
+            file_header=dict(st.file_header),
+            comments=tuple(comments) if k == 0 else (),
+            notes=tuple(notes),
+            continues=appended and k == 0,
+        )
+        st.segments.extend(split_by_time_base(seg))
+
+
+def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:
+    """Row ranges of the blocks of a table whose (single) X column falls back to its first value."""
+    n = values.shape[0]
+    if len(layout.x_cols) != 1 or n < 2:
+        return [(0, n)]
+    x = values[:, layout.x_cols[0]]
+    back = np.flatnonzero(np.diff(x) < 0) + 1
+    edges = [0, *back.tolist(), n]
+    if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
+        return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
+    return list(pairwise(edges))
 
 
 def _parse_table(
