@@ -3,15 +3,24 @@ PYTHON ?= $(shell command -v python3.11 >/dev/null 2>&1 && echo python3.11 || ec
 VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.stamp
+# bench and its runtime dependencies only: what `make demo` needs (no test extras)
+RUNTIME_STAMP := $(VENV)/.stamp-runtime
 
 .PHONY: test wheel-check demo clean
 
 # (Re)build the environment when it is missing or pyproject.toml changed since the last install.
+$(RUNTIME_STAMP): pyproject.toml
+	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
+	$(BIN)/pip install --quiet --upgrade pip
+	$(BIN)/pip install --quiet -e .
+	touch $(RUNTIME_STAMP)
+
+# ... and with the test extras (ruff, mypy, pytest, sympy, cluster), for `make test`.
 $(STAMP): pyproject.toml
 	test -x $(BIN)/python || $(PYTHON) -m venv $(VENV)
 	$(BIN)/pip install --quiet --upgrade pip
 	$(BIN)/pip install --quiet -e '.[test]'
-	touch $(STAMP)
+	touch $(STAMP) $(RUNTIME_STAMP)
 
 test: $(STAMP)
 	$(BIN)/ruff check .
@@ -37,7 +46,7 @@ wheel-check: $(STAMP)
 	test -s "$$tmp/r/summary.md" && test -s "$$tmp/m.h5"; \
 	echo "wheel-check: $$(basename "$$wheel") installed and ran bench reproduce and bench record from $$tmp"
 
-demo: $(STAMP)
+demo: $(RUNTIME_STAMP)
 	$(BIN)/bench reproduce -o reproduction --overwrite
 	$(BIN)/bench cases
 

@@ -30,10 +30,11 @@ rotating dynamic absorber. J. Braz. Soc. Mech. Sci. Eng. DOI 10.1007/s40430-014-
 """
 
 import dataclasses
+import difflib
 import math
 import os
 import tomllib
-from collections.abc import Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
@@ -53,6 +54,7 @@ __all__ = [
     "apply_overrides",
     "builtin_cases",
     "clamp_ratio",
+    "did_you_mean",
     "load_case",
     "parse_override",
     "rod_length",
@@ -282,8 +284,8 @@ class Params:
         unknown = sorted(set(values) - set(PARAMETER_KEYS))
         if unknown:
             raise ParameterError(
-                f"case {self.name!r}: unknown parameter(s) {', '.join(unknown)}; "
-                f"allowed keys: {', '.join(PARAMETER_KEYS)}"
+                f"case {self.name!r}: unknown parameter(s) {', '.join(unknown)}"
+                f"{did_you_mean(unknown[0], PARAMETER_KEYS)}; allowed keys: {', '.join(PARAMETER_KEYS)}"
             )
         inert = sorted(set(values) & set(_ABSORBER_KEYS)) if not self.absorber else []
         if inert:
@@ -544,8 +546,8 @@ def load_case(name_or_path: str | os.PathLike[str]) -> Params:
     path = Path(name_or_path)
     if not path.is_file():
         raise ParameterError(
-            f"unknown case {str(name_or_path)!r}: not a built-in case "
-            f"({', '.join(builtin_cases())}) nor an existing file"
+            f"unknown case {str(name_or_path)!r}{did_you_mean(str(name_or_path), builtin_cases())}: not a "
+            f"built-in case ({', '.join(builtin_cases())}) nor an existing file"
         )
     try:
         text = path.read_text(encoding="utf-8")
@@ -566,14 +568,18 @@ def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:
     where = f"case {name!r} ({source})"
     unknown = [key for key in data if key not in _TOP_KEYS]
     if unknown:
-        raise ParameterError(f"{where}: unknown key(s) {', '.join(unknown)}; allowed: {', '.join(_TOP_KEYS)}")
+        raise ParameterError(
+            f"{where}: unknown key(s) {', '.join(unknown)}{did_you_mean(unknown[0], _TOP_KEYS)}; "
+            f"allowed: {', '.join(_TOP_KEYS)}"
+        )
     rods = data.get("rods", {})
     if not isinstance(rods, Mapping):
         raise ParameterError(f"{where}: rods must be a table, got {rods!r}")
     unknown = [key for key in rods if key not in ROD_KEYS]
     if unknown:
         raise ParameterError(
-            f"{where}: unknown key(s) in [rods] {', '.join(unknown)}; allowed: {', '.join(ROD_KEYS)}"
+            f"{where}: unknown key(s) in [rods] {', '.join(unknown)}{did_you_mean(unknown[0], ROD_KEYS)}; "
+            f"allowed: {', '.join(ROD_KEYS)}"
         )
     mode = data.get("absorber")
     if not isinstance(mode, str) or mode not in _ABSORBER_MODES:
@@ -664,7 +670,8 @@ def parse_override(text: str) -> tuple[str, float]:
         )
     if key not in PARAMETER_KEYS:
         raise ParameterError(
-            f"bad override {text!r}: unknown key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}"
+            f"bad override {text!r}: unknown key {key!r}{did_you_mean(key, PARAMETER_KEYS)}; "
+            f"allowed keys: {', '.join(PARAMETER_KEYS)}"
         )
     if key == "k_clamp" and raw.lower() in PERFECT_CLAMP:
         return key, math.inf  # the perfect clamp of Eq. (26), stored as None by Params
@@ -719,3 +726,29 @@ def with_unbalance(params: Params, m_D: float) -> Params:
     0.5
     """
     return params.with_overrides(m_D=m_D)
+
+
+def did_you_mean(word: str, choices: Iterable[str]) -> str:
+    """A hint for a near-miss name: ``" (did you mean 'mistuned'?)"``, or ``""`` when nothing is close.
+
+    Parameters
+    ----------
+    word : str
+        The name given (a case name, a parameter key).
+    choices : iterable of str
+        The names allowed.
+
+    Returns
+    -------
+    str
+        The hint, to append to an error message (:func:`difflib.get_close_matches`, cutoff 0.6).
+
+    Examples
+    --------
+    >>> did_you_mean("mistunde", ["mistuned", "tuned", "tuned-105mm"])
+    " (did you mean 'mistuned'?)"
+    >>> did_you_mean("xyz", ["mistuned"])
+    ''
+    """
+    close = difflib.get_close_matches(word, list(choices), n=1)
+    return f" (did you mean {close[0]!r}?)" if close else ""

@@ -123,7 +123,10 @@ def _row(values: Mapping[str, Any], key: str, bench: Any, note: str = "", errata
     }
     if isinstance(paper, int | float) and isinstance(bench, int | float):
         row["difference"] = float(bench) - float(paper)
-        row["relative_difference_pct"] = None if paper == 0 else 100.0 * (float(bench) / float(paper) - 1.0)
+        # relative to |paper|, so that its sign is the sign of the difference (paper values can be negative)
+        row["relative_difference_pct"] = (
+            None if paper == 0 else 100.0 * (float(bench) - float(paper)) / abs(float(paper))
+        )
     return row
 
 
@@ -253,6 +256,12 @@ def _fmt(value: Any) -> str:
     return str(value)
 
 
+def _sentence(text: Any) -> str:
+    """``text`` with its first letter upper case (table cells and notes read as sentences)."""
+    text = str(text)
+    return text[:1].upper() + text[1:]
+
+
 def summary_markdown(summary: Mapping[str, Any]) -> str:
     """The summary as a Markdown report."""
     lines = [
@@ -270,17 +279,18 @@ def summary_markdown(summary: Mapping[str, Any]) -> str:
         rel = r.get("relative_difference_pct")
         dtext = "-" if diff is None else f"{_fmt(diff)}" + ("" if rel is None else f" ({rel:+.1f} %)")
         lines.append(
-            f"| {r['description']} | {r['where']} | {r['kind']} | {r['unit']} | {_fmt(r['paper'])} | "
-            f"{_fmt(r['bench'])} | {dtext} | {r['note']} | {r['errata']} |"
+            f"| {_sentence(r['description'])} | {r['where']} | {r['kind']} | {r['unit']} | "
+            f"{_fmt(r['paper'])} | {_fmt(r['bench'])} | {dtext} | {_sentence(r['note'])} | {r['errata']} |"
         )
     w = summary["whirl_mode"]
     lines += ["", "## Whirl modes", "", "| run | bench | paper (experiment) |", "|---|---|---|"]
     for run, mode in w["bench"].items():
         lines.append(f"| {run} | {mode} | {w['paper_experiment'][run.split()[0]]} |")
-    lines += ["", w["note"] + ".", "", "## Rod stress (steady state at 13 Hz)", ""]
+    lines += ["", _sentence(w["note"]) + ".", "", "## Rod stress (steady state at 13 Hz)", ""]
     rs = summary["rod_stress"]
     lines += [
-        f"Yield strength {rs['yield_strength_pa'] * 1e-6:.0f} MPa (assumed, docs/model.md). {rs['paper']}.",
+        f"Yield strength {rs['yield_strength_pa'] * 1e-6:.0f} MPa (assumed, docs/model.md). "
+        f"{_sentence(rs['paper'])}.",
         "",
     ]
     lines += [

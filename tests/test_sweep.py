@@ -56,16 +56,19 @@ def test_spec_rules() -> None:
 def test_rows_in_grid_order_with_eq26_and_the_evaluation() -> None:
     spec = _spec()
     table = run_sweep(spec).table
-    assert list(table.columns) == ["point", "k_a", "d_a", *[c for c in COLUMNS if c != "k_a"]]
+    ka, da = "k_a_n_per_m", "d_a_ns_per_m"  # every column name ends in its unit
+    assert list(table.columns) == ["point", ka, da, *[c for c in COLUMNS if c != ka]]
     assert_array_equal(table["point"], np.arange(12))
-    assert_array_equal(table["k_a"], np.repeat(SMALL["k_a"], 3))  # the last axis varies fastest
-    assert_array_equal(table["d_a"], np.tile(SMALL["d_a"], 4))
+    assert_array_equal(table[ka], np.repeat(SMALL["k_a"], 3))  # the last axis varies fastest
+    assert_array_equal(table[da], np.tile(SMALL["d_a"], 4))
     # varying k_a, the rod length follows from Eq. 26 inverted, so the stress is that of these rods
-    assert_allclose(table["rod_length"], [rod_length(210e9, 2.5e-3, k / 8) for k in table["k_a"]], rtol=1e-12)
+    assert_allclose(table["rod_length_m"], [rod_length(210e9, 2.5e-3, k / 8) for k in table[ka]], rtol=1e-12)
     e = evaluate([spec.point(i) for i in range(12)])
     assert_allclose(table["radius_B_m"], e.radius_B, rtol=0)
     assert_allclose(table["safety_factor"], 1.5e9 / e.rod_stress, rtol=1e-12)
-    assert_allclose(table["omega_a_hz"], np.sqrt(table["k_a"] / 5.0) / (2 * np.pi), rtol=1e-12)
+    assert_allclose(table["omega_a_hz"], np.sqrt(table[ka] / 5.0) / (2 * np.pi), rtol=1e-12)
+    assert_allclose(table["reduction_B_pct"], 100.0 * e.reduction_B, rtol=1e-12)
+    assert_array_equal(table["feasible"], e.rod_stress <= 1.5e9)
     assert set(table["status"]) == {"ok"}
 
 
@@ -202,3 +205,11 @@ def test_backend_choice(monkeypatch: pytest.MonkeyPatch) -> None:
         run_sweep(spec, workers=2)
     monkeypatch.setattr(sweep_run, "dask_available", lambda: True)
     assert "one chunk" in run_sweep(spec, workers=None).note
+    # a small grid of several chunks stays in-process: a cluster would not pay for its start
+    small = run_sweep(spec, workers=None, chunk_size=3)
+    assert small.backend == "in-process"
+    assert "faster in-process" in small.note
+    assert sweep_run._backend_for(None, None, 30, 60_000, "linear")[0] == "local"
+    assert sweep_run._backend_for(None, None, 30, 60_000 - 10_001, "linear")[0] == "in-process"
+    assert sweep_run._backend_for(None, None, 250, 10_000, "nonlinear")[0] == "local"
+    assert sweep_run._backend_for(None, None, 60, 3_000, "nonlinear")[0] == "in-process"

@@ -5,7 +5,16 @@ from typing import Any
 import click
 
 from bench.cases import Params, load_case
-from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
+from bench.cli.helpers import (
+    check_plot_path,
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    load_params,
+    result_line,
+    save_figure,
+)
 from bench.cli.options import (
     Quantity,
     formulation_option,
@@ -209,12 +218,47 @@ def design_command(
         from bench.plots.design import plot_design
 
         save_figure(plot_design(design), plot_path, overwrite=overwrite)
+    warnings = _warnings(design, space)
+    emit_warnings(warnings)
     if as_json:
-        echo_json({"case": params.name, "tuning": _tuning(params), **design.to_dict(), "plot": plot_path})
+        echo_json(
+            {
+                "case": params.name,
+                "tuning": _tuning(params),
+                **design.to_dict(),
+                "plot": plot_path,
+                "warnings": warnings,
+            }
+        )
         return
     _print(params, design)
     if plot_path is not None:
         echo(f"\nwrote {plot_path}")
+
+
+#: design variable -> (option, display factor, unit) for the edge warning
+_EDGE_OPTIONS = {
+    "rod_length": ("--length", 1e3, "mm"),
+    "rod_diameter": ("--diameter", 1e3, "mm"),
+    "n_rods": ("--rods", 1.0, ""),
+    "m_a": ("--ring-mass", 1.0, "kg"),
+    "d_a": ("--damping", 1.0, "N s/m"),
+}
+
+
+def _warnings(design: Design, space: DesignSpace) -> list[str]:
+    """A chosen value on the edge of the searched range: the optimum may be outside, widen it."""
+    warnings = []
+    for name in design.edges:
+        option, factor, unit = _EDGE_OPTIONS[name]
+        values = getattr(space, name)
+        chosen = factor * float(getattr(design.params, name))
+        warnings.append(
+            f"the best design lies on the edge of the searched {name} ({chosen:g} {unit} of "
+            f"{factor * min(values):g}-{factor * max(values):g} {unit}".replace(" )", ")")
+            + f"): the optimum may be outside it; widen the range ({option})"
+        )
+    return warnings
 
 
 def _tuning(params: Params) -> dict[str, float]:
@@ -257,19 +301,18 @@ def _print(params: Params, d: Design) -> None:
         f"target: {'top plane (B)' if d.target == 'top' else 'both planes'}"
     )
     window = PAPER_WINDOW_HZ[0] <= d.omega_a_hz <= PAPER_WINDOW_HZ[1]
-    echo()
-    echo(
+    result_line()
+    result_line(
         f"design       {p.n_rods} rods x {1e3 * p.rod_diameter:g} mm x {1e3 * p.rod_length:.1f} mm, "
         f"m_a = {p.m_a:g} kg, d_a = {p.d_a:g} N s/m"
     )
-    echo(
+    result_line(
         f"             k_a = {p.k_a:,.1f} N/m ({_eq26(p)}), omega_a = {d.omega_a_hz:.2f} Hz, "
         f"phi'/omega_a = {d.frequency_ratio:.3f}" + (" (in the paper's 11.6-13 Hz window)" if window else "")
     )
     f2, margin = d.second_resonance_hz, d.resonance_margin
     if f2 is not None and margin is not None:
         echo(f"             second resonance {f2:.2f} Hz, {100 * margin:.0f} % above the spin")
-    echo()
     rows = []
     metrics = [d.linear] if d.nonlinear is None else [d.linear, d.nonlinear]
     for m in metrics:
@@ -279,19 +322,28 @@ def _print(params: Params, d: Design) -> None:
                 f"{1e3 * m.radius_A:.3f}",
                 f"{1e3 * m.radius_B:.3f}",
                 f"{1e3 * m.radius_absorber:.3f}",
-                f"{100 * m.reduction_A:.1f} %",
-                f"{100 * m.reduction_B:.1f} %",
+                f"{100 * m.reduction_A:.1f}",
+                f"{100 * m.reduction_B:.1f}",
                 f"{m.rod_stress / 1e6:.0f}",
             ]
         )
-    headers = ["model", "A [mm]", "B [mm]", "ring [mm]", "reduction A", "reduction B", "stress [MPa]"]
+    headers = [
+        "model",
+        "A [mm]",
+        "B [mm]",
+        "ring [mm]",
+        "reduction A [%]",
+        "reduction B [%]",
+        "stress [MPa]",
+    ]
+    result_line()
     for line in format_table(headers, rows):
-        echo(line)
+        result_line(line)
     diff = d.nonlinear_difference
     if diff is not None:
         worst = max(abs(v) for v in diff.values())
         echo(f"nonlinear vs linear: largest radius difference {100 * worst:.3f} %")
-    echo(
+    result_line(
         f"rod stress {d.linear.rod_stress / 1e6:.0f} MPa, safety factor "
         f"{d.yield_strength / d.linear.rod_stress:.2f} on yield (required {d.safety_factor:g})"
     )

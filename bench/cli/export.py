@@ -23,22 +23,27 @@ PROGRESS_ROWS = 100_000
     "--format",
     "fmt",
     type=click.Choice(get_args(ExportFormat)),
-    required=True,
-    help="csv: time + one column per channel; lvm: LabVIEW Measurement File.",
+    default=None,
+    help="csv: time + one column per channel; lvm: LabVIEW Measurement File [default: from the suffix "
+    "of -o, like --plot].",
 )
 @output_option("File to write [default: RECORD's stem + .csv or .lvm in the current directory].")
 @overwrite_option
 @json_option
 @verbosity_option
 def export_command(
-    record_path: str, fmt: ExportFormat, output: str | None, overwrite: bool, as_json: bool
+    record_path: str, fmt: ExportFormat | None, output: str | None, overwrite: bool, as_json: bool
 ) -> None:
-    """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision."""
+    """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision.
+
+    The format is --format, else the suffix of -o (m.lvm: LVM).
+    """
     from bench.inputs import open_input
     from bench.replay.timeaxis import analyse_time, print_resolution
     from bench.replay.writers import export_record
 
     source = Path(record_path)
+    fmt = _format(fmt, output)
     target = Path(output) if output is not None else Path(f"{source.stem}.{fmt}")
     if source.exists() and target.resolve() == source.resolve():
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE", param_hint="-o")
@@ -85,3 +90,21 @@ def export_command(
         f"wrote {target}: {fmt}, {len(record.channels)} channels x {record.n_samples} samples at "
         f"{record.sample_rate:.10g} Hz ({target.stat().st_size / 1e6:.3g} MB)"
     )
+
+
+def _format(fmt: ExportFormat | None, output: str | None) -> ExportFormat:
+    """The export format: ``--format``, else the suffix of ``-o``; the two must agree when both are given."""
+    formats: tuple[ExportFormat, ...] = get_args(ExportFormat)
+    suffix = "" if output is None else Path(output).suffix.lower().lstrip(".")
+    if fmt is None:
+        if suffix in formats:
+            return suffix
+        where = f"the suffix of -o {output}" if output is not None else "a missing -o"
+        raise click.BadParameter(
+            f"cannot tell the format from {where}; give -o FILE.csv or FILE.lvm, or --format "
+            f"{'|'.join(formats)}",
+            param_hint="--format",
+        )
+    if suffix in formats and suffix != fmt:
+        raise click.BadParameter(f"--format {fmt} but -o {output} says {suffix}", param_hint="--format")
+    return fmt

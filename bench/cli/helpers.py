@@ -16,7 +16,16 @@ from bench.outputs import check_output, json_dumps, write_atomic
 if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
-__all__ = ["check_plot_path", "echo", "echo_json", "format_table", "load_params", "save_figure"]
+__all__ = [
+    "check_plot_path",
+    "echo",
+    "echo_json",
+    "emit_warnings",
+    "format_table",
+    "load_params",
+    "result_line",
+    "save_figure",
+]
 
 
 def load_params(case: str, overrides: Sequence[str]) -> Params:
@@ -34,6 +43,31 @@ def echo(text: str = "", *, level: int = 0) -> None:
     """Print ``text`` when the verbosity (``-v``/``-q``) is at least ``level``."""
     if verbosity() >= level:
         click.echo(text)
+
+
+def result_line(text: str = "") -> None:
+    """Print a line of the command's result: ``-q`` quiets progress and notes, never the result.
+
+    Parameters
+    ----------
+    text : str
+        The line.
+    """
+    click.echo(text)
+
+
+def emit_warnings(warnings: Sequence[str]) -> None:
+    """Print each warning as ``Warning: ...`` on stderr (``-q`` does not hide them).
+
+    The commands also put them in their ``--json`` document as the ``warnings`` list.
+
+    Parameters
+    ----------
+    warnings : sequence of str
+        One sentence each.
+    """
+    for warning in warnings:
+        click.echo(f"Warning: {warning}", err=True)
 
 
 def echo_json(document: Any) -> None:

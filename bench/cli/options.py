@@ -182,7 +182,7 @@ def _add_verbosity(step: int) -> Callable[[click.Context, click.Parameter, int],
 
 
 def verbosity_option(func: F) -> F:
-    """``-v/--verbose`` (more detail) and ``-q/--quiet`` (less; errors only when repeated).
+    """``-v/--verbose`` (more detail) and ``-q/--quiet`` (no progress or notes; the result always prints).
 
     Parameters
     ----------
@@ -209,7 +209,7 @@ def verbosity_option(func: F) -> F:
         count=True,
         expose_value=False,
         callback=_add_verbosity(-1),
-        help="Print less (repeatable).",
+        help="Print only the result: no progress bar or notes (warnings still go to stderr).",
     )(func)
 
 

@@ -7,7 +7,15 @@ from typing import Any, get_args
 
 import click
 
-from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, save_figure
+from bench.cli.helpers import (
+    check_plot_path,
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    result_line,
+    save_figure,
+)
 from bench.cli.options import (
     Quantity,
     channels_option,
@@ -84,10 +92,13 @@ def orbits_command(
     """
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
+    from bench.signal.quality import check_clear_one_times, orbit_checks
 
     check_plot_path(plot_path, overwrite=overwrite)
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
+    if fmt is None:
+        _refuse_sweep_table(input_path)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
     orbits = record_orbits(
         record,
@@ -97,8 +108,12 @@ def orbits_command(
         correct_tilt=not no_tilt,
         source=str(input_path),
     )
-    for warning in orbits.settings.get("warnings", []):
-        click.echo(f"Warning: {warning}", err=True)
+    check_clear_one_times(orbits, str(input_path))
+    warnings = [
+        *orbits.settings.get("warnings", []),
+        *orbit_checks(orbits, record, speed_given=speed is not None),
+    ]
+    emit_warnings(warnings)
     if plot_path is not None:
         from bench.plots.orbits import plot_orbits
 
@@ -106,12 +121,43 @@ def orbits_command(
     if csv_path is not None:
         _write_csv(orbits, csv_path, overwrite=overwrite)
     if as_json:
-        echo_json({**orbits.to_dict(), "input": str(input_path), "plot": plot_path, "csv": csv_path})
+        document = {**orbits.to_dict(), "input": str(input_path), "plot": plot_path, "csv": csv_path}
+        echo_json({**document, "warnings": warnings})
         return
     _print(orbits, record, input_path)
     for label, path in (("plot", plot_path), ("csv", csv_path)):
         if path is not None:
             echo(f"wrote {path} ({label})")
+
+
+def _refuse_sweep_table(path: str) -> None:
+    """Say what a ``bench sweep`` output is, rather than calling it a damaged record."""
+    from bench.errors import InputFormatError
+
+    target = Path(path)
+    suffix = target.suffix.lower()
+    try:
+        if suffix in (".h5", ".hdf5"):
+            import h5py
+
+            with h5py.File(target, "r") as f:
+                is_sweep = "sweep" in f
+        elif suffix == ".parquet":
+            is_sweep = True
+        elif suffix == ".csv":
+            with target.open(encoding="utf-8", errors="replace") as fh:
+                header = fh.readline()
+            is_sweep = header.startswith("point,") and "radius_A_m" in header
+        else:
+            return
+    except OSError:
+        return  # open_input says what is wrong with the file
+    if is_sweep:
+        raise InputFormatError(
+            f"{path}: this is a parameter-sweep table written by `bench sweep`, not a record of "
+            "accelerations; read it with bench.sweep.read_sweep (or pandas), and give bench orbits a "
+            "record (`bench record`) or a lab export"
+        )
 
 
 def _write_csv(orbits: Any, path: str, *, overwrite: bool) -> None:
@@ -145,7 +191,7 @@ def _print(orbits: Any, record: Any, input_path: str) -> None:
         f"{record.duration:.3f} s at {record.sample_rate:g} Hz)"
     )
     how = "given" if sp["method"] == "given" else f"estimated, FFT peak {sp['fft_peak_hz']:.4f} Hz"
-    echo(f"speed       {orbits.speed_hz:.4f} Hz ({how})")
+    result_line(f"speed       {orbits.speed_hz:.4f} Hz ({how})")
     echo(
         f"processing  {st['method']} route, high-pass {st['highpass_hz']:.2f} Hz "
         f"(order {st['highpass_order']}, zero phase), kept {orbits.time[0]:.3f} to {orbits.time[-1]:.3f} s"
@@ -192,12 +238,12 @@ def _print(orbits: Any, record: Any, input_path: str) -> None:
                 f"{d['phase_deg']:.2f}",
             ]
         )
-    echo()
+    result_line()
     for line in format_table(headers, rows, align="lrrrrrlrrrr"):
-        echo(line)
+        result_line(line)
     if orbits.whirl_mode is not None:
         node = "" if orbits.node_height is None else f", node at z = {orbits.node_height:.3f} m"
-        echo(
+        result_line(
             f"\nwhirl mode: {orbits.whirl_mode}; top/bottom forward 1X ratio {orbits.ratio:.3f}, "
             f"phase {orbits.phase_difference_deg:+.1f} deg{node}"
         )

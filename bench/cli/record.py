@@ -6,7 +6,7 @@ from typing import Any, get_args
 
 import click
 
-from bench.cli.helpers import echo, echo_json, format_table, load_params
+from bench.cli.helpers import echo, echo_json, emit_warnings, format_table, load_params, result_line
 from bench.cli.options import (
     Quantity,
     case_option,
@@ -17,9 +17,13 @@ from bench.cli.options import (
     set_option,
     unbalance_option,
     verbosity_option,
+    yield_option,
 )
 from bench.daq.usb6009 import MuxMode
 from bench.errors import ParameterError, UnitError
+
+#: fewer revolutions than this in a record and its 1X cannot be told from the noise [-]
+MIN_RECORD_REVOLUTIONS = 5
 
 
 def _range(text: str) -> float | None:
@@ -125,6 +129,7 @@ def _range(text: str) -> float | None:
     show_default=True,
     help="Sensor radius on the tank wall.",
 )
+@yield_option("Yield strength of the absorber rods, for the warning when they yield.")
 @overwrite_option
 @json_option
 @verbosity_option
@@ -149,6 +154,7 @@ def record_command(
     gain_tolerance: float,
     phase_tolerance: float,
     radius: float,
+    yield_strength: float,
     overwrite: bool,
     as_json: bool,
 ) -> None:
@@ -186,17 +192,17 @@ def record_command(
     )
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
-    for warning in rec.warnings:
-        click.echo(f"Warning: {warning}", err=True)
+    warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength)]
+    emit_warnings(warnings)
     if as_json:
-        echo_json({"path": str(target), **rec.describe()})
+        echo_json({"path": str(target), **rec.describe(), "warnings": warnings})
         return
     daq = rec.metadata["daq"]
-    echo(f"wrote {target}")
+    result_line(f"wrote {target}")
     what = f"case {params.name}, unbalance {params.m_D * 1e3:g} g, spin {params.spin_hz:g} Hz"
-    echo(f"{what}, {formulation} formulation")
+    result_line(f"{what}, {formulation} formulation")
     shape = f"{rec.n_samples} samples x {len(rec.channels)} channels at {rec.sample_rate:g} Hz"
-    echo(f"{shape} ({rec.duration:g} s), range +-{daq['range_v']:g} V, seed {seed}")
+    result_line(f"{shape} ({rec.duration:g} s), range +-{daq['range_v']:g} V, seed {seed}")
     rows = [
         [
             ch.name,
@@ -208,5 +214,31 @@ def record_command(
         for i, ch in enumerate(rec.channels)
     ]
     for line in format_table(["channel", "rms [m/s^2]", "peak [m/s^2]", "delay [us]", "clipped"], rows):
-        echo(line)
+        result_line(line)
     echo(f"steady state: {rec.metadata['solver']['message']}", level=1)
+
+
+def _run_warnings(rec: Any, params: Any, yield_strength: float) -> list[str]:
+    """Rods above yield in the recorded steady state (as ``bench response`` says), and too few turns."""
+    import numpy as np
+
+    from bench.model.absorber import rod_stress
+
+    warnings = []
+    revolutions = rec.duration * params.spin_hz
+    if revolutions < MIN_RECORD_REVOLUTIONS:
+        warnings.append(
+            f"the record holds {revolutions:.2f} revolutions ({rec.duration:g} s at {params.spin_hz:g} Hz), "
+            f"fewer than {MIN_RECORD_REVOLUTIONS}: its 1X cannot be told from the noise; record longer "
+            "(--duration) or spin faster (--spin)"
+        )
+    if params.absorber and rec.truth is not None:
+        deflection = float(np.nanmax(np.hypot(*rec.truth.absorber_displacement.T)))
+        stress = rod_stress(params, deflection, yield_strength=yield_strength)
+        if stress.yields:
+            warnings.append(
+                f"rod stress {stress.stress / 1e6:,.0f} MPa is above the {yield_strength / 1e6:,.0f} MPa "
+                f"yield ({1e3 * params.rod_length:g} mm rods, ring deflection {1e3 * deflection:.2f} mm): "
+                "the rods of this absorber would yield (bench response gives the linear estimate)"
+            )
+    return warnings

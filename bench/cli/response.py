@@ -6,7 +6,16 @@ import click
 import numpy as np
 
 from bench.cases import Params, with_unbalance
-from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
+from bench.cli.helpers import (
+    check_plot_path,
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    load_params,
+    result_line,
+    save_figure,
+)
 from bench.cli.options import (
     Quantity,
     Range,
@@ -90,6 +99,8 @@ def response_command(
         from bench.plots import plot_unbalance_response
 
         save_figure(plot_unbalance_response(response), plot_path, overwrite=overwrite)
+    warnings = _warnings(op, check)
+    emit_warnings(warnings)
     if as_json:
         document: dict[str, Any] = {
             "case": params.name,
@@ -106,6 +117,7 @@ def response_command(
             "nonlinear": None if check is None else check.to_dict(),
             "params": params.to_dict(),
             "plot": plot_path,
+            "warnings": warnings,
         }
         echo_json(document)
         return
@@ -116,6 +128,22 @@ def response_command(
         _print_nonlinear(check)
     if plot_path is not None:
         echo(f"\nwrote {plot_path}")
+
+
+def _warnings(op: OperatingPoint, check: NonlinearCheck | None) -> list[str]:
+    """Rods above yield at the operating point (linear, and nonlinear when solved)."""
+    warnings = []
+    for how, stress in (
+        ("linear", op.rod_stress),
+        ("nonlinear", None if check is None else check.rod_stress),
+    ):
+        if stress is not None and stress.yields:
+            warnings.append(
+                f"rod stress ({how}) {stress.stress / 1e6:,.0f} MPa is above the "
+                f"{stress.yield_strength / 1e6:,.0f} MPa yield ({1e3 * stress.rod_length:g} mm rods): "
+                "the rods of this absorber would yield"
+            )
+    return warnings
 
 
 def _omega_a(params: Params) -> float | None:
@@ -158,15 +186,15 @@ def _print_landmarks(params: Params, marks: Landmarks, critical: list[float]) ->
         if omega_a is not None:
             row.append(f"{f / omega_a:.3f}")
         rows.append(row)
-    echo()
+    result_line()
     for line in format_table(headers, rows) if rows else ["landmarks: none in the sweep"]:
-        echo(line)
+        result_line(line)
 
 
 def _print_operating_point(op: OperatingPoint) -> None:
     ratio = "" if op.frequency_ratio is None else f", phi'/omega_a = {op.frequency_ratio:.3f}"
-    echo()
-    echo(f"operating point: spin {op.spin_hz:g} Hz{ratio}")
+    result_line()
+    result_line(f"operating point: spin {op.spin_hz:g} Hz{ratio}")
     headers = ["point", "response [mm/(kg m)]", "orbit radius [mm]", "phase [deg]", "whirl"]
     rows = [
         [
@@ -179,13 +207,13 @@ def _print_operating_point(op: OperatingPoint) -> None:
         for name, o in op.orbits.items()
     ]
     for line in format_table(headers, rows, align="lrrrl"):
-        echo(line)
+        result_line(line)
     a, b = op.orbits["A"].radius, op.orbits["B"].radius
-    echo(f"whirl mode: {op.mode}; top/bottom orbit ratio |B|/|A| = {b / a:.3f}")
+    result_line(f"whirl mode: {op.mode}; top/bottom orbit ratio |B|/|A| = {b / a:.3f}")
     stress = op.rod_stress
     if stress is not None:
         verdict = "YIELDS" if stress.yields else "PASS"
-        echo(
+        result_line(
             f"rod stress: {stress.stress / 1e6:.1f} MPa vs yield {stress.yield_strength / 1e6:.0f} MPa "
             f"({1e3 * stress.rod_length:g} mm rods, ring deflection {1e3 * stress.deflection:.3f} mm): "
             f"{verdict}, safety factor {stress.safety_factor:.2f}"
@@ -193,8 +221,8 @@ def _print_operating_point(op: OperatingPoint) -> None:
 
 
 def _print_nonlinear(check: NonlinearCheck) -> None:
-    echo()
-    echo(f"nonlinear periodic steady state: {check.steady.message}")
+    result_line()
+    result_line(f"nonlinear periodic steady state: {check.steady.message}")
     diff = check.relative_difference()
     rows = [
         [
@@ -206,11 +234,11 @@ def _print_nonlinear(check: NonlinearCheck) -> None:
         for p, lin in check.linear_radius.items()
     ]
     for line in format_table(["point", "linear [mm]", "nonlinear 1X [mm]", "difference"], rows):
-        echo(line)
+        result_line(line)
     if check.rod_stress is not None:
         s = check.rod_stress
         verdict = "YIELDS" if s.yields else "PASS"
-        echo(
+        result_line(
             f"rod stress (nonlinear): {s.stress / 1e6:.1f} MPa: {verdict}, "
             f"safety factor {s.safety_factor:.2f}"
         )

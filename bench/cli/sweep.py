@@ -8,8 +8,8 @@ from typing import Any
 
 import click
 
-from bench.cases import load_case
-from bench.cli.helpers import echo, echo_json, format_table, load_params
+from bench.cases import UNITS, load_case
+from bench.cli.helpers import echo, echo_json, emit_warnings, format_table, load_params, result_line
 from bench.cli.options import (
     Quantity,
     case_option,
@@ -24,7 +24,16 @@ from bench.cli.options import (
     yield_option,
 )
 from bench.model.eom import Formulation
-from bench.sweep import DEFAULT_CHUNK, OUTPUT_SUFFIXES, SweepSpec, best_rows, parse_vary, run_sweep
+from bench.sweep import (
+    DEFAULT_CHUNK,
+    OUTPUT_SUFFIXES,
+    SweepSpec,
+    axis_column,
+    best_rows,
+    edge_axes,
+    parse_vary,
+    run_sweep,
+)
 
 #: rows of each best-points table
 BEST_ROWS = 3
@@ -59,10 +68,16 @@ BEST_ROWS = 3
     "--workers",
     type=click.IntRange(min=0),
     default=None,
-    help="Dask LocalCluster of N worker processes; 0: in-process [default: one per core when Dask is "
-    "installed and there is more than one chunk].",
+    help="Dask LocalCluster of N worker processes; 0: in-process [default: in-process for small grids; "
+    "one worker per core from 50,000 linear or 10,000 nonlinear points, where a cluster pays for its "
+    "start, when Dask is installed].",
 )
 @click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Run on an existing Dask cluster.")
+@click.option(
+    "--include-infeasible",
+    is_flag=True,
+    help="Rank points whose rod stress is above yield too (marked YIELDS); by default they are excluded.",
+)
 @click.option(
     "--chunk-size",
     type=click.IntRange(min=1),
@@ -87,6 +102,7 @@ def sweep_command(
     workers: int | None,
     scheduler: str | None,
     chunk_size: int | None,
+    include_infeasible: bool,
     yield_strength: float,
     reference: str,
     formulation: Formulation,
@@ -141,8 +157,13 @@ def sweep_command(
             click.echo(f"\nInterrupted: {kept}", err=True)
             sys.exit(130)
     elapsed = time.perf_counter() - started
+    best = best_rows(result.table, BEST_ROWS, feasible_only=not include_infeasible)
+    warnings = _warnings(result.table, best, spec)
+    emit_warnings(warnings)
     if as_json:
-        echo_json({**result.to_dict(rows=output is None), "elapsed_s": elapsed})
+        document = {**result.to_dict(rows=output is None), "elapsed_s": elapsed}
+        document["best"] = {name: rows.to_dict(orient="records") for name, rows in best.items()}
+        echo_json({**document, "warnings": warnings})
         return
     echo(f"case         {params.name}: {params.description}")
     shape = " x ".join(f"{key} ({len(values)})" for key, values in spec.axes)
@@ -152,29 +173,69 @@ def sweep_command(
     resumed = f", {result.resumed} resumed from parts" if result.resumed else ""
     rate = result.computed / elapsed if elapsed > 0 else float("inf")
     echo(f"points       {result.computed} computed in {elapsed:.2f} s ({rate:,.0f} points/s){resumed}")
-    bad = int((result.table["status"] != "ok").sum())
+    table = result.table
+    bad = int((table["status"] != "ok").sum())
     if bad:
         echo(f"             {bad} point(s) without a steady state (status column)")
-    for name, rows in best_rows(result.table, BEST_ROWS).items():
-        echo()
-        echo(f"best for {'the top plane (B)' if name == 'top' else 'both planes'}:")
-        for line in _rows_table(rows, spec.keys):
-            echo(line)
+    infeasible = int(((table["status"] == "ok") & ~table["feasible"].astype(bool)).sum())
+    if infeasible:
+        how = "ranked too, marked YIELDS" if include_infeasible else "excluded from the best points"
+        echo(
+            f"             {infeasible} point(s) with the rod stress above the "
+            f"{spec.yield_strength / 1e6:.0f} MPa yield ({how})"
+        )
+    for name, rows in best.items():
+        result_line()
+        result_line(f"best for {'the top plane (B)' if name == 'top' else 'both planes'}:")
+        for line in _rows_table(rows, spec) if len(rows) else ["  no feasible point"]:
+            result_line(line)
     if result.output is not None:
         echo(f"\nwrote {result.output}")
 
 
-def _rows_table(rows: Any, keys: tuple[str, ...]) -> list[str]:
-    headers = [*keys, "A [mm]", "B [mm]", "ring [mm]", "red. A", "red. B", "stress [MPa]"]
+def _warnings(table: Any, best: dict[str, Any], spec: SweepSpec) -> list[str]:
+    """Best points on the grid's edge (widen the range) and a grid without a feasible point."""
+    warnings = []
+    for name, rows in best.items():
+        if not len(rows):
+            warnings.append(
+                f"no point of the grid keeps the rod stress below the {spec.yield_strength / 1e6:.0f} MPa "
+                "yield; widen the range toward shorter, thicker or more rods"
+            )
+            continue
+        edges = edge_axes(spec, int(rows.iloc[0]["point"]))
+        if edges:
+            where = ", ".join(f"{key} = {rows.iloc[0][axis_column(key)]:.6g}" for key in edges)
+            plane = "the top plane (B)" if name == "top" else "both planes"
+            warnings.append(
+                f"the best point for {plane} lies on the edge of the grid ({where}): the optimum may be "
+                f"outside it; widen the range of {', '.join(edges)}"
+            )
+    return warnings
+
+
+def _rows_table(rows: Any, spec: SweepSpec) -> list[str]:
+    keys = spec.keys
+    headers = [
+        *(f"{k} [{UNITS[k]}]" if UNITS[k] != "1" else k for k in keys),
+        "A [mm]",
+        "B [mm]",
+        "ring [mm]",
+        "red. A [%]",
+        "red. B [%]",
+        "stress [MPa]",
+        "rods",
+    ]
     body = [
         [
-            *(f"{r[k]:.6g}" for k in keys),
+            *(f"{r[axis_column(k)]:.6g}" for k in keys),
             f"{1e3 * r['radius_A_m']:.3f}",
             f"{1e3 * r['radius_B_m']:.3f}",
             f"{1e3 * r['radius_absorber_m']:.3f}",
-            f"{100 * r['reduction_A']:.1f} %",
-            f"{100 * r['reduction_B']:.1f} %",
+            f"{r['reduction_A_pct']:.1f}",
+            f"{r['reduction_B_pct']:.1f}",
             f"{r['rod_stress_pa'] / 1e6:.0f}",
+            "ok" if r["feasible"] else "YIELDS",
         ]
         for _, r in rows.iterrows()
     ]

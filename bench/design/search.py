@@ -65,14 +65,14 @@ class DesignMetrics:
     rod_stress: float
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-safe dict (radii in mm, stress in Pa)."""
+        """JSON-safe dict (radii in mm, stress in Pa, reductions in percent as everywhere in files)."""
         return {
             "method": self.method,
             "radius_A_mm": 1e3 * self.radius_A,
             "radius_B_mm": 1e3 * self.radius_B,
             "radius_absorber_mm": 1e3 * self.radius_absorber,
-            "reduction_A": self.reduction_A,
-            "reduction_B": self.reduction_B,
+            "reduction_A_pct": 100.0 * self.reduction_A,
+            "reduction_B_pct": 100.0 * self.reduction_B,
             "rod_stress_pa": self.rod_stress,
         }
 
@@ -117,6 +117,9 @@ class Design:
     n_candidates: int
     n_feasible: int
     curve: DesignCurve = field(repr=False)
+    #: the design variables (of three or more values) whose chosen value is the first or last searched:
+    #: the optimum may lie outside the space, widen their ranges
+    edges: tuple[str, ...] = ()
 
     @property
     def omega_a_hz(self) -> float:
@@ -184,6 +187,7 @@ class Design:
             "resonance_margin": self.resonance_margin,
             "n_candidates": self.n_candidates,
             "n_feasible": self.n_feasible,
+            "edges": list(self.edges),
             "params": p.to_dict(),
         }
 
@@ -294,6 +298,10 @@ def design_absorber(
             raise SimulationError(f"nonlinear confirmation of the chosen design: {check.status[0]}")
         nonlinear = _metrics(check, 0)
     grid = np.unravel_index(best, space.shape)
+    names = ("rod_length", "rod_diameter", "n_rods", "m_a", "d_a")
+    edges = tuple(
+        name for name, i, n in zip(names, grid, space.shape, strict=True) if n >= 3 and i in (0, n - 1)
+    )
     along = np.ravel_multi_index(
         (np.arange(space.shape[0]), *(np.full(space.shape[0], g) for g in grid[1:])), space.shape
     )
@@ -321,4 +329,5 @@ def design_absorber(
         n_candidates=len(points),
         n_feasible=int(feasible.sum()),
         curve=curve,
+        edges=edges,
     )

@@ -78,7 +78,10 @@ def panels(
 
 
 def finish_orbit_axes(axes: Sequence[Axes], limit: float) -> None:
-    """Orbit panels: x/y in mm, grid, legend, the same limits ``+-1.15 limit`` [mm] and equal aspect.
+    """Orbit panels: x/y in mm, grid, the same limits ``+-1.15 limit`` [mm], equal aspect, one legend.
+
+    The legend (the last panel's entries, the same in every panel) stands outside the panels, at the right
+    of the last one, so that it covers no orbit (and the layout keeps every label on the canvas).
 
     Parameters
     ----------
@@ -91,7 +94,8 @@ def finish_orbit_axes(axes: Sequence[Axes], limit: float) -> None:
         ax.set_xlabel("x [mm]")
         ax.set_ylabel("y [mm]")
         ax.grid(True, alpha=0.4)
-        ax.legend(loc="upper right", fontsize="small")
         ax.set_xlim(-1.15 * limit, 1.15 * limit)
         ax.set_ylim(-1.15 * limit, 1.15 * limit)
         ax.set_aspect("equal", adjustable="box")
+    if axes:
+        axes[-1].legend(loc="center left", bbox_to_anchor=(1.03, 0.5), fontsize="small", frameon=False)

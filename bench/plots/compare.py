@@ -30,7 +30,8 @@ def plot_comparison(
     revolutions: float = 3.0,
     title: str | None = None,
 ) -> Figure:
-    """Per plane, the baseline and candidate orbits overlaid: 1X ellipses thick, direct orbits thin.
+    """Per plane, the baseline and candidate orbits overlaid: 1X ellipses thick and light, direct orbits
+    thin and dashed over them (on clean records the two coincide), the 1X semi-majors in the title.
 
     Parameters
     ----------
@@ -46,7 +47,7 @@ def plot_comparison(
         Figure title.
     """
     planes = [p for p in ("bottom", "top") if p in baseline.planes and p in candidate.planes]
-    fig, axes = panels(axes, len(planes), (5.0 * len(planes), 5.2))
+    fig, axes = panels(axes, len(planes), (5.0 * len(planes) + 2.2, 5.2))
     limit = 0.0
     for ax, plane in zip(axes, planes, strict=True):
         for orbits, label, color in ((baseline, labels[0], "C3"), (candidate, labels[1], "C0")):
@@ -55,12 +56,18 @@ def plot_comparison(
             direct = 1e3 * orbit.direct[: max(n, 2)]
             direct = direct - direct.mean(axis=0)
             path = 1e3 * orbit.ellipse.path()
-            ax.plot(direct[:, 0], direct[:, 1], color=color, linewidth=0.6, alpha=0.5)
-            ax.plot(path[:, 0], path[:, 1], color=color, linewidth=2.0,
-                    label=f"{label}: {1e3 * orbit.semi_major:.2f} mm")  # fmt: skip
+            ax.plot(
+                path[:, 0], path[:, 1], color=color, linewidth=2.4, alpha=0.45, label=f"{label}: 1X ellipse"
+            )
+            ax.plot(direct[:, 0], direct[:, 1], color=color, linewidth=0.9, linestyle="--",
+                    label=f"{label}: direct orbit")  # fmt: skip
             limit = max(limit, float(np.max(np.abs(path))), float(np.max(np.abs(direct))))
-        red = 100.0 * (1.0 - candidate.planes[plane].semi_major / baseline.planes[plane].semi_major)
-        ax.set_title(f"{PLANE_TITLES.get(plane, plane)}: reduction {red:.0f} %", fontsize="medium")
+        b, c = baseline.planes[plane].semi_major, candidate.planes[plane].semi_major
+        red = 100.0 * (1.0 - c / b)
+        ax.set_title(
+            f"{PLANE_TITLES.get(plane, plane)}\n1X {1e3 * b:.2f} -> {1e3 * c:.2f} mm, reduction {red:.0f} %",
+            fontsize="medium",
+        )
     finish_orbit_axes(axes, limit)
     if title is not None:
         fig.suptitle(title)

@@ -84,7 +84,7 @@ def plot_orbits(
     records): dashed. Orbits in mm, equal aspect, the same limits in both panels.
     """
     planes = list(orbits.planes)
-    fig, axes = panels(axes, len(planes), (5.0 * len(planes), 5.2))
+    fig, axes = panels(axes, len(planes), (5.0 * len(planes) + 2.2, 5.2))
     span = _span(orbits, revolutions)
     limit = 0.0
     for ax, plane in zip(axes, planes, strict=True):
@@ -153,7 +153,7 @@ def plot_paper_orbits(
     markers_per_revolution : int
         Measured points drawn over the revolution [-].
     """
-    fig, axes = panels(axes, len(runs), (5.2 * len(runs), 5.4))
+    fig, axes = panels(axes, len(runs), (5.2 * len(runs) + 2.2, 5.4))
     style = {"bottom": ("C0", "-", "o", "point A"), "top": ("C3", "--", "s", "point B")}
     limit = 0.0
     for ax, (label, orbits) in zip(axes, runs.items(), strict=True):

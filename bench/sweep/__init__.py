@@ -25,20 +25,23 @@ References
 Campos & Nicoletti (2014), sections 7-9, DOI 10.1007/s40430-014-0161-1.
 """
 
-from bench.sweep.grid import COLUMNS, SweepSpec, default_spec, evaluate_chunk, parse_vary
-from bench.sweep.run import DEFAULT_CHUNK, SweepResult, dask_available, run_sweep
+from bench.sweep.grid import COLUMNS, SweepSpec, axis_column, default_spec, evaluate_chunk, parse_vary
+from bench.sweep.run import DASK_MIN_POINTS, DEFAULT_CHUNK, SweepResult, dask_available, run_sweep
 from bench.sweep.run import Progress as Progress
-from bench.sweep.store import OUTPUT_SUFFIXES, best_rows, read_sweep
+from bench.sweep.store import OUTPUT_SUFFIXES, best_rows, edge_axes, read_sweep
 
 __all__ = [
     "COLUMNS",
+    "DASK_MIN_POINTS",
     "DEFAULT_CHUNK",
     "OUTPUT_SUFFIXES",
     "SweepResult",
     "SweepSpec",
+    "axis_column",
     "best_rows",
     "dask_available",
     "default_spec",
+    "edge_axes",
     "evaluate_chunk",
     "parse_vary",
     "read_sweep",

@@ -21,28 +21,65 @@ from typing import Any, Final
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.cases import KINDS, PARAMETER_KEYS, Params, load_case
-from bench.design import evaluate, parse_values
+from bench.cases import KINDS, PARAMETER_KEYS, UNITS, Params, did_you_mean, load_case
+from bench.design import STATUS_OK, evaluate, parse_values
 from bench.errors import BenchError, ParameterError
 from bench.model.absorber import DEFAULT_YIELD
 from bench.model.eom import Formulation, check_formulation
 
-__all__ = ["COLUMNS", "SweepSpec", "default_spec", "evaluate_chunk", "parse_vary"]
+__all__ = ["COLUMNS", "SweepSpec", "axis_column", "default_spec", "evaluate_chunk", "parse_vary"]
 
-#: result columns after the varied keys, in order
+#: result columns after the varied keys, in order; every name ends in its unit (``_pct``: percent)
 COLUMNS: Final = (
-    "k_a",
-    "rod_length",
+    "k_a_n_per_m",
+    "rod_length_m",
     "omega_a_hz",
     "radius_A_m",
     "radius_B_m",
     "radius_absorber_m",
     "rod_stress_pa",
     "safety_factor",
-    "reduction_A",
-    "reduction_B",
+    "reduction_A_pct",
+    "reduction_B_pct",
+    "feasible",
     "status",
 )
+
+#: SI unit of a parameter key -> the suffix of its column name
+_UNIT_SUFFIX: Final = {
+    "kg": "kg",
+    "m": "m",
+    "Hz": "hz",
+    "Pa": "pa",
+    "N/m": "n_per_m",
+    "N s/m": "ns_per_m",
+    "kg m^2": "kg_m2",
+    "N m/rad": "nm_per_rad",
+    "N m s/rad": "nms_per_rad",
+    "1": "",
+}
+
+
+def axis_column(key: str) -> str:
+    """The column name of a varied key: the key with its SI unit (``d_a`` -> ``d_a_ns_per_m``).
+
+    Parameters
+    ----------
+    key : str
+        A parameter key (:data:`bench.cases.PARAMETER_KEYS`).
+
+    Returns
+    -------
+    str
+        ``KEY_UNIT``; a key that already ends in its unit (``spin_hz``) or is a count (``n_rods``) as is.
+
+    Examples
+    --------
+    >>> axis_column("d_a"), axis_column("rod_length"), axis_column("spin_hz"), axis_column("n_rods")
+    ('d_a_ns_per_m', 'rod_length_m', 'spin_hz', 'n_rods')
+    """
+    suffix = _UNIT_SUFFIX[UNITS[key]]
+    return key if not suffix or key.endswith(f"_{suffix}") else f"{key}_{suffix}"
 
 
 def parse_vary(text: str, *, count: int = 11) -> tuple[str, tuple[float, ...]]:
@@ -84,7 +121,8 @@ def parse_vary(text: str, *, count: int = 11) -> tuple[str, tuple[float, ...]]:
         )
     if key not in PARAMETER_KEYS:
         raise ParameterError(
-            f"bad --vary {text!r}: unknown key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}"
+            f"bad --vary {text!r}: unknown key {key!r}{did_you_mean(key, PARAMETER_KEYS)}; "
+            f"allowed keys: {', '.join(PARAMETER_KEYS)}"
         )
     try:
         values = parse_values(raw, KINDS[key], count=count, integer=key == "n_rods")
@@ -116,7 +154,10 @@ class SweepSpec:
         keys = [key for key, _ in self.axes]
         for key, values in self.axes:
             if key not in PARAMETER_KEYS:
-                raise ParameterError(f"unknown sweep key {key!r}; allowed keys: {', '.join(PARAMETER_KEYS)}")
+                raise ParameterError(
+                    f"unknown sweep key {key!r}{did_you_mean(key, PARAMETER_KEYS)}; "
+                    f"allowed keys: {', '.join(PARAMETER_KEYS)}"
+                )
             if not values:
                 raise ParameterError(f"sweep axis {key!r} has no values")
         if len(set(keys)) != len(keys):
@@ -175,7 +216,8 @@ def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray]
     Returns
     -------
     dict of str to numpy.ndarray
-        ``point`` (grid index), the varied keys, then :data:`COLUMNS`; arrays of shape (stop - start,).
+        ``point`` (grid index), the varied keys (:func:`axis_column`), then :data:`COLUMNS`; arrays of
+        shape (stop - start,). ``feasible``: status ok and the rod stress at or below the yield strength.
     """
     index = np.arange(start, stop)
     points = [spec.point(int(i)) for i in index]
@@ -183,14 +225,19 @@ def evaluate_chunk(spec: SweepSpec, start: int, stop: int) -> dict[str, NDArray]
     metrics = e.columns()
     columns: dict[str, NDArray] = {"point": index}
     for key in spec.keys:
-        columns[key] = np.array([float(getattr(p, key)) for p in points])
+        columns[axis_column(key)] = np.array([float(getattr(p, key)) for p in points])
     k_a = np.array([np.nan if p.k_a is None else p.k_a for p in points])
     m_a = np.array([np.nan if p.m_a is None else p.m_a for p in points])
-    columns["k_a"] = k_a
-    columns["rod_length"] = np.array([p.rod_length for p in points])
+    columns["k_a_n_per_m"] = k_a
+    columns["rod_length_m"] = np.array([p.rod_length for p in points])
+    stress = metrics["rod_stress_pa"]
     with np.errstate(divide="ignore", invalid="ignore"):
         columns["omega_a_hz"] = np.sqrt(k_a / m_a) / (2.0 * np.pi)  # absorber_frequency_hz, NaN if locked
-        columns["safety_factor"] = spec.yield_strength / metrics["rod_stress_pa"]
+        columns["safety_factor"] = spec.yield_strength / stress
+    for plane in ("A", "B"):
+        columns[f"reduction_{plane}_pct"] = 100.0 * metrics[f"reduction_{plane}"]
+    # a locked absorber has no rods (NaN stress): feasible when its steady state is
+    columns["feasible"] = (metrics["status"] == STATUS_OK) & ~(stress > spec.yield_strength)
     for name in COLUMNS:
         if name not in columns:
             columns[name] = metrics[name]

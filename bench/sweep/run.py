@@ -36,10 +36,15 @@ from bench.sweep.store import (
 if TYPE_CHECKING:
     import pandas as pd
 
-__all__ = ["DEFAULT_CHUNK", "SweepResult", "dask_available", "run_sweep"]
+__all__ = ["DASK_MIN_POINTS", "DEFAULT_CHUNK", "SweepResult", "dask_available", "run_sweep"]
 
 #: default points per chunk: linear points are cheap (~50 us), nonlinear ones ~3 ms
 DEFAULT_CHUNK = {"linear": 2000, "nonlinear": 50}
+#: points from which a local Dask cluster pays for its start (~3 s) when the backend is not chosen
+#: (``workers=None``); measured on two shared cores (docs/design.md): linear 40,000 points 3.9 s
+#: in-process against 7.1 s on a two-worker LocalCluster, 60,000 points 6.9 s against 5.5 s; nonlinear
+#: 800 points 2.2 s against 4.1 s, 4,000 points 17 s against 24 s (no crossover yet on loaded cores)
+DASK_MIN_POINTS = {"linear": 50_000, "nonlinear": 10_000}
 
 
 def dask_available() -> bool:
@@ -94,8 +99,10 @@ def _chunks(n_points: int, chunk_size: int) -> list[tuple[int, int, int]]:
     ]
 
 
-def _backend_for(workers: int | None, scheduler: str | None, n_tasks: int) -> tuple[str, int, str]:
-    """``("in-process" | "local" | "remote", n_workers, note)``."""
+def _backend_for(
+    workers: int | None, scheduler: str | None, n_tasks: int, n_points: int = 0, method: str = "linear"
+) -> tuple[str, int, str]:
+    """``("in-process" | "local" | "remote", n_workers, note)``; ``n_points`` still to evaluate."""
     if scheduler is not None or (workers is not None and workers > 0):
         if not dask_available():
             raise BenchError("--workers/--scheduler need dask.distributed: pip install '.[cluster]'")
@@ -106,6 +113,13 @@ def _backend_for(workers: int | None, scheduler: str | None, n_tasks: int) -> tu
         return "in-process", 0, "dask is not installed, running in-process (pip install '.[cluster]')"
     if n_tasks <= 1:
         return "in-process", 0, "the grid fits one chunk, running in-process"
+    if n_points < DASK_MIN_POINTS[method]:
+        return (
+            "in-process",
+            0,
+            f"{n_points} points run faster in-process than on a Dask cluster "
+            f"(from {DASK_MIN_POINTS[method]:,} {method} points; --workers N to force it)",
+        )
     return "local", min(os.cpu_count() or 1, n_tasks), ""
 
 
@@ -133,8 +147,9 @@ def run_sweep(
         Points per task; default :data:`DEFAULT_CHUNK` of the method.
     workers : int or None
         0: in-process (the default). N >= 1: a ``dask.distributed.LocalCluster`` of N single-threaded
-        worker processes. None: a local cluster of one worker per core when Dask is installed and the grid
-        has more than one chunk, else in-process (the result's ``note`` says why).
+        worker processes. None: a local cluster of one worker per core when Dask is installed, the grid
+        has more than one chunk and at least :data:`DASK_MIN_POINTS` points to evaluate (where the
+        cluster pays for its start), else in-process (the result's ``note`` says why).
     scheduler : str, optional
         Address of a running Dask scheduler (``tcp://HOST:PORT``); its workers need bench installed.
     resume : bool
@@ -180,7 +195,9 @@ def run_sweep(
         raise ParameterError("--resume needs the output file (-o) of the interrupted sweep")
     todo = [c for c in chunks if c[0] not in done]
     resumed = sum(len(c["point"]) for c in done.values())
-    kind, n_workers, note = _backend_for(workers, scheduler, len(todo))
+    kind, n_workers, note = _backend_for(
+        workers, scheduler, len(todo), sum(stop - start for _, start, stop in todo), method
+    )
     total = spec.n_points
     count = resumed
     if progress is not None:

@@ -5,7 +5,8 @@ With an output file every finished chunk is written at once, atomically, to
 it when a run is resumed and lists the chunks already done); when all are done they are combined into
 one table (:func:`build_table`, the spec as JSON in ``attrs``) and written to the output (Parquet, HDF5 or
 CSV, by suffix, :data:`OUTPUT_SUFFIXES`) atomically. :func:`read_sweep` reads any of the three back;
-:func:`best_rows` picks the best rows of a table.
+:func:`best_rows` picks the best feasible rows of a table, :func:`edge_axes` says when one lies on the
+grid's edge.
 """
 
 from __future__ import annotations
@@ -26,7 +27,7 @@ from numpy.typing import NDArray
 from bench.design import STATUS_OK
 from bench.errors import BenchError, ParameterError
 from bench.outputs import write_atomic, write_text_atomic
-from bench.sweep.grid import COLUMNS, SweepSpec
+from bench.sweep.grid import COLUMNS, SweepSpec, axis_column
 
 if TYPE_CHECKING:
     import pandas as pd
@@ -35,6 +36,7 @@ __all__ = [
     "OUTPUT_SUFFIXES",
     "best_rows",
     "build_table",
+    "edge_axes",
     "parts_dir",
     "prepare_parts",
     "read_part",
@@ -166,11 +168,12 @@ def build_table(spec: SweepSpec, columns: Sequence[Mapping[str, NDArray]]) -> pd
     Returns
     -------
     pandas.DataFrame
-        One row per point: ``point``, the axes, :data:`bench.sweep.grid.COLUMNS`.
+        One row per point: ``point``, the axes (:func:`~bench.sweep.grid.axis_column`, names ending in
+        their unit), :data:`bench.sweep.grid.COLUMNS`.
     """
     import pandas as pd
 
-    names = ["point", *spec.keys, *COLUMNS]
+    names = list(dict.fromkeys(["point", *(axis_column(k) for k in spec.keys), *COLUMNS]))
     data = {name: np.concatenate([c[name] for c in columns]) for name in names}
     data["status"] = data["status"].astype(str)
     table = pd.DataFrame(data).sort_values("point", kind="stable").reset_index(drop=True)
@@ -266,8 +269,8 @@ def read_sweep(path: str | os.PathLike[str]) -> pd.DataFrame:
     return table
 
 
-def best_rows(table: pd.DataFrame, n: int = 5) -> dict[str, pd.DataFrame]:
-    """The ``n`` best rows for the top plane and for both planes (status ok).
+def best_rows(table: pd.DataFrame, n: int = 5, *, feasible_only: bool = True) -> dict[str, pd.DataFrame]:
+    """The ``n`` best rows for the top plane and for both planes (status ok, rods below yield).
 
     Parameters
     ----------
@@ -275,15 +278,53 @@ def best_rows(table: pd.DataFrame, n: int = 5) -> dict[str, pd.DataFrame]:
         A sweep table (:func:`read_sweep`).
     n : int
         Rows per ranking [-].
+    feasible_only : bool
+        Rank only the feasible rows (``feasible``: rod stress at or below the yield strength); False ranks
+        every row with a steady state, above-yield ones included.
 
     Returns
     -------
     dict of str to pandas.DataFrame
         ``"top"``: by the top plane's reduction; ``"both"``: by the smaller of the two planes' reductions.
     """
-    ok = table[table["status"] == STATUS_OK]
-    both = np.minimum(ok["reduction_A"], ok["reduction_B"])
+    keep = table["status"] == STATUS_OK
+    if feasible_only and "feasible" in table:
+        keep &= table["feasible"].astype(bool)
+    ok = table[keep]
+    both = np.minimum(ok["reduction_A_pct"], ok["reduction_B_pct"])
     return {
-        "top": ok.sort_values("reduction_B", ascending=False).head(n),
+        "top": ok.sort_values("reduction_B_pct", ascending=False).head(n),
         "both": ok.loc[both.sort_values(ascending=False).index].head(n),
     }
+
+
+def edge_axes(spec: SweepSpec, point: int) -> list[str]:
+    """The axes on whose first or last value grid point ``point`` lies (axes of three or more values).
+
+    An optimum there may lie outside the grid: widen that axis's range.
+
+    Parameters
+    ----------
+    spec : SweepSpec
+        The sweep.
+    point : int
+        Grid index [-].
+
+    Returns
+    -------
+    list of str
+        The keys of those axes, in grid order (empty for an interior point).
+
+    Examples
+    --------
+    >>> from bench.sweep.grid import default_spec
+    >>> spec = default_spec(k_a=[1e4, 2e4, 3e4], d_a=[10.0, 20.0])
+    >>> edge_axes(spec, 1), edge_axes(spec, 2)
+    (['k_a'], [])
+    """
+    where = np.unravel_index(int(point), spec.shape)
+    return [
+        key
+        for (key, values), i in zip(spec.axes, where, strict=True)
+        if len(values) >= 3 and i in (0, len(values) - 1)
+    ]

@@ -1,6 +1,7 @@
 """``bench import``: default output, summary, JSON contract, overwrite refusal, one-line errors."""
 
 import json
+import os
 from pathlib import Path
 
 import pytest
@@ -11,7 +12,8 @@ ROOT = Path(__file__).resolve().parents[2]
 EXAMPLE = ROOT / "datasets" / "examples" / "washer-4ch.lvm"
 EXAMPLE_CSV = ROOT / "datasets" / "examples" / "washer-4ch-ptbr.csv"
 EXAMPLE_MAP = ROOT / "datasets" / "channel-maps" / "example.toml"
-REALDATA = ROOT.parent / "shared" / "realdata"
+#: the real NI exports: $BENCH_REALDATA, else ../shared/realdata beside the checkout (tests skip without)
+REALDATA = Path(os.environ.get("BENCH_REALDATA") or ROOT.parent / "shared" / "realdata")
 
 
 @pytest.fixture

@@ -18,16 +18,19 @@ def test_json_rows_without_output(bench) -> None:
     assert doc["backend"] == "in-process"
     assert len(doc["rows"]) == 12
     first = doc["rows"][0]
-    assert (first["k_a"], first["d_a"]) == (35000.0, 5.0)
+    assert (first["k_a_n_per_m"], first["d_a_ns_per_m"]) == (35000.0, 5.0)
     for key in (
         "radius_A_m",
         "radius_B_m",
         "radius_absorber_m",
         "rod_stress_pa",
-        "reduction_A",
-        "reduction_B",
+        "reduction_A_pct",
+        "reduction_B_pct",
     ):
         assert isinstance(first[key], float)
+    assert 0 < first["reduction_B_pct"] < 100  # percent, as compare and reproduce write them
+    # the best points sit on the grid's corner (k_a = 35000, d_a = 5): widen the range
+    assert any("edge of the grid" in w and "widen the range of k_a, d_a" in w for w in doc["warnings"])
     assert doc["spec"]["method"] == "linear"
 
 
@@ -71,7 +74,7 @@ def test_nonlinear_sweep(bench) -> None:
     doc = bench.json("sweep", "--case", "tuned", "--vary", "rod_length=90mm:100mm:3", "--nonlinear")
     assert doc["spec"]["method"] == "nonlinear"
     assert [row["status"] for row in doc["rows"]] == ["ok"] * 3
-    assert doc["rows"][1]["rod_length"] == pytest.approx(0.095)
+    assert doc["rows"][1]["rod_length_m"] == pytest.approx(0.095)
 
 
 @pytest.mark.parametrize(
@@ -117,3 +120,39 @@ def test_an_interrupted_sweep_says_how_to_resume(bench, tmp_path, monkeypatch) -
     result = bench("sweep", "--case", "tuned", "--vary", "k_a=30000:60000:4", "-o", str(out))
     assert result.exit_code == 130
     assert f"Interrupted: finished chunks are kept in {out}.parts; rerun with --resume" in result.stderr
+
+
+YIELDING = ("--case", "tuned", "--vary", "rod_length=90mm:110mm:11", "--unbalance", "500g", "--workers", "0")
+
+
+def test_points_above_yield_are_marked_and_not_best(bench) -> None:
+    doc = bench.json("sweep", *YIELDING)
+    rows = doc["rows"]
+    above = [r for r in rows if r["rod_stress_pa"] > 1.5e9]
+    assert above  # 104-110 mm rods yield at 500 g (2,367 MPa at 110 mm)
+    assert all(not r["feasible"] for r in above)
+    assert all(r["feasible"] for r in rows if r["rod_stress_pa"] <= 1.5e9)
+    for ranking in doc["best"].values():
+        assert ranking
+        assert all(r["rod_stress_pa"] <= 1.5e9 for r in ranking)
+    assert doc["best"]["top"][0]["rod_length_m"] == pytest.approx(0.098)
+    assert doc["warnings"] == []  # 98 mm is inside the grid: no "widen the range"
+    text = bench("sweep", *YIELDING)
+    assert text.exit_code == 0, text.stderr
+    assert "YIELDS" not in text.stdout
+    assert "6 point(s) with the rod stress above the 1500 MPa yield (excluded" in text.stdout
+    assert "red. B [%]" in text.stdout and "rod_length [m]" in text.stdout  # units in the headers
+    forced = bench("sweep", *YIELDING, "--include-infeasible")
+    assert "YIELDS" in forced.stdout
+    assert "2367" in forced.stdout  # the 110 mm rods, the best of both planes when yield is ignored
+    assert "edge of the grid (rod_length = 0.11)" in forced.stderr
+
+
+def test_csv_header_carries_units(bench, tmp_path: Path) -> None:
+    out = tmp_path / "grid.csv"
+    assert bench("sweep", *GRID, "-o", str(out), "--workers", "0").exit_code == 0
+    header = out.read_text(encoding="utf-8").splitlines()[0].split(",")
+    assert header[:3] == ["point", "k_a_n_per_m", "d_a_ns_per_m"]
+    unitless = {"point", "safety_factor", "feasible", "status"}
+    suffixes = ("_m", "_hz", "_pa", "_pct", "_n_per_m", "_ns_per_m")
+    assert all(name in unitless or name.endswith(suffixes) for name in header), header

@@ -4,14 +4,16 @@ A plain module, imported by the test modules, not a ``conftest.py``: with ``--do
 conftest files of the same name in folders without ``__init__.py`` already clash (tests/cli, tests/model).
 """
 
+import os
 from collections.abc import Callable
 from pathlib import Path
 
 import pytest
 
 ROOT = Path(__file__).resolve().parents[2]
-#: real NI exports recorded by other labs, never copied into the project (see its README.md)
-REALDATA = ROOT.parent / "shared" / "realdata"
+#: real NI exports recorded by other labs, never copied into the project (see its README.md):
+#: $BENCH_REALDATA, else ../shared/realdata beside the checkout; the tests that need them skip without
+REALDATA = Path(os.environ.get("BENCH_REALDATA") or ROOT.parent / "shared" / "realdata")
 
 
 @pytest.fixture
