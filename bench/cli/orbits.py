@@ -108,7 +108,8 @@ def orbits_command(
         correct_tilt=not no_tilt,
         source=str(input_path),
     )
-    check_clear_one_times(orbits, str(input_path))
+    if speed is None:  # a given speed is checked against the spectral peak below instead
+        check_clear_one_times(orbits, str(input_path), spin_hz=record.spin_hz)
     warnings = [
         *orbits.settings.get("warnings", []),
         *orbit_checks(orbits, record, speed_given=speed is not None),

@@ -200,9 +200,9 @@ def record_command(
     daq = rec.metadata["daq"]
     result_line(f"wrote {target}")
     what = f"case {params.name}, unbalance {params.m_D * 1e3:g} g, spin {params.spin_hz:g} Hz"
-    result_line(f"{what}, {formulation} formulation")
+    echo(f"{what}, {formulation} formulation")
     shape = f"{rec.n_samples} samples x {len(rec.channels)} channels at {rec.sample_rate:g} Hz"
-    result_line(f"{shape} ({rec.duration:g} s), range +-{daq['range_v']:g} V, seed {seed}")
+    echo(f"{shape} ({rec.duration:g} s), range +-{daq['range_v']:g} V, seed {seed}")
     rows = [
         [
             ch.name,

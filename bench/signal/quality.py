@@ -25,10 +25,11 @@ if TYPE_CHECKING:
 
 __all__ = ["CLEAR_1X", "NO_1X", "check_clear_one_times", "one_times_snr", "orbit_checks"]
 
-#: 1X semi-major in standard errors below which the 1X is not clear (warned) [-]
-CLEAR_1X: Final = 10.0
-#: ... and below which there is no 1X at all in any plane (refused) [-]
-NO_1X: Final = 3.0
+#: 1X semi-major in standard errors below which the 1X is not clear (warned) [-]; a 3 s record of the
+#: paper's machine has about 10^5, noise alone a few
+CLEAR_1X: Final = 20.0
+#: ... and below which there is no 1X at all in any plane (refused when the speed was estimated) [-]
+NO_1X: Final = 5.0
 #: relative distance between two speeds that is worth a word [-]
 SPEED_TOLERANCE: Final = 0.01
 #: Smax(pk) may fall below the 1X semi-major by this fraction before it is a high-pass artefact [-]
@@ -55,7 +56,7 @@ def one_times_snr(orbits: Orbits) -> dict[str, float]:
     return out
 
 
-def check_clear_one_times(orbits: Orbits, source: str) -> None:
+def check_clear_one_times(orbits: Orbits, source: str, *, spin_hz: float | None = None) -> None:
     """Refuse orbits without a 1X in any plane (every semi-major within :data:`NO_1X` standard errors).
 
     Parameters
@@ -64,6 +65,8 @@ def check_clear_one_times(orbits: Orbits, source: str) -> None:
         From :func:`~bench.signal.pipeline.record_orbits`.
     source : str
         Name of the input, for the message.
+    spin_hz : float, optional
+        The spin stored in the record [Hz], named in the message when known.
 
     Raises
     ------
@@ -73,8 +76,9 @@ def check_clear_one_times(orbits: Orbits, source: str) -> None:
     snr = one_times_snr(orbits)
     if snr and max(snr.values()) < NO_1X:
         best = max(snr.values())
+        stored = "" if spin_hz is None else f" (the record's spin is {spin_hz:.3g} Hz)"
         raise InputFormatError(
-            f"{source}: no clear 1X: the strongest line, at {orbits.speed_hz:.3f} Hz, has a 1X of "
+            f"{source}: no clear 1X: the strongest line, at {orbits.speed_hz:.3f} Hz{stored}, has a 1X of "
             f"{best:.1f} standard errors (fewer than {NO_1X:g}), which is noise; is the record long enough "
             "for a few revolutions? give --speed if you know the running speed"
         )

@@ -41,7 +41,24 @@ def test_cases_table_has_one_row_per_case(bench) -> None:
     assert "locked" in lines[1]
 
 
-def test_quiet_prints_nothing(bench) -> None:
-    result = bench("cases", "-q")
-    assert result.exit_code == 0
-    assert result.stdout == ""
+def test_quiet_keeps_the_table(bench) -> None:
+    """-q quiets notes and progress, never the result."""
+    assert bench("cases", "-q").stdout == bench("cases").stdout != ""
+
+
+def test_one_line_per_case_says_what_it_is(bench) -> None:
+    rows = {line.split()[0]: line for line in bench("cases").stdout.splitlines()[1:]}
+    assert "Locked absorber" in rows["mistuned"]
+    assert rows["mistuned"].split()[3:5] == ["locked", "-"]  # no rod length for the locked absorber
+    assert "95 mm rods, omega_a 15.1 Hz: slightly mistuned" in rows["tuned"]
+    assert "13 Hz" in rows["tuned-105mm"]
+    assert "collapsed" in rows["tuned-105mm"]
+    for line in rows.values():
+        assert len(line.split("  ")[-1].strip()) < 100  # one short line
+
+
+def test_verbose_adds_detail(bench) -> None:
+    plain, verbose = bench("cases").stdout.splitlines(), bench("cases", "-v").stdout.splitlines()
+    assert "k_a [N/m]" in verbose[0]
+    assert "clamp [N m/rad]" in verbose[0]
+    assert "k_a [N/m]" not in plain[0]

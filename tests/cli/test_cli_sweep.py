@@ -141,7 +141,8 @@ def test_points_above_yield_are_marked_and_not_best(bench) -> None:
     assert text.exit_code == 0, text.stderr
     assert "YIELDS" not in text.stdout
     assert "6 point(s) with the rod stress above the 1500 MPa yield (excluded" in text.stdout
-    assert "red. B [%]" in text.stdout and "rod_length [m]" in text.stdout  # units in the headers
+    assert "red. B [%]" in text.stdout
+    assert "rod_length [m]" in text.stdout
     forced = bench("sweep", *YIELDING, "--include-infeasible")
     assert "YIELDS" in forced.stdout
     assert "2367" in forced.stdout  # the 110 mm rods, the best of both planes when yield is ignored
