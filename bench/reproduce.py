@@ -15,11 +15,11 @@ Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1, sections 7-8.
 from __future__ import annotations
 
 import os
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from dataclasses import dataclass, field
 from importlib.resources.abc import Traversable
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -36,6 +36,9 @@ from bench.records import Record, write_record
 from bench.signal.orbits import Orbits
 from bench.signal.pipeline import record_orbits
 from bench.simulate import DaqConfig, default_output_name, simulate_record
+
+if TYPE_CHECKING:
+    from matplotlib.figure import Figure
 
 #: the two machines of the experiment, and the unbalances tested (section 3)
 CASES = ("mistuned", "tuned")
@@ -94,9 +97,22 @@ def _linear_reductions(mistuned: Params, tuned: Params) -> dict[str, float]:
     }
 
 
+def _response_figure(case: str) -> Any:
+    """Fig. 9 (mistuned: 0.3-30 Hz on a log axis, the 1.36 Hz resonance marked) or Fig. 12 (tuned)."""
+    from bench.plots.response import plot_unbalance_response
+
+    if case == "mistuned":
+        response = unbalance_response(load_case(case), np.geomspace(0.3, 30.0, 2000))
+        title = "Fig. 9: unbalance response of the machine with the mistuned (locked) absorber"
+        return plot_unbalance_response(response, title=title, xscale="log")
+    title = "Fig. 12: unbalance response of the machine with the 95 mm rod absorber"
+    return plot_unbalance_response(unbalance_response(load_case(case)), title=title)
+
+
 def _stress_curves(spin: np.ndarray) -> dict[str, tuple[np.ndarray, np.ndarray]]:
+    """The 105 mm rods' stress at each unbalance (``rod_stress_105mm.png``)."""
     curves = {}
-    for name in ("tuned-105mm", "tuned"):
+    for name in ("tuned-105mm",):
         p = load_case(name)
         r = unbalance_response(p, spin)
         rods = f"{p.rod_length * 1e3:.0f} mm rods"
@@ -407,43 +423,71 @@ def _figures(
     overwrite: bool,
     tick: Callable[[str], None],
 ) -> list[Path]:
+    written = []
+    for key, fig in reproduction_figures(runs, yield_strength):
+        name = FIGURES[key]
+        written.append(write_atomic(out / name, _saver(fig), overwrite=overwrite))
+        tick(f"drew {name}")
+    return written
+
+
+def _saver(fig: Figure) -> Callable[[Path], None]:
+    """Write ``fig`` to a (temporary) path at 150 dpi."""
+    return lambda tmp: fig.savefig(tmp, dpi=150)
+
+
+def reproduction_figures(
+    runs: Mapping[tuple[str, float], Run], yield_strength: float
+) -> Iterator[tuple[str, Figure]]:
+    """The reproduction's figures, one at a time: ``(key of FIGURES, figure)``.
+
+    Parameters
+    ----------
+    runs : mapping of (case, unbalance) to Run
+        The four processed runs (``mistuned``/``tuned`` at 250 g and 500 g).
+    yield_strength : float
+        Rod yield strength drawn in the stress figure [Pa].
+
+    Yields
+    ------
+    (str, matplotlib.figure.Figure)
+        Figs. 8, 9, 11 and 12 (titled as the paper's), the overlay and the 105 mm rods' stress.
+    """
     from matplotlib.figure import Figure
 
     from bench.plots.compare import plot_comparison
     from bench.plots.orbits import plot_paper_orbits
-    from bench.plots.response import plot_unbalance_response
     from bench.plots.stress import plot_rod_stress
 
-    def save(fig: Figure, name: str) -> Path:
-        path = write_atomic(out / name, lambda tmp: fig.savefig(tmp, dpi=150), overwrite=overwrite)
-        tick(f"drew {name}")
-        return path
-
-    written = []
     for key, case, paper_fig in (("fig8", "mistuned", "Fig. 8"), ("fig11", "tuned", "Fig. 11")):
         panels = {
             f"({'ab'[i]}) {m_D * 1e3:.0f} g unbalance": runs[(case, m_D)].orbits
             for i, m_D in enumerate(UNBALANCES_KG)
         }
         machine = "mistuned absorber" if case == "mistuned" else "95 mm rod absorber"
-        fig = plot_paper_orbits(
-            panels, title=f"{paper_fig}: orbits of the machine with the {machine} (13 Hz)"
+        yield (
+            key,
+            plot_paper_orbits(panels, title=f"{paper_fig}: orbits of the machine with the {machine} (13 Hz)"),
         )
-        written.append(save(fig, FIGURES[key]))
-        response_key, response_case = ("fig9", "mistuned") if case == "mistuned" else ("fig12", "tuned")
-        written.append(
-            save(plot_unbalance_response(unbalance_response(load_case(response_case))), FIGURES[response_key])
-        )
-    fig = Figure(figsize=(10.0, 10.0), layout="constrained")
+        yield ("fig9" if case == "mistuned" else "fig12"), _response_figure(case)
+    fig = Figure(figsize=(12.0, 10.0), layout="constrained")
     grid = fig.subplots(2, 2)
     for row, m_D in zip(grid, UNBALANCES_KG, strict=True):
         grams = f"{m_D * 1e3:.0f} g"
         base, cand = runs[("mistuned", m_D)].orbits, runs[("tuned", m_D)].orbits
         plot_comparison(base, cand, labels=(f"mistuned {grams}", f"tuned 95 mm {grams}"), axes=list(row))
-    fig.suptitle("Mistuned (Fig. 8) against the 95 mm absorber (Fig. 11), 1X ellipses and direct orbits")
-    written.append(save(fig, FIGURES["overlay"]))
-    spin = np.linspace(5.0, 25.0, 801)
-    written.append(
-        save(plot_rod_stress(_stress_curves(spin), yield_strength, spin_hz=13.0), FIGURES["stress"])
+    fig.suptitle(
+        "Mistuned (Fig. 8) against the 95 mm absorber (Fig. 11), 250 g (top) and 500 g (bottom):\n"
+        "1X ellipses (thick) and direct orbits (dashed)"
     )
-    return written
+    yield "overlay", fig
+    spin = np.linspace(5.0, 25.0, 801)
+    yield (
+        "stress",
+        plot_rod_stress(
+            _stress_curves(spin),
+            yield_strength,
+            spin_hz=13.0,
+            title="The 105 mm rods (tuned to 13 Hz) against yield: Fig. 10's collapse",
+        ),
+    )

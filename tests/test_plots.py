@@ -51,7 +51,7 @@ def test_response_with_absorber_against_frequency_ratio(tuned_figure) -> None:
     assert ax_amp.get_yscale() == "log"
     legend = ax_amp.get_legend()
     assert legend is not None
-    assert len(legend.get_texts()) == 4  # three points and the operating spin
+    assert len(legend.get_texts()) == 5  # three points, the resonances and the operating spin
     # amplitudes plotted in mm/(kg m), abscissa is spin / omega_a
     omega_a = np.sqrt(45086.8 / 5.0) / (2 * np.pi)
     assert_allclose(lines[0].get_xdata(), SPIN / omega_a)

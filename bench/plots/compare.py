@@ -47,7 +47,7 @@ def plot_comparison(
         Figure title.
     """
     planes = [p for p in ("bottom", "top") if p in baseline.planes and p in candidate.planes]
-    fig, axes = panels(axes, len(planes), (5.0 * len(planes) + 2.2, 5.2))
+    fig, axes = panels(axes, len(planes), (5.0 * len(planes) + 3.2, 5.2))
     limit = 0.0
     for ax, plane in zip(axes, planes, strict=True):
         for orbits, label, color in ((baseline, labels[0], "C3"), (candidate, labels[1], "C0")):

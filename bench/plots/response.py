@@ -13,9 +13,10 @@ Campos & Nicoletti (2014), Figs. 9 and 12, DOI 10.1007/s40430-014-0161-1.
 from __future__ import annotations
 
 from collections.abc import Sequence
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Literal
 
 import numpy as np
+from numpy.typing import NDArray
 
 from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import absorber_values
@@ -36,7 +37,13 @@ _COLORS = {"A": "C0", "B": "C3", "absorber": "C2"}
 
 
 def plot_unbalance_response(
-    response: UnbalanceResponse, *, spin_hz: float | None = None, axes: Sequence[Axes] | None = None
+    response: UnbalanceResponse,
+    *,
+    spin_hz: float | None = None,
+    axes: Sequence[Axes] | None = None,
+    title: str | None = None,
+    xscale: Literal["linear", "log"] = "linear",
+    mark_resonances: bool = True,
 ) -> Figure:
     """Unbalance response per unit unbalance and phase, the paper's Figs. 9 (4 DOF) and 12 (6 DOF).
 
@@ -48,6 +55,14 @@ def plot_unbalance_response(
         Operating spin marked by a dotted vertical line [Hz]; default the case's ``spin_hz``.
     axes : sequence of two matplotlib Axes, optional
         Panels (a) response and (b) phase; default a new figure with two stacked panels.
+    title : str, optional
+        Figure title (e.g. ``"Fig. 9: ..."``); default the case and formulation.
+    xscale : {"linear", "log"}
+        Abscissa scale; ``"log"`` spreads a low resonance (the 1.36 Hz suspension mode of Fig. 9) away
+        from the left edge.
+    mark_resonances : bool
+        Mark each resonance in the sweep (:func:`bench.model.response.landmarks`) by a circle on the
+        largest curve at it, labelled with its spin [Hz].
 
     Returns
     -------
@@ -56,14 +71,15 @@ def plot_unbalance_response(
     Notes
     -----
     With a free absorber the abscissa is the frequency ratio ``phi'/omega_a`` [-], otherwise the spin
-    frequency [Hz]. The response axis is logarithmic: the landmarks span about three decades.
+    frequency [Hz]; one abscissa only (no secondary axis). The response axis is logarithmic: the
+    landmarks span about three decades.
 
     References
     ----------
     Campos & Nicoletti (2014), Figs. 9 and 12, DOI 10.1007/s40430-014-0161-1.
     """
     if axes is None:
-        fig = new_figure((7.5, 7.0))
+        fig = new_figure((10.0, 7.0))
         ax_amp, ax_phase = fig.subplots(2, 1, sharex=True)
     else:
         ax_amp, ax_phase = axes
@@ -87,9 +103,12 @@ def plot_unbalance_response(
         style = {"linestyle": LINESTYLES[point], "color": _COLORS[point], "label": POINT_LABELS[point]}
         ax_amp.plot(x, 1e3 * response.amplitude(point), **style)
         ax_phase.plot(x, response.phase_deg(point), **style)
+    if mark_resonances:
+        _mark_resonances(ax_amp, response, x)
     for ax in (ax_amp, ax_phase):
         ax.axvline(x_spin, color="0.3", linestyle=":", linewidth=1.2, label=spin_label)
         ax.grid(True, which="major", alpha=0.5)
+        ax.set_xscale(xscale)
         ax.set_xlim(float(x[0]), float(x[-1]))
     ax_amp.set_yscale("log")
     top = max(float(np.max(1e3 * response.amplitude(point))) for point in response.points)
@@ -97,14 +116,46 @@ def plot_unbalance_response(
     ax_amp.grid(True, which="minor", alpha=0.2)
     ax_amp.set_ylabel("response per unbalance [mm/(kg m)]")
     ax_amp.set_title("(a) response per unbalance unit", loc="left", fontsize="medium")
-    ax_amp.legend(loc="best", fontsize="small")
+    # beside the panels, not over the curves (they fill the panel from one resonance to the next)
+    ax_amp.legend(loc="upper left", bbox_to_anchor=(1.02, 1.0), fontsize="small", frameon=False)
     ax_phase.set_ylabel("phase [deg]")
     ax_phase.set_xlabel(xlabel)
     ax_phase.set_title("(b) phase of x relative to the unbalance force", loc="left", fontsize="medium")
     lo, hi = ax_phase.get_ylim()
     ax_phase.set_yticks(np.arange(90.0 * np.ceil(lo / 90.0), hi + 1.0, 90.0))
-    fig.suptitle(f"Unbalance response: case {params.name!r} ({response.formulation} formulation)")
+    fig.suptitle(
+        title
+        if title is not None
+        else f"Unbalance response: case {params.name!r} ({response.formulation} formulation)"
+    )
     return fig
+
+
+def _mark_resonances(ax: Axes, response: UnbalanceResponse, x: NDArray) -> None:
+    """A circle at each resonance on the largest response there, labelled with its spin [Hz]."""
+    from bench.model.response import landmarks
+
+    resonances = landmarks(response).resonances_hz
+    for k, f in enumerate(resonances):
+        i = int(np.argmin(np.abs(response.spin_hz - f)))
+        peak = max(float(1e3 * response.amplitude(point)[i]) for point in response.points)
+        ax.plot(
+            [float(x[i])],
+            [peak],
+            linestyle="none",
+            marker="o",
+            markersize=9,
+            markerfacecolor="none",
+            markeredgecolor="k",
+            label="resonance" if k == 0 else "_nolegend_",
+        )
+        ax.annotate(
+            f"{f:.2f} Hz",
+            (float(x[i]), peak),
+            xytext=(6, 6),
+            textcoords="offset points",
+            fontsize="small",
+        )
 
 
 def plot_campbell(campbell: Campbell, *, ax: Axes | None = None, title: str | None = None) -> Figure:
