@@ -83,3 +83,24 @@ def test_paper_values_errors(tmp_path):
     bad.write_text("value = \n", encoding="utf-8")
     with pytest.raises(InputFormatError, match=r"bad\.toml: "):
         load_paper_values(bad)
+
+
+def test_summary_difference_and_percent_agree_in_sign(result):
+    res, _ = result
+    doc = json.loads((res.directory / "summary.json").read_text())
+    signed = [r for r in doc["rows"] if r.get("relative_difference_pct") not in (None, 0.0)]
+    assert any(r["paper"] < 0 for r in signed)  # the -180 deg phase: the case that disagreed
+    for r in signed:
+        assert (r["difference"] > 0) == (r["relative_difference_pct"] > 0), r["key"]
+
+
+def test_summary_sentences_start_upper_case(result):
+    res, _ = result
+    md = (res.directory / "summary.md").read_text()
+    lines = md.splitlines()
+    start = lines.index(next(line for line in lines if line.startswith("| quantity"))) + 2
+    rows = lines[start : lines.index("", start)]  # the paper's numbers: quantity and note read as sentences
+    cells = [c.strip() for row in rows for i, c in enumerate(row.split("|")) if i in (1, 8)]
+    assert all(c[0].isupper() for c in cells if c and c[0].isalpha()), [c for c in cells if c[:1].islower()]
+    paragraphs = [p.strip() for p in md.split("\n\n") if p.strip() and p.strip()[0].isalpha()]
+    assert all(p[0].isupper() for p in paragraphs), [p for p in paragraphs if p[0].islower()]

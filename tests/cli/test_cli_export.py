@@ -111,3 +111,13 @@ def test_export_refuses_existing_output_and_bad_input(bench, workdir: Path, wash
     result = bench("export", str(washer), "--format", "xls")
     assert result.exit_code == 2
     assert "xls" in result.stderr
+
+
+def test_format_from_the_suffix_of_output(bench, workdir: Path, washer: Path) -> None:
+    doc = bench.json("export", str(washer), "-o", "m.lvm")
+    assert doc["format"] == "lvm"
+    assert (workdir / "m.lvm").read_text(encoding="utf-8", errors="replace").startswith("LabVIEW")
+    assert bench.json("export", str(washer), "-o", "m.csv")["format"] == "csv"
+    bench.assert_error(bench("export", str(washer), "-o", "m.txt"), "cannot tell the format", ".lvm")
+    bench.assert_error(bench("export", str(washer)), "--format")
+    bench.assert_error(bench("export", str(washer), "--format", "csv", "-o", "x.lvm"), "says lvm")
