@@ -67,6 +67,7 @@ def campbell_command(
                 **diagram.to_dict(),
                 "table": table.to_dict(),
                 "plot": plot_path,
+                "warnings": [],
             }
         )
         return

@@ -38,7 +38,7 @@ def cases_command(as_json: bool) -> None:
             }
         )
     if as_json:
-        echo_json({"cases": entries})
+        echo_json({"cases": entries, "warnings": []})
         return
     detail = verbosity() > 0
     rows = []

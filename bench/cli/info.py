@@ -21,7 +21,7 @@ def info_command(path: str, as_json: bool) -> None:
 
     rec = open_input(path)
     if as_json:
-        echo_json(rec.describe())
+        echo_json({**rec.describe(), "warnings": list(rec.warnings)})
         return
     meta = rec.metadata
     echo(

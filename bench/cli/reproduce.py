@@ -48,7 +48,12 @@ def reproduce_command(directory: str, seed: int, overwrite: bool, as_json: bool)
             result = reproduce(directory, overwrite=overwrite, seed=seed, progress=step)
     if as_json:
         echo_json(
-            {"directory": str(result.directory), "files": [str(f) for f in result.files], **result.summary}
+            {
+                "directory": str(result.directory),
+                "files": [str(f) for f in result.files],
+                **result.summary,
+                "warnings": [],
+            }
         )
         return
     echo(f"wrote {len(result.files)} files to {result.directory}/")

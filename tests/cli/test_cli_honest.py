@@ -114,3 +114,25 @@ def test_design_edge_optimum_says_widen_the_range(bench) -> None:
 )
 def test_near_miss_names_get_a_suggestion(bench, args, needle: str) -> None:
     bench.assert_error(bench(*args), needle)
+
+
+@pytest.mark.parametrize(
+    "command",
+    [
+        ("cases",),
+        ("response", "--case", "tuned"),
+        ("campbell", "--case", "tuned", "--sweep", "1:20:40"),
+        ("record", "--case", "mistuned", "--duration", "1s", "-o", "{tmp}/r.h5"),
+        ("info", "{normal}"),
+        ("orbits", "{normal}"),
+        ("compare", "{normal}", "{normal}", "--force"),
+        ("design", "--case", "tuned", "--no-confirm", "--length", "90mm:100mm:11"),
+        ("sweep", "--case", "tuned", "--vary", "d_a=5:10:3", "--workers", "0"),
+        ("export", "{normal}", "-o", "{tmp}/e.csv"),
+    ],
+)
+def test_every_json_document_has_a_warnings_list(bench, records, tmp_path: Path, command) -> None:
+    args = [a.format(normal=records["normal"], tmp=tmp_path) for a in command]
+    doc = bench.json(*args)
+    assert isinstance(doc["warnings"], list)
+    assert all(isinstance(w, str) for w in doc["warnings"])
