@@ -253,10 +253,11 @@ def _warnings(design: Design, space: DesignSpace) -> list[str]:
         option, factor, unit = _EDGE_OPTIONS[name]
         values = getattr(space, name)
         chosen = factor * float(getattr(design.params, name))
+        u = f" {unit}" if unit else ""
         warnings.append(
-            f"the best design lies on the edge of the searched {name} ({chosen:g} {unit} of "
-            f"{factor * min(values):g}-{factor * max(values):g} {unit}".replace(" )", ")")
-            + f"): the optimum may be outside it; widen the range ({option})"
+            f"the best design lies on the edge of the searched {name} ({chosen:g}{u} of "
+            f"{factor * min(values):g}-{factor * max(values):g}{u}): the optimum may be outside it; "
+            f"widen the range ({option})"
         )
     return warnings
 
