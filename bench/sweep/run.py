@@ -117,8 +117,8 @@ def _backend_for(
         return (
             "in-process",
             0,
-            f"{n_points} points run faster in-process than on a Dask cluster "
-            f"(from {DASK_MIN_POINTS[method]:,} {method} points; --workers N to force it)",
+            f"{n_points:,} points run faster in-process than on a Dask cluster, which pays from "
+            f"{DASK_MIN_POINTS[method]:,} {method} points; --workers N to use one",
         )
     return "local", min(os.cpu_count() or 1, n_tasks), ""
 
