@@ -26,7 +26,7 @@ def info_command(path: str, as_json: bool) -> None:
         _describe_export(path, str(err), as_json)
         return
     if as_json:
-        echo_json(rec.describe())
+        echo_json({**rec.describe(), "warnings": list(rec.warnings)})
         return
     meta = rec.metadata
     echo(
