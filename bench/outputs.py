@@ -1,17 +1,23 @@
 """Output files: atomic writes that never clobber an existing file unless asked, and JSON text.
 
 Every file bench writes (figures, JSON, records) goes through :func:`write_atomic`: the content is
-written to a temporary file in the destination directory and renamed over the destination with
-:func:`os.replace`, so a reader never sees a half-written file and a failed write leaves nothing
-behind. An existing destination is refused with :class:`~bench.errors.OutputExistsError` unless
-``overwrite`` is true (the CLI's ``--overwrite``).
+written to a temporary file in the destination directory and published under the destination's name
+(a hard link, which cannot replace a file another process created meanwhile; :func:`os.replace` with
+``overwrite``), so a reader never sees a half-written file and a failed write leaves nothing behind.
+An existing destination is refused with :class:`~bench.errors.OutputExistsError` unless
+``overwrite`` is true (the CLI's ``--overwrite``). Temporaries are named ``.<name>.bench-tmp.<pid>.*``:
+those of a killed process are removed by the next write of the same destination. Inside
+:func:`track_created`, the files created are remembered, and :func:`discard_created` removes them when
+the command fails.
 """
 
+import contextlib
+import errno
 import json
 import math
 import os
 import tempfile
-from collections.abc import Callable, Mapping
+from collections.abc import Callable, Iterator, Mapping
 from pathlib import Path
 from typing import Any
 
@@ -19,7 +25,16 @@ import numpy as np
 
 from bench.errors import BenchError, OutputExistsError
 
-__all__ = ["check_output", "json_dumps", "jsonable", "write_atomic", "write_text_atomic"]
+__all__ = [
+    "check_output",
+    "discard_created",
+    "json_dumps",
+    "jsonable",
+    "stale_temporaries",
+    "track_created",
+    "write_atomic",
+    "write_text_atomic",
+]
 
 
 def _umask() -> int:
@@ -49,6 +64,117 @@ def check_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
     return path
 
 
+#: marker in the names of bench's temporary files: ``.<name>.bench-tmp.<pid>.<random><suffix>``
+TMP_MARK = ".bench-tmp."
+
+#: files published by the current command (:func:`track_created`); removed if the command fails
+_created: list[list[Path]] = []
+
+
+@contextlib.contextmanager
+def track_created() -> Iterator[list[Path]]:
+    """Within the block, remember every file :func:`write_atomic` creates (not those it replaces).
+
+    The CLI wraps each command in it and calls :func:`discard_created` when the command fails, so a
+    run that fails leaves no output it created.
+
+    Yields
+    ------
+    list of pathlib.Path
+        The files created so far, in order.
+    """
+    files: list[Path] = []
+    _created.append(files)
+    try:
+        yield files
+    finally:
+        _created.remove(files)
+
+
+def discard_created() -> list[Path]:
+    """Remove the files created inside the innermost :func:`track_created` block (a failed run).
+
+    Returns
+    -------
+    list of pathlib.Path
+        The files removed.
+    """
+    if not _created:
+        return []
+    files = _created[-1]
+    removed = []
+    for path in reversed(files):
+        with contextlib.suppress(OSError):
+            path.unlink()
+            removed.append(path)
+    files.clear()
+    return removed
+
+
+def _pid_alive(pid: int) -> bool:
+    try:
+        os.kill(pid, 0)
+    except ProcessLookupError:
+        return False
+    except (PermissionError, OverflowError, ValueError):
+        return True  # someone else's process (or a value we cannot test): leave its file alone
+    return True
+
+
+def stale_temporaries(path: str | os.PathLike[str]) -> list[Path]:
+    """Temporary files of earlier writes of ``path`` whose writing process no longer exists (SIGKILL).
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The destination; its directory is searched for ``.<name>.bench-tmp.<pid>.*``.
+
+    Returns
+    -------
+    list of pathlib.Path
+        The leftovers, to be removed by the next write of the same destination.
+    """
+    path = Path(path)
+    prefix = f".{path.name}{TMP_MARK}"
+    try:
+        entries = list(os.scandir(path.parent if str(path.parent) else "."))
+    except OSError:
+        return []
+    out = []
+    for entry in entries:
+        if not entry.name.startswith(prefix):
+            continue
+        pid_text = entry.name[len(prefix) :].split(".", 1)[0]
+        if pid_text.isdigit() and int(pid_text) != os.getpid() and not _pid_alive(int(pid_text)):
+            out.append(path.parent / entry.name)
+    return out
+
+
+_RACED = "exists (written meanwhile by another process?); not replaced"
+
+
+def _publish(tmp: Path, path: Path, *, overwrite: bool) -> None:
+    """Move ``tmp`` to ``path``; without ``overwrite`` with a primitive that cannot replace a file."""
+    if overwrite:
+        tmp.replace(path)  # os.replace: atomic within one file system
+        return
+    try:
+        os.link(tmp, path)  # fails if path exists, even if another process created it a moment ago
+    except FileExistsError:
+        raise OutputExistsError(f"{path} {_RACED}") from None
+    except OSError as err:
+        if err.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EMLINK, errno.ENOSYS):
+            raise
+        # no hard links on this file system: claim the name exclusively, then replace the claim
+        try:
+            os.close(os.open(path, os.O_CREAT | os.O_EXCL | os.O_WRONLY, 0o666))
+        except FileExistsError:
+            raise OutputExistsError(f"{path} {_RACED}") from None
+        tmp.replace(path)
+        return
+    tmp.unlink()
+
+
 def write_atomic(path: str | os.PathLike[str], write: Callable[[Path], object], *, overwrite: bool) -> Path:
     """Write a file atomically through a temporary file in the same directory.
 
@@ -58,10 +184,11 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[Path], object], 
         Destination. Missing parent directories are created.
     write : callable
         ``write(tmp_path)`` writes the whole content to ``tmp_path``; the temporary name keeps the
-        destination's suffix (``.fig.png.tmpXXXX.png``) so writers that pick the format from the
-        suffix (matplotlib's ``savefig``) do the right thing.
+        destination's suffix (``.fig.png.bench-tmp.<pid>.XXXX.png``) so writers that pick the format
+        from the suffix (matplotlib's ``savefig``) do the right thing.
     overwrite : bool
-        Replace an existing file; when false an existing ``path`` is refused.
+        Replace an existing file; when false an existing ``path`` is refused, and the file is published
+        with a hard link, which fails rather than replace a file another process created meanwhile.
 
     Returns
     -------
@@ -73,9 +200,10 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[Path], object], 
     OutputExistsError
         If ``path`` exists and ``overwrite`` is false, or ``path`` is a directory.
     BenchError
-        If the directory cannot be created or the file cannot be renamed into place (the message
-        carries the operating system's reason). Exceptions raised by ``write`` propagate unchanged;
-        in every case the temporary file is removed.
+        If the directory cannot be created, the content cannot be written (disk full, ``ulimit -f``)
+        or the file cannot be published (the message carries the operating system's reason).
+        Other exceptions raised by ``write`` propagate unchanged; in every case the temporary file
+        is removed. Temporaries left by a killed earlier write of ``path`` are removed first.
 
     Examples
     --------
@@ -86,9 +214,14 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[Path], object], 
     'hi'
     """
     path = check_output(path, overwrite=overwrite)
+    existed = path.exists()
     try:
         path.parent.mkdir(parents=True, exist_ok=True)
-        fd, name = tempfile.mkstemp(prefix=f".{path.name}.tmp", suffix=path.suffix, dir=path.parent)
+        for stale in stale_temporaries(path):
+            stale.unlink(missing_ok=True)
+        fd, name = tempfile.mkstemp(
+            prefix=f".{path.name}{TMP_MARK}{os.getpid()}.", suffix=path.suffix, dir=path.parent
+        )
     except OSError as err:
         raise BenchError(f"cannot write {path}: {err.strerror or err}") from err
     os.close(fd)
@@ -96,13 +229,15 @@ def write_atomic(path: str | os.PathLike[str], write: Callable[[Path], object], 
     try:
         write(tmp)
         tmp.chmod(0o666 & ~_umask())  # mkstemp makes 0600 files; give the usual permissions
-        tmp.replace(path)  # os.replace: atomic within one file system
-    except OSError as err:
-        tmp.unlink(missing_ok=True)
-        raise BenchError(f"cannot write {path}: {err.strerror or err}") from err
-    except BaseException:
-        tmp.unlink(missing_ok=True)
+        _publish(tmp, path, overwrite=overwrite)
+    except OutputExistsError:
         raise
+    except OSError as err:
+        raise BenchError(f"cannot write {path}: {err.strerror or err}") from err
+    finally:
+        tmp.unlink(missing_ok=True)
+    if not existed and _created:
+        _created[-1].append(path)
     return path
 
 

@@ -1,6 +1,7 @@
 """bench.outputs: atomic writes, refusal to clobber, clean-up on failure, strict JSON."""
 
 import json
+import os
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +24,7 @@ def test_write_creates_parents_and_leaves_no_temp_file(tmp_path: Path) -> None:
     assert list(target.parent.iterdir()) == [target]
     (tmp,) = seen
     assert tmp.parent == target.parent
-    assert tmp.name.startswith(".out.txt.tmp")
+    assert tmp.name.startswith(f".out.txt.bench-tmp.{os.getpid()}.")
     assert tmp.suffix == ".txt"  # the real suffix, so matplotlib picks the format
 
 
