@@ -32,14 +32,14 @@ rotating dynamic absorber. J. Braz. Soc. Mech. Sci. Eng. DOI 10.1007/s40430-014-
 import dataclasses
 import math
 import os
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, Final
 
-from bench.errors import InputFormatError, ParameterError, UnitError
+from bench.errors import ParameterError, UnitError
+from bench.inputs import parse_side_toml, read_side_text
 from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity
 
 __all__ = [
@@ -542,24 +542,17 @@ def load_case(name_or_path: str | os.PathLike[str]) -> Params:
         text = _cases_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
         return _from_toml(text, name=name_or_path, source=name_or_path)
     path = Path(name_or_path)
-    if not path.is_file():
+    if not os.path.lexists(path):
         raise ParameterError(
             f"unknown case {str(name_or_path)!r}: not a built-in case "
             f"({', '.join(builtin_cases())}) nor an existing file"
         )
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as err:
-        raise InputFormatError(f"{path}: case file is not valid UTF-8: {err}") from err
+    text = read_side_text(path, "case file")  # a FIFO, device, directory, non-UTF-8 file: one line
     return _from_toml(text, name=path.stem, source=str(path))
 
 
 def _from_toml(text: str, *, name: str, source: str) -> Params:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{source}: invalid TOML: {err}") from err
-    return _from_mapping(data, name=name, source=source)
+    return _from_mapping(parse_side_toml(text, where=source), name=name, source=source)
 
 
 def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:

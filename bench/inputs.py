@@ -8,12 +8,183 @@ column is which sensor.
 from __future__ import annotations
 
 import os
+import stat
 from pathlib import Path
+from typing import TYPE_CHECKING, Any
 
 from bench.errors import InputFormatError
-from bench.records import Record, read_record
+
+if TYPE_CHECKING:
+    from bench.records import Record
 
 HDF5_SIGNATURE = b"\x89HDF\r\n\x1a\n"
+
+#: largest side file (case file, channel map) read [bytes]; real ones hold a few kilobytes
+SIDE_FILE_MAX_BYTES = 1 << 20
+#: deepest nesting of tables and arrays accepted in a side file
+SIDE_FILE_MAX_DEPTH = 16
+#: integers in side files must fit in this many bits (signed), as TOML's own 64-bit integers
+SIDE_FILE_INT_BITS = 63
+
+
+def regular_file(path: str | os.PathLike[str], what: str = "input") -> Path:
+    """Refuse anything that is not a readable regular file, before reading a byte of it.
+
+    A FIFO (it would block the reader), a directory, a character device (``/dev/zero`` never ends), a
+    symbolic link loop, a name too long, a parent that is a file, or a file without read permission
+    each give one line naming the path.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file.
+    what : str, optional
+        What the file is for, in the message ("input", "channel map", "case file").
+
+    Returns
+    -------
+    pathlib.Path
+        The path.
+
+    Raises
+    ------
+    InputFormatError
+        If the path cannot be statted, is not a regular file, or cannot be opened for reading.
+
+    Examples
+    --------
+    >>> regular_file("/")
+    Traceback (most recent call last):
+    ...
+    bench.errors.InputFormatError: /: input is a directory, not a file
+    """
+    path = Path(path)
+    try:
+        mode = path.stat().st_mode  # follows links: a loop or a dangling link fails here
+    except OSError as err:
+        reason = "no such file" if isinstance(err, FileNotFoundError) else err.strerror or str(err)
+        raise InputFormatError(f"{path}: cannot read the {what}: {reason}") from err
+    except ValueError as err:  # an embedded NUL
+        raise InputFormatError(f"{path}: not a valid file name: {err}") from err
+    if not stat.S_ISREG(mode):
+        kind = (
+            "a directory"
+            if stat.S_ISDIR(mode)
+            else "a FIFO (named pipe)"
+            if stat.S_ISFIFO(mode)
+            else "a character device"
+            if stat.S_ISCHR(mode)
+            else "a block device"
+            if stat.S_ISBLK(mode)
+            else "a socket"
+            if stat.S_ISSOCK(mode)
+            else "not a regular file"
+        )
+        raise InputFormatError(f"{path}: {what} is {kind}, not a file")
+    if not os.access(path, os.R_OK):
+        raise InputFormatError(f"{path}: cannot read the {what}: permission denied")
+    return path
+
+
+def read_side_text(path: str | os.PathLike[str], what: str) -> str:
+    """Read a small UTF-8 side file (case file, channel map) safely.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; a UTF-8 byte-order mark is dropped.
+    what : str
+        What the file is, for messages ("case file", "channel map").
+
+    Returns
+    -------
+    str
+        The text.
+
+    Raises
+    ------
+    InputFormatError
+        If the file is not a regular readable file (:func:`regular_file`), is larger than
+        :data:`SIDE_FILE_MAX_BYTES`, or is not UTF-8 (Latin-1, UTF-16, invalid bytes: the message
+        gives the byte offset).
+    """
+    path = regular_file(path, what)
+    try:
+        with path.open("rb") as f:
+            raw = f.read(SIDE_FILE_MAX_BYTES + 1)
+    except OSError as err:
+        raise InputFormatError(f"{path}: cannot read the {what}: {err.strerror or err}") from err
+    if len(raw) > SIDE_FILE_MAX_BYTES:
+        raise InputFormatError(f"{path}: {what} larger than {SIDE_FILE_MAX_BYTES >> 10} KiB; not a {what}")
+    if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
+        raise InputFormatError(f"{path}: {what} is UTF-16; save it as UTF-8")
+    try:
+        return raw.decode("utf-8-sig")
+    except UnicodeDecodeError as err:
+        raise InputFormatError(
+            f"{path}: {what} is not valid UTF-8 (byte {err.start}: {raw[err.start : err.start + 1]!r}); "
+            "save it as UTF-8"
+        ) from err
+
+
+def parse_side_toml(text: str, *, where: str, what: str = "") -> dict[str, Any]:
+    """Parse a side file's TOML, refusing what would exhaust the parser or overflow a float.
+
+    Parameters
+    ----------
+    text : str
+        The TOML text.
+    where : str
+        The file, for messages.
+    what : str, optional
+        What the file is ("channel map"), for the message on invalid TOML.
+
+    Returns
+    -------
+    dict
+        The document.
+
+    Raises
+    ------
+    InputFormatError
+        If the text is not TOML (with the parser's line), nests tables or arrays deeper than
+        :data:`SIDE_FILE_MAX_DEPTH`, or holds an integer beyond 64 bits.
+
+    Examples
+    --------
+    >>> parse_side_toml("a = 1", where="x.toml")
+    {'a': 1}
+    >>> parse_side_toml("a = " + "9" * 400, where="x.toml")
+    Traceback (most recent call last):
+    ...
+    bench.errors.InputFormatError: x.toml: a: integer of 400 digits is out of range (64 bits at most)
+    """
+    import tomllib
+
+    try:
+        doc = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        kind = f"not a valid TOML {what}" if what else "invalid TOML"
+        raise InputFormatError(f"{where}: {kind}: {err}") from err
+    except (RecursionError, MemoryError) as err:
+        raise InputFormatError(f"{where}: nested too deeply to parse") from err
+    _check_tree(doc, where, "", 0)
+    return doc
+
+
+def _check_tree(value: Any, where: str, key: str, depth: int) -> None:
+    if depth > SIDE_FILE_MAX_DEPTH:
+        raise InputFormatError(f"{where}: {key or 'document'}: nested more than {SIDE_FILE_MAX_DEPTH} levels")
+    if isinstance(value, dict):
+        for k, v in value.items():
+            _check_tree(v, where, f"{key}.{k}" if key else str(k), depth + 1)
+    elif isinstance(value, list):
+        for i, v in enumerate(value):
+            _check_tree(v, where, f"{key}[{i}]", depth + 1)
+    elif isinstance(value, int) and not isinstance(value, bool) and value.bit_length() > SIDE_FILE_INT_BITS:
+        raise InputFormatError(
+            f"{where}: {key}: integer of {len(str(abs(value)))} digits is out of range (64 bits at most)"
+        )
 
 
 def is_hdf5(path: str | os.PathLike[str]) -> bool:
@@ -54,12 +225,13 @@ def open_input(
     Raises
     ------
     InputFormatError
-        If the file is missing, damaged, or of a layout no reader accepts.
+        If the file is missing or not a regular file (a FIFO, a directory, a device:
+        :func:`regular_file`), damaged, or of a layout no reader accepts.
     """
-    path = Path(path)
-    if not path.is_file():
-        raise InputFormatError(f"{path}: no such file")
+    path = regular_file(path)
     if fmt is None and is_hdf5(path):
+        from bench.records import read_record
+
         return read_record(path)
     from bench.replay import import_file
 

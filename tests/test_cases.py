@@ -206,7 +206,7 @@ def test_unknown_case_name() -> None:
 
 
 def test_directory_is_not_a_case(tmp_path: Path) -> None:
-    with pytest.raises(ParameterError, match="nor an existing file"):
+    with pytest.raises(InputFormatError, match="case file is a directory, not a file"):
         load_case(tmp_path)
 
 

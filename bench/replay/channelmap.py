@@ -19,13 +19,13 @@ line of the offending table and the allowed values.
 from __future__ import annotations
 
 import os
-import tomllib
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any, Final
 
 from bench.errors import InputFormatError, UnitError
+from bench.inputs import parse_side_toml, read_side_text
 from bench.records import SENSOR_NAMES
 from bench.units import COLUMN_ACCELERATION_UNITS, COLUMN_UNITS, parse_quantity
 
@@ -161,14 +161,8 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
         not parse, or a unit other than V, g, m/s^2.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8-sig")
-    except OSError as err:
-        raise InputFormatError(f"{path}: cannot read the channel map: {err.strerror or err}") from err
-    try:
-        doc = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{path}: not a valid TOML channel map: {err}") from err
+    text = read_side_text(path, "channel map")  # not a regular file, too large, not UTF-8: one line
+    doc = parse_side_toml(text, where=str(path), what="channel map")
     lines = text.splitlines()
     unknown = sorted(set(doc) - {"channels", "geometry"})
     if unknown:

@@ -12,7 +12,6 @@ map become :attr:`Record.geometry`. See ``docs/replay.md``.
 from __future__ import annotations
 
 import hashlib
-import mmap
 import os
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass, replace
@@ -23,6 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
+from bench.inputs import regular_file
 from bench.records import SENSOR_NAMES, ChannelInfo, PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
 from bench.replay.detect import FORMATS, detect_format
@@ -135,7 +135,7 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    path = Path(path)
+    path = regular_file(path)  # before the hashing thread opens it (a FIFO would block it)
     # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
     # the GIL), so it costs no time where a second core is free
     with ThreadPoolExecutor(1) as pool:
@@ -292,12 +292,13 @@ def _unique(infos: list[ChannelInfo]) -> tuple[list[ChannelInfo], list[str]]:
 
 
 def _sha256(path: Path) -> str:
-    """SHA-256 of a file, over a map of it (no copy; hashlib releases the GIL while it hashes)."""
+    """SHA-256 of a file, read in blocks (hashlib releases the GIL while it hashes; no map, so a file
+    that shrinks meanwhile cannot raise SIGBUS)."""
+    h = hashlib.sha256()
     with path.open("rb") as f:
-        if os.fstat(f.fileno()).st_size == 0:
-            return hashlib.sha256().hexdigest()
-        with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as mm:
-            return hashlib.sha256(mm).hexdigest()
+        while block := f.read(1 << 20):
+            h.update(block)
+    return h.hexdigest()
 
 
 def _ends_with_line_break(path: Path) -> bool:

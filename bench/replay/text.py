@@ -20,6 +20,7 @@ import bisect
 import codecs
 import math
 import mmap
+import os
 import re
 from collections.abc import Callable, Iterator, Sequence
 from dataclasses import dataclass, field
@@ -255,11 +256,26 @@ def decode(raw: bytes) -> tuple[str, str, bool]:
     return raw.decode("latin-1"), "latin-1", bom
 
 
+def _snapshot(path: Path) -> mmap.mmap:
+    """The file's bytes in an anonymous map: a file that shrinks while it is read gives one line, not
+    the SIGBUS a map of the file itself would raise (issue 16)."""
+    with path.open("rb", buffering=0) as f:
+        size = os.fstat(f.fileno()).st_size
+        mm = mmap.mmap(-1, max(size, 1))
+        view, done = memoryview(mm), 0
+        while done < size and (got := f.readinto(view[done:size])):
+            done += got
+        view.release()
+    if done < size:
+        mm.close()
+        raise InputFormatError(f"{path}: the file shrank from {size} to {done} bytes while it was read")
+    return mm
+
+
 def _map_text(path: Path, progress: Progress | None) -> TextFile:
     """Map a large text file: count its lines, find its encoding and line ends, decode nothing yet."""
     try:
-        with path.open("rb") as f:
-            mm = mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ)
+        mm = _snapshot(path)
     except (OSError, ValueError) as err:
         raise InputFormatError(f"{path}: cannot read: {getattr(err, 'strerror', None) or err}") from err
     size = len(mm)
