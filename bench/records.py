@@ -334,20 +334,71 @@ def _write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
             obj.attrs[key] = value
 
 
-def _read_attrs(obj: Any) -> dict[str, Any]:
+#: deepest group nesting read from a record's attributes (metadata holds a few levels)
+MAX_GROUP_DEPTH = 16
+
+
+def _read_attrs(obj: Any, depth: int = 0) -> dict[str, Any]:
+    """Attributes of a group (and its subgroups as nested dicts). Only hard links are followed, to a
+    bounded depth: a soft-link loop or a group linked into itself is damage, not an endless walk."""
     import h5py
 
+    if depth > MAX_GROUP_DEPTH:
+        raise ValueError(f"{obj.name}: groups nested more than {MAX_GROUP_DEPTH} deep (a link loop?)")
     out: dict[str, Any] = {}
-    for key, value in obj.attrs.items():
-        if isinstance(value, bytes):
-            value = value.decode()
-        elif isinstance(value, np.ndarray) and value.dtype.kind in "OSU":
-            value = [v.decode() if isinstance(v, bytes) else str(v) for v in value.tolist()]
+    for key in obj.attrs:
+        try:
+            value = obj.attrs[key]
+            if isinstance(value, bytes):
+                value = value.decode()
+            elif isinstance(value, np.ndarray) and value.dtype.kind in "OSU":
+                value = [v.decode() if isinstance(v, bytes) else str(v) for v in value.tolist()]
+            elif isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
+                raise TypeError(f"holds {value.dtype} values")
+        except (OSError, TypeError, ValueError, UnicodeError) as err:
+            raise ValueError(f"attribute {key!r} of {obj.name} cannot be read: {err}") from err
         out[key] = _python(value)
-    for key, child in obj.items():
+    for key in obj:
+        link = obj.get(key, getlink=True)
+        if not isinstance(link, h5py.HardLink):
+            if depth == 0 and key in ("chain", "geometry", "metadata", "channels"):
+                raise ValueError(f"{obj.name.rstrip('/')}/{key} is a {type(link).__name__}, not a group")
+            continue
+        child = obj[key]
         if isinstance(child, h5py.Group):
-            out[key] = _read_attrs(child)
+            out[key] = _read_attrs(child, depth + 1)
     return out
+
+
+def _dataset(group: Any, key: str, shape: tuple[int, ...], kinds: str = "fiu") -> NDArray:
+    """A dataset read after checking its type, shape and stored size, so that a damaged one is one
+    line (a retyped or reshaped dataset, an empty chunked dataset of 2^33 elements, a checksum error)."""
+    import h5py
+
+    where = f"{group.name.rstrip('/')}/{key}"
+    link = group.get(key, getlink=True)
+    if link is None:
+        raise ValueError(f"{where} is missing")
+    if not isinstance(link, h5py.HardLink):
+        raise ValueError(f"{where} is a {type(link).__name__}, not a dataset")
+    ds = group[key]
+    if not isinstance(ds, h5py.Dataset):
+        raise ValueError(f"{where} is a {type(ds).__name__}, not a dataset")
+    if ds.dtype.kind not in kinds:
+        raise ValueError(f"{where} holds {ds.dtype} values, not numbers")
+    if ds.shape != shape:
+        raise ValueError(f"{where} has shape {ds.shape}, expected {shape}")
+    nbytes = int(np.prod(shape, dtype=np.int64)) * ds.dtype.itemsize
+    if ds.compression is None and nbytes and ds.id.get_storage_size() < nbytes:
+        raise ValueError(
+            f"{where} declares {nbytes} bytes of samples but stores only {ds.id.get_storage_size()} "
+            "(truncated or never written)"
+        )
+    try:
+        return np.asarray(ds[...])
+    except OSError as err:
+        reason = "Fletcher-32 checksum mismatch (flipped bytes)" if ds.fletcher32 else err
+        raise ValueError(f"{where} cannot be read: {reason}") from err
 
 
 def _python(value: Any) -> Any:
@@ -369,39 +420,57 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
     """
     import h5py
 
+    def build(f: Any) -> None:
+        root = {
+            "format": FORMAT_NAME,
+            "format_version": FORMAT_VERSION,
+            "bench_version": __version__,
+            **to_attrs(record),
+            "duration_s": float(record.duration),
+            "n_samples": record.n_samples,
+            "channel_names": list(record.channel_names),
+        }
+        _write_attrs(f, jsonable(root))
+        if record.chain is not None:
+            _write_attrs(f.create_group("chain"), to_attrs(record.chain))
+        if record.geometry is not None:
+            _write_attrs(f.create_group("geometry"), to_attrs(record.geometry))
+        t = _create_checked(f, "time", record.time)
+        t.attrs["unit"] = "s"
+        chans = f.create_group("channels")
+        for i, ch in enumerate(record.channels):
+            g = chans.create_group(ch.name)
+            _write_attrs(g, jsonable({"index": i, **to_attrs(ch), **dict(ch.extra.items())}))
+            d = _create_checked(g, "data", np.ascontiguousarray(record.data[:, i]))
+            d.attrs["unit"] = ch.unit
+            if record.codes is not None:
+                c = _create_checked(g, "codes", np.ascontiguousarray(record.codes[:, i]))
+                c.attrs["unit"] = "ADC code"
+                c.attrs["volts"] = "codes * code_scale_v + code_offset_v"
+        _write_attrs(f.create_group("metadata"), jsonable(record.metadata))
+        if record.truth is not None:
+            _write_truth(f.create_group("truth"), record.truth)
+
     def write(tmp: Path) -> None:
-        with h5py.File(tmp, "w") as f:
-            root = {
-                "format": FORMAT_NAME,
-                "format_version": FORMAT_VERSION,
-                "bench_version": __version__,
-                **to_attrs(record),
-                "duration_s": float(record.duration),
-                "n_samples": record.n_samples,
-                "channel_names": list(record.channel_names),
-            }
-            _write_attrs(f, jsonable(root))
-            if record.chain is not None:
-                _write_attrs(f.create_group("chain"), to_attrs(record.chain))
-            if record.geometry is not None:
-                _write_attrs(f.create_group("geometry"), to_attrs(record.geometry))
-            t = f.create_dataset("time", data=record.time)
-            t.attrs["unit"] = "s"
-            chans = f.create_group("channels")
-            for i, ch in enumerate(record.channels):
-                g = chans.create_group(ch.name)
-                _write_attrs(g, jsonable({"index": i, **to_attrs(ch), **dict(ch.extra.items())}))
-                d = g.create_dataset("data", data=np.ascontiguousarray(record.data[:, i]))
-                d.attrs["unit"] = ch.unit
-                if record.codes is not None:
-                    c = g.create_dataset("codes", data=np.ascontiguousarray(record.codes[:, i]))
-                    c.attrs["unit"] = "ADC code"
-                    c.attrs["volts"] = "codes * code_scale_v + code_offset_v"
-            _write_attrs(f.create_group("metadata"), jsonable(record.metadata))
-            if record.truth is not None:
-                _write_truth(f.create_group("truth"), record.truth)
+        # the file is built in memory and written by Python: a full disk or ``ulimit -f`` is then an
+        # OSError of our own write, never an HDF5 write failure (which h5py reports at exit, then
+        # crashes in)
+        with h5py.File(tmp.name, "w", driver="core", backing_store=False) as f:
+            build(f)
+            f.flush()
+            image = f.id.get_file_image()
+        with tmp.open("wb") as out:
+            out.write(image)
 
     return write_atomic(path, write, overwrite=overwrite)
+
+
+def _create_checked(group: Any, key: str, arr: NDArray) -> Any:
+    """A dataset with HDF5's Fletcher-32 checksum on every chunk, so flipped bytes are detected on
+    reading (a filter every HDF5 reader applies; records without it still open)."""
+    if arr.size == 0:
+        return group.create_dataset(key, data=arr)
+    return group.create_dataset(key, data=arr, fletcher32=True, chunks=True)
 
 
 def _write_truth(tg: Any, tr: Truth) -> None:
@@ -414,7 +483,7 @@ def _write_truth(tg: Any, tr: Truth) -> None:
         "absorber_displacement": (tr.absorber_displacement, "m"),
     }
     for key, (arr, unit) in items.items():
-        ds = tg.create_dataset(key, data=arr)
+        ds = _create_checked(tg, key, arr)
         ds.attrs["unit"] = unit
     tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
 
@@ -439,41 +508,68 @@ def read_record(path: str | os.PathLike[str]) -> Record:
     Raises
     ------
     InputFormatError
-        If the file is missing, not HDF5, truncated, not a bench record, of an unknown format version,
-        or inconsistent (naming the file and the item).
+        If the file is missing or not a regular file, not HDF5, truncated, not a bench record, of an
+        unknown format version, or damaged: a missing, retyped or reshaped dataset, a sample checksum
+        (Fletcher-32) that fails, a missing or wrong-typed attribute, a non-finite position, delay,
+        start time, spin, unbalance or chain parameter, a link loop, zero samples (one line
+        ``<file>: damaged record: <what>``).
     """
     import h5py
 
-    path = Path(path)
-    if not path.is_file():
-        raise InputFormatError(f"{path}: no such file")
+    from bench.inputs import regular_file
+
+    path = regular_file(path, "record")
     try:
         f = h5py.File(path, "r")
     except OSError as err:
         raise InputFormatError(
-            f"{path}: not a readable HDF5 file (truncated or another format): {err}"
+            f"{path}: damaged record: not a readable HDF5 file (truncated or another format): {err}"
         ) from err
     try:
         with f:
             return _read_open(f, path)
-    except (KeyError, ValueError, TypeError, OSError) as err:
-        raise InputFormatError(f"{path}: damaged bench record: {err}") from err
+    except InputFormatError:
+        raise
+    except (KeyError, ValueError, TypeError, OSError, RecursionError, OverflowError, UnicodeError) as err:
+        raise InputFormatError(f"{path}: damaged record: {err}") from err
 
 
 def _read_channel(g: Any, name: str, n: int, path: Path) -> tuple[NDArray, NDArray | None, ChannelInfo]:
+    import h5py
+
+    _require(isinstance(g, h5py.Group), path, f"channel {name!r} is not a group")
     a = _read_attrs(g)
-    data = g["data"][...]
-    _require(data.shape == (n,), path, f"channel {name!r} has {data.shape[0]} samples, expected {n}")
+    data = _dataset(g, "data", (n,))
     known = {"index", *(spec.key for spec in stored_fields(ChannelInfo))}
     info = ChannelInfo(
         name=name,
         **{"unit": "", **from_attrs(ChannelInfo, a, where=f"channel {name!r}")},
         extra={k: v for k, v in a.items() if k not in known and not isinstance(v, dict)},
     )
-    return data.astype(float), (g["codes"][...] if "codes" in g else None), info
+    codes = _dataset(g, "codes", (n,), kinds="iu") if "codes" in g else None
+    return data.astype(float), codes, info
+
+
+def _channel_names(value: Any) -> list[str]:
+    names = [value] if isinstance(value, str) else value
+    if not isinstance(names, list) or not names or not all(isinstance(v, str) and v for v in names):
+        raise ValueError(f"channel_names must be a non-empty list of names, got {value!r}")
+    if len(set(names)) != len(names):
+        raise ValueError(f"channel_names lists a name twice: {names}")
+    return names
+
+
+def _n_samples(value: Any) -> int:
+    if isinstance(value, bool) or not isinstance(value, int | float) or not float(value).is_integer():
+        raise ValueError(f"n_samples must be a whole number, got {value!r}")
+    if not value >= 1:
+        raise ValueError(f"n_samples is {value!r}: the record holds no samples")
+    return int(value)
 
 
 def _read_open(f: Any, path: Path) -> Record:
+    import h5py
+
     attrs = _read_attrs(f)
     _require(attrs.get("format") == FORMAT_NAME, path, f"attribute format is {attrs.get('format')!r}")
     version = attrs.get("format_version")
@@ -482,10 +578,14 @@ def _read_open(f: Any, path: Path) -> Record:
         path,
         f"format_version {version!r} (this bench reads versions {', '.join(map(str, READABLE_VERSIONS))})",
     )
-    names = attrs["channel_names"]
-    names = [names] if isinstance(names, str) else names
-    _require("channels" in f, path, "no /channels group")
-    n = int(attrs["n_samples"])
+    if "channel_names" not in attrs or "n_samples" not in attrs:
+        raise ValueError("root attributes channel_names and n_samples are required")
+    names = _channel_names(attrs["channel_names"])
+    _require("channels" in f and isinstance(f["channels"], h5py.Group), path, "no /channels group")
+    n = _n_samples(attrs["n_samples"])
+    for group in ("chain", "geometry", "truth", "metadata"):
+        if group in f and not isinstance(f[group], h5py.Group):
+            raise ValueError(f"/{group} is a {type(f[group]).__name__}, not a group")
     columns, code_columns, infos = [], [], []
     for name in names:
         _require(name in f["channels"], path, f"channel {name!r} listed but missing")
@@ -499,12 +599,12 @@ def _read_open(f: Any, path: Path) -> Record:
         codes = np.stack(present, axis=1)
     truth = None
     if "truth" in f:
-        tg = f["truth"]
+        tg, c = f["truth"], len(names)
         truth = Truth(
-            sensor_displacement=tg["sensor_displacement"][...],
-            sensor_acceleration=tg["sensor_acceleration"][...],
-            plane_displacement=tg["plane_displacement"][...],
-            absorber_displacement=tg["absorber_displacement"][...],
+            sensor_displacement=_dataset(tg, "sensor_displacement", (n, c, 3), "f"),
+            sensor_acceleration=_dataset(tg, "sensor_acceleration", (n, c), "f"),
+            plane_displacement=_dataset(tg, "plane_displacement", (n, 2, 3), "f"),
+            absorber_displacement=_dataset(tg, "absorber_displacement", (n, 2), "f"),
         )
     metadata = attrs.get("metadata", {})
     typed = from_attrs(Record, attrs, where="root")
@@ -513,7 +613,7 @@ def _read_open(f: Any, path: Path) -> Record:
         typed.update(legacy)
     else:
         typed.update(typed_from_facts({k: attrs.get(k) for k in ("chain", "geometry")}, where="/"))
-    data = np.stack(columns, axis=1) if columns else np.zeros((n, 0))
+    data = np.stack(columns, axis=1)
     return Record(data=data, channels=tuple(infos), codes=codes, metadata=metadata, truth=truth, **typed)
 
 

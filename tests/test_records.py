@@ -242,7 +242,7 @@ def test_damaged_typed_fields_are_one_line_naming_the_key(tmp_path, where, key, 
     path = write_record(replace(_record(), **TYPED), tmp_path / "r.h5")
     with h5py.File(path, "r+") as f:
         f[where].attrs[key] = value
-    with pytest.raises(InputFormatError, match=f"damaged bench record: .*{message}") as err:
+    with pytest.raises(InputFormatError, match=f"damaged record: .*{message}") as err:
         read_record(path)
     assert "\n" not in str(err.value)
 
