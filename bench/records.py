@@ -530,14 +530,15 @@ def read_record(path: str | os.PathLike[str]) -> Record:
             return _read_open(f, path)
     except InputFormatError:
         raise
-    except (KeyError, ValueError, TypeError, OSError, RecursionError, OverflowError, UnicodeError) as err:
+    except (KeyError, ValueError, TypeError, OSError, RuntimeError, OverflowError, UnicodeError) as err:
         raise InputFormatError(f"{path}: damaged record: {err}") from err
 
 
 def _read_channel(g: Any, name: str, n: int, path: Path) -> tuple[NDArray, NDArray | None, ChannelInfo]:
     import h5py
 
-    _require(isinstance(g, h5py.Group), path, f"channel {name!r} is not a group")
+    if not isinstance(g, h5py.Group):
+        raise ValueError(f"channel {name!r} is not a group")
     a = _read_attrs(g)
     data = _dataset(g, "data", (n,))
     known = {"index", *(spec.key for spec in stored_fields(ChannelInfo))}
@@ -581,14 +582,16 @@ def _read_open(f: Any, path: Path) -> Record:
     if "channel_names" not in attrs or "n_samples" not in attrs:
         raise ValueError("root attributes channel_names and n_samples are required")
     names = _channel_names(attrs["channel_names"])
-    _require("channels" in f and isinstance(f["channels"], h5py.Group), path, "no /channels group")
+    if not ("channels" in f and isinstance(f["channels"], h5py.Group)):
+        raise ValueError("no /channels group")
     n = _n_samples(attrs["n_samples"])
     for group in ("chain", "geometry", "truth", "metadata"):
         if group in f and not isinstance(f[group], h5py.Group):
             raise ValueError(f"/{group} is a {type(f[group]).__name__}, not a group")
     columns, code_columns, infos = [], [], []
     for name in names:
-        _require(name in f["channels"], path, f"channel {name!r} listed but missing")
+        if name not in f["channels"]:
+            raise ValueError(f"channel {name!r} listed in channel_names but missing")
         data, codes, info = _read_channel(f["channels"][name], name, n, path)
         columns.append(data)
         code_columns.append(codes)
