@@ -116,6 +116,13 @@ _POSITIVE: Final = frozenset(
     {"m", "I_P", "I_T", "k", "k_t", "m_D", "spin_hz", "L_B", "e_D", "m_a", "k_a", "L_C"} | set(ROD_KEYS)
 )
 _NON_NEGATIVE: Final = frozenset({"d", "d_t", "d_a"})
+#: upper bounds of plausibility (a domestic or industrial washer, generously): beyond them a value is
+#: a slip of the unit (1e9 kg, 1e9 Hz), refused before any computation, in the key's SI unit
+_PLAUSIBLE_MAX: Final = {
+    "m": 1e4, "m_a": 1e4, "m_D": 1e3, "spin_hz": 1e4,
+    "L": 100.0, "L_B": 100.0, "L_D": 100.0, "L_C": 100.0, "e_D": 100.0,
+    "rod_length": 100.0, "rod_diameter": 1.0, "n_rods": 1e4,
+}  # fmt: skip
 _ABSORBER_MODES: Final = {"locked": False, "free": True}
 _CASES_PACKAGE: Final = "bench"
 _CASES_DIR: Final = ("data", "cases")
@@ -313,9 +320,12 @@ class Params:
 
 
 def _check_value(where: str, key: str, value: object) -> None:
-    """Refuse a value of ``key`` that is not a finite number or breaks the key's sign rule."""
+    """Refuse a value of ``key`` that is not a finite number, breaks the key's sign rule or is beyond
+    plausibility (:data:`_PLAUSIBLE_MAX`)."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ParameterError(f"{where}: {key} must be a number, got {value!r}")
+    if isinstance(value, int) and value.bit_length() > 63:
+        raise ParameterError(f"{where}: {key} = {value} is out of range")
     hint = " (omit it or give inf for a perfect clamp)" if key == "k_clamp" else ""
     if not math.isfinite(value):
         raise ParameterError(f"{where}: {key} must be finite{hint}, got {value!r}")
@@ -323,6 +333,11 @@ def _check_value(where: str, key: str, value: object) -> None:
         raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}{hint}, got {value!r}")
     if key in _NON_NEGATIVE and not value >= 0:
         raise ParameterError(f"{where}: {key} must be >= 0 {UNITS[key]}, got {value!r}")
+    if key in _PLAUSIBLE_MAX and abs(value) > _PLAUSIBLE_MAX[key]:
+        raise ParameterError(
+            f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at most {_PLAUSIBLE_MAX[key]:g} "
+            f"{UNITS[key]}); check the unit"
+        )
 
 
 def rod_second_moment(diameter: float) -> float:

@@ -23,6 +23,7 @@ __all__ = [
     "COLUMN_ACCELERATION_UNITS",
     "COLUMN_UNITS",
     "G_N",
+    "MAX_RANGE_COUNT",
     "SI_UNITS",
     "TIME_LABELS",
     "UNIT_FACTORS",
@@ -257,6 +258,10 @@ def parse_quantity(text: str | float, kind: Kind, *, require_unit: bool = False)
     return value
 
 
+#: most points a ``START:STOP:COUNT`` range may hold (``--sweep``): 10^5 spins take seconds
+MAX_RANGE_COUNT: Final = 100_000
+
+
 def parse_range(text: str, kind: Kind) -> tuple[float, float, int]:
     """Parse a ``"START:STOP:COUNT"`` range, such as a frequency sweep ``"1Hz:30Hz:500"``.
 
@@ -281,7 +286,7 @@ def parse_range(text: str, kind: Kind) -> tuple[float, float, int]:
     ------
     UnitError
         If the text does not have three ``:``-separated fields, a bound does not parse, ``COUNT`` is
-        not an integer >= 2, or ``START >= STOP``.
+        not an integer >= 2 (or above :data:`MAX_RANGE_COUNT`), or ``START >= STOP``.
 
     Examples
     --------
@@ -303,6 +308,11 @@ def parse_range(text: str, kind: Kind) -> tuple[float, float, int]:
         ) from None
     if count < 2:
         raise UnitError(f"cannot parse range {text!r}: COUNT must be an integer >= 2, got {count}")
+    if count > MAX_RANGE_COUNT:
+        raise UnitError(
+            f"cannot parse range {text!r}: COUNT {count} is more points than any plot or table needs "
+            f"(at most {MAX_RANGE_COUNT:,})"
+        )
     if not start < stop:
         raise UnitError(
             f"cannot parse range {text!r}: START must be less than STOP, got {start} >= {stop} "

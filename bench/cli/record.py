@@ -43,7 +43,7 @@ def _range(text: str) -> float | None:
 @output_option("Output record (HDF5); default CASE-UNBALANCE.h5.", metavar=None)
 @click.option(
     "--seed",
-    type=click.IntRange(min=0),
+    type=click.IntRange(min=0, max=2**63 - 1),
     default=0,
     show_default=True,
     help="Seed of noise and calibration tolerances (>= 0).",

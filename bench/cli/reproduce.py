@@ -20,7 +20,13 @@ from bench.cli.options import json_option, overwrite_option, verbosity, verbosit
     show_default=True,
     help="Output directory.",
 )
-@click.option("--seed", type=int, default=2014, show_default=True, help="Base seed of the records' noise.")
+@click.option(
+    "--seed",
+    type=click.IntRange(0, 2**63 - 100),
+    default=2014,
+    show_default=True,
+    help="Base seed of the records' noise.",
+)
 @overwrite_option
 @json_option
 @verbosity_option
@@ -35,7 +41,7 @@ def reproduce_command(directory: str, seed: int, overwrite: bool, as_json: bool)
 
     preflight(directory, overwrite=overwrite)
 
-    if verbosity() < 0:  # -q: no progress
+    if verbosity() < 0 or not sys.stderr.isatty():  # -q, or not a terminal: no progress words
         result = reproduce(directory, overwrite=overwrite, seed=seed)
     else:
         bar = click.progressbar(length=N_STEPS, label="reproducing", file=sys.stderr)
