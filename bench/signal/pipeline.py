@@ -162,7 +162,8 @@ def calibrated_acceleration(record: Record, selection: PlaneSelection, source: s
     Raises
     ------
     InputFormatError
-        For a unit that is not an acceleration or voltage, or empty/non-finite samples.
+        For a unit that is not an acceleration or voltage, empty/non-finite samples, or a constant
+        (all-zero) channel.
     """
     cols = selection.columns
     data = record.data if cols == list(range(record.data.shape[1])) else record.data[:, cols]
@@ -177,7 +178,17 @@ def calibrated_acceleration(record: Record, selection: PlaneSelection, source: s
             f"(the first at sample {first}, t = {record.time[first]:g} s); the orbit pipeline needs gap-free "
             "channels: cut the record to a clean stretch or fill the gap"
         )
+    flat = np.ptp(acc, axis=0) == 0
+    if flat.any():  # an all-zero (or constant) channel holds no 1X: no orbit, no whirl mode for nothing
+        raise InputFormatError(
+            f"{source}: channel {channels[int(np.flatnonzero(flat)[0])].name} is constant (every sample "
+            "equal): no 1X found, no orbit to compute"
+        )
     return acc
+
+
+#: fewest revolutions of a given ``--speed`` the record must hold for a 1X fit [1]
+MIN_FIT_REVOLUTIONS = 3
 
 
 def one_times_speed(
@@ -205,12 +216,18 @@ def one_times_speed(
     Raises
     ------
     ParameterError
-        If a given ``speed`` is not strictly between 0 and the Nyquist frequency.
+        If a given ``speed`` is not strictly between 0 and the Nyquist frequency, or the record holds
+        fewer than :data:`MIN_FIT_REVOLUTIONS` revolutions of it.
     """
     if speed is None:
         return estimate_speed(acc, sample_rate, band=band, harmonics=harmonics)
     if not (np.isfinite(speed) and 0 < speed < sample_rate / 2):
         raise ParameterError(f"--speed must be between 0 and {sample_rate / 2:g} Hz, got {speed:g} Hz")
+    if speed * acc.shape[0] / sample_rate < MIN_FIT_REVOLUTIONS:
+        raise ParameterError(
+            f"--speed {speed:g} Hz gives {speed * acc.shape[0] / sample_rate:.3g} revolutions in the record; "
+            f"a 1X fit needs at least {MIN_FIT_REVOLUTIONS}"
+        )
     return SpeedEstimate(speed, float("nan"), "given", band, harmonics, acc.shape[0])
 
 
