@@ -22,7 +22,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench.cases import Params, load_case
-from bench.errors import ParameterError, SimulationError
+from bench.errors import ParameterError, SimulationError, StabilityError
 from bench.model.absorber import rod_bending_stress
 from bench.model.eom import Formulation, check_formulation
 from bench.model.linear import linear_system, output_rows, output_rows_y
@@ -138,6 +138,8 @@ def _evaluate_radii(
                 continue
             try:
                 q[i] = periodic_steady_state(p, formulation=formulation).harmonics(1)[1] / (p.m_D * p.e_D)
+            except StabilityError:  # the nonlinear orbit exists but is unstable (Floquet)
+                status[i] = STATUS_UNSTABLE
             except SimulationError:
                 status[i] = STATUS_FAILED
     radii = _radii(q, points) * unbalance[:, None]

@@ -28,7 +28,7 @@ import scipy.linalg
 from numpy.typing import ArrayLike, NDArray
 
 from bench.cases import Params
-from bench.errors import ParameterError, SimulationError
+from bench.errors import ParameterError, SimulationError, StabilityError
 from bench.model.eom import Formulation, check_formulation, residual, state_derivative
 from bench.model.linear import complex_response, linear_system
 
@@ -78,6 +78,16 @@ class SteadyState:
     tol: float
     #: what the solver said
     message: str
+    #: Floquet multipliers of the orbit (eigenvalues of its monodromy matrix), shape (2 n_dof,),
+    #: largest magnitude first; the orbit is stable when every one lies inside the unit circle
+    floquet_multipliers: NDArray | None = None
+
+    @property
+    def stable(self) -> bool | None:
+        """True when every Floquet multiplier has magnitude below 1 (None: not computed)."""
+        if self.floquet_multipliers is None:
+            return None
+        return bool(np.max(np.abs(self.floquet_multipliers)) < 1.0)
 
     def __post_init__(self) -> None:
         if self.coefficients.ndim != 2 or self.coefficients.shape[1] != self.params.n_dof:
@@ -111,6 +121,16 @@ class SteadyState:
             "residual": self.residual,
             "tol": self.tol,
             "message": self.message,
+            **(
+                {}
+                if self.floquet_multipliers is None
+                else {
+                    "floquet_multipliers_re": self.floquet_multipliers.real.tolist(),
+                    "floquet_multipliers_im": self.floquet_multipliers.imag.tolist(),
+                    "floquet_max_abs": float(np.max(np.abs(self.floquet_multipliers))),
+                    "stable": self.stable,
+                }
+            ),
         }
 
 
@@ -231,7 +251,8 @@ def _harmonic_balance(
         coeff[0] = coeff[0].real
     raise SimulationError(
         f"case {params.name!r}: harmonic balance did not converge in {max_iterations} iterations "
-        f"(residual {err:.2e} of the unbalance force); try method='shooting'"
+        f"(residual {err:.2e} of the unbalance force): the response may not be periodic at this spin "
+        "and unbalance (a jump or a resonance of the nonlinear model); try another spin or unbalance"
     )
 
 
@@ -282,6 +303,65 @@ def _shooting(
     return fourier_coefficients(final.sol(t).T[:, :n]), iteration
 
 
+def floquet_multipliers(
+    params: Params, coefficients: NDArray, *, formulation: Formulation = "paper", n_steps: int | None = None
+) -> NDArray:
+    """Floquet multipliers of a periodic orbit: eigenvalues of its monodromy matrix.
+
+    The variational equation ``Phi' = A(t) Phi`` along the orbit, ``A`` the Jacobian of
+    :func:`bench.model.eom.state_derivative` (forward differences), is integrated over one period
+    with classical Runge-Kutta at fixed steps (numpy only). The orbit is asymptotically stable when
+    every multiplier lies inside the unit circle; one outside means the periodic orbit, although it
+    solves the equations, is not what the machine settles to.
+
+    Parameters
+    ----------
+    params : Params
+        The case (its spin sets the period).
+    coefficients : numpy.ndarray, shape (n_harmonics + 1, n_dof)
+        Complex Fourier coefficients of the orbit [m, rad] (:attr:`SteadyState.coefficients`).
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+    n_steps : int, optional
+        Runge-Kutta steps per period [1]; by default enough for the fastest linear mode
+        (``|lambda| h <= 0.5``, at least 64).
+
+    Returns
+    -------
+    numpy.ndarray, shape (2 n_dof,)
+        The multipliers [1] (complex), largest magnitude first.
+
+    References
+    ----------
+    Campos & Nicoletti (2014), Eqs. (14), (24), DOI 10.1007/s40430-014-0161-1; Floquet theory as in
+    Nayfeh & Balachandran, *Applied Nonlinear Dynamics* (1995), sec. 3.3.
+    """
+    n2 = 2 * params.n_dof
+    period = 1.0 / params.spin_hz
+    if n_steps is None:  # |lambda h| <= 0.5 for the fastest linear mode: RK4 accurate and stable
+        fastest = float(np.max(np.abs(np.linalg.eigvals(linear_system(params, formulation=formulation)
+                                                         .state_matrix(params.spin)))))  # fmt: skip
+        n_steps = max(64, int(np.ceil(2.0 * fastest * period)))
+    step = period / n_steps
+    tt = np.arange(2 * n_steps + 1) * (step / 2)
+    m = _synthesize(coefficients, params.spin, tt)
+    y = np.concatenate([m.q, m.qd], axis=1)  # (K, 2n) along the orbit, at half steps
+    eps = 1e-7 * np.maximum(np.abs(y).max(axis=0), 1e-9)  # per-state perturbation
+    states = np.concatenate([y[:, None, :], y[:, None, :] + np.diag(eps)[None]], axis=1)
+    f = state_derivative(params, tt[:, None], states, formulation=formulation)
+    a = np.swapaxes((f[:, 1:] - f[:, :1]) / eps[None, :, None], 1, 2)  # a[k] = dF/dy at tt[k]
+    phi = np.eye(n2)
+    for i in range(n_steps):  # classical RK4 on Phi' = A(t) Phi
+        a0, a1, a2 = a[2 * i], a[2 * i + 1], a[2 * i + 2]
+        k1 = a0 @ phi
+        k2 = a1 @ (phi + step / 2 * k1)
+        k3 = a1 @ (phi + step / 2 * k2)
+        k4 = a2 @ (phi + step * k3)
+        phi = phi + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
+    mu = np.linalg.eigvals(phi)
+    return mu[np.argsort(-np.abs(mu), kind="stable")]
+
+
 def periodic_steady_state(
     params: Params,
     *,
@@ -293,6 +373,7 @@ def periodic_steady_state(
     rtol: float = 1e-11,
     atol: float = 1e-14,
     integrator: str = "DOP853",
+    allow_unstable: bool = False,
 ) -> SteadyState:
     """Solve the periodic orbit of the nonlinear model at ``params.spin_hz``.
 
@@ -313,10 +394,23 @@ def periodic_steady_state(
         Newton iterations before giving up with :class:`SimulationError`.
     rtol, atol, integrator
         ``scipy.integrate.solve_ivp`` settings for shooting.
+    allow_unstable : bool, optional
+        Return an orbit whose largest Floquet multiplier lies outside the unit circle (its
+        :attr:`SteadyState.stable` is False) instead of refusing it.
 
     Returns
     -------
     SteadyState
+        With its Floquet multipliers (:func:`floquet_multipliers`).
+
+    Raises
+    ------
+    StabilityError
+        If the orbit found is unstable (largest Floquet multiplier beyond 1) and ``allow_unstable``
+        is false: Newton's method converges to unstable orbits too, which the machine never settles
+        on.
+    SimulationError
+        If the solver does not converge.
 
     References
     ----------
@@ -349,7 +443,16 @@ def periodic_steady_state(
         r = residual(params, m.q, m.qd, m.qdd, t, formulation=formulation)
         err = float(np.max(np.abs(r) / _residual_scale(params)))
         used_rtol, used_atol = rtol, atol
+    mu = floquet_multipliers(params, coeff, formulation=formulation)
+    largest = float(np.max(np.abs(mu)))
+    if largest >= 1.0 and not allow_unstable:
+        raise StabilityError(
+            f"case {params.name!r}: the periodic orbit found at {params.spin_hz:g} Hz, unbalance "
+            f"{params.m_D:g} kg is unstable (largest Floquet multiplier {largest:.4f} > 1): the machine "
+            "does not settle on it"
+        )
     return SteadyState(
+        floquet_multipliers=mu,
         params=params,
         formulation=formulation,
         period=1.0 / params.spin_hz,
@@ -361,5 +464,8 @@ def periodic_steady_state(
         atol=used_atol,
         iterations=iterations,
         residual=err,
-        message=f"{method} converged in {iterations} iteration(s), residual {err:.1e}",
+        message=(
+            f"{method} converged in {iterations} iteration(s), residual {err:.1e}, "
+            f"largest Floquet multiplier {largest:.4f} ({'stable' if largest < 1 else 'UNSTABLE'})"
+        ),
     )
