@@ -44,6 +44,14 @@ def export_command(
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE", param_hint="-o")
     check_output(target, overwrite=overwrite)
     record = open_input(source)
+    for ch in record.channels:  # what the text formats cannot carry would not import back (issue 16)
+        for what, text in (("name", ch.name), ("unit", ch.unit)):
+            if any(ord(c) < 32 or ord(c) == 127 for c in text) or text != text.strip():
+                raise click.BadParameter(
+                    f"channel {ch.name!r}: its {what} {text!r} holds a control character or edge blanks, "
+                    f"which a {fmt} file cannot carry (it would not import back unchanged)",
+                    param_hint="RECORD",
+                )
     warnings = []
     # the import derives the rate from the time column; say so when it will not give this one back
     time = record.time[: min(record.n_samples, 1_000_000)]

@@ -10,7 +10,9 @@ Dask is optional (the ``cluster`` extra) and imported only when a cluster is use
 
 from __future__ import annotations
 
+import hashlib
 import importlib.util
+import json
 import os
 import shutil
 from collections.abc import Callable, Sequence
@@ -18,6 +20,7 @@ from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
+import numpy as np
 from numpy.typing import NDArray
 
 from bench.errors import BenchError, ParameterError
@@ -109,6 +112,22 @@ def _backend_for(workers: int | None, scheduler: str | None, n_tasks: int) -> tu
     return "local", min(os.cpu_count() or 1, n_tasks), ""
 
 
+#: key of the grid hash stored in each part (the part belongs to this sweep's grid)
+_GRID_KEY = "_grid_sha256"
+
+
+def _own(part: dict[str, NDArray], chunk: tuple[int, int, int], grid_hash: str) -> dict[str, NDArray] | None:
+    """The part's columns if it is chunk ``chunk``'s of this grid (point indices and grid hash), else None."""
+    _, start, stop = chunk
+    stamp = part.pop(_GRID_KEY, None)
+    points = part.get("point")
+    if stamp is None or str(stamp) != grid_hash or points is None:
+        return None
+    if not np.array_equal(points, np.arange(start, stop)):
+        return None
+    return part
+
+
 def run_sweep(
     spec: SweepSpec,
     *,
@@ -162,6 +181,7 @@ def run_sweep(
     if size < 1:
         raise ParameterError(f"chunk size must be >= 1 point, got {chunk_size!r}")
     out_path: Path | None = None
+    grid_hash, fresh = "", False
     done: dict[int, dict[str, NDArray]] = {}
     chunks = _chunks(spec.n_points, size)
     if output is not None:
@@ -172,10 +192,21 @@ def run_sweep(
                 f"use one of {', '.join(OUTPUT_SUFFIXES)}"
             )
         check_output(out_path, overwrite=overwrite)
+        if (
+            OUTPUT_SUFFIXES[out_path.suffix.lower()] == "parquet"
+            and importlib.util.find_spec("pyarrow") is None
+        ):
+            raise BenchError(  # before computing, and before a .parts folder is made (issue 16)
+                f"{out_path}: writing Parquet needs pyarrow (pip install '.[cluster]'); or use .h5 or .csv"
+            )
         manifest = {"spec": spec.to_dict(), "chunk_size": size, "n_points": spec.n_points}
+        grid_hash = hashlib.sha256(json.dumps(manifest, sort_keys=True, default=str).encode()).hexdigest()
+        fresh = not parts_dir(out_path).exists()
         found = prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
         parts = {i: read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
-        done = {i: part for i, part in parts.items() if part is not None}  # damaged parts are redone
+        # damaged parts, and parts that are not their chunk's (copied from another chunk or sweep), are redone
+        owned = {i: _own(part, chunks[i], grid_hash) for i, part in parts.items() if part is not None}
+        done = {i: part for i, part in owned.items() if part is not None}
     elif resume:
         raise ParameterError("--resume needs the output file (-o) of the interrupted sweep")
     todo = [c for c in chunks if c[0] not in done]
@@ -189,18 +220,23 @@ def run_sweep(
     def finish(index: int, columns: dict[str, NDArray]) -> None:
         nonlocal count
         if out_path is not None:
-            write_part(parts_dir(out_path), index, columns)
+            write_part(parts_dir(out_path), index, {**columns, _GRID_KEY: np.array(grid_hash)})
         done[index] = columns
         count += len(columns["point"])
         if progress is not None:
             progress(count, total)
 
-    if kind == "in-process" or not todo:
-        backend = "in-process"
-        for index, start, stop in todo:
-            finish(index, evaluate_chunk(spec, start, stop))
-    else:
-        backend = _run_dask(spec, todo, finish, n_workers=n_workers, scheduler=scheduler)
+    try:
+        if kind == "in-process" or not todo:
+            backend = "in-process"
+            for index, start, stop in todo:
+                finish(index, evaluate_chunk(spec, start, stop))
+        else:
+            backend = _run_dask(spec, todo, finish, n_workers=n_workers, scheduler=scheduler)
+    except BaseException:
+        if out_path is not None and fresh and count == 0:  # nothing to resume: leave no .parts folder
+            shutil.rmtree(parts_dir(out_path), ignore_errors=True)
+        raise
     table = build_table(spec, [done[i] for i in sorted(done)])
     if out_path is not None:
         write_table(table, out_path, overwrite=overwrite)
