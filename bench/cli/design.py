@@ -1,5 +1,6 @@
 """``bench design``: absorber search under the rod-stress limit; linear search, nonlinear confirmation."""
 
+import math
 from typing import Any
 
 import click
@@ -8,6 +9,7 @@ from bench.cases import Params, load_case
 from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
 from bench.cli.options import (
     Quantity,
+    check_grid_size,
     formulation_option,
     json_option,
     overwrite_option,
@@ -15,6 +17,7 @@ from bench.cli.options import (
     reference_option,
     set_option,
     verbosity_option,
+    yes_option,
     yield_option,
 )
 from bench.design import (
@@ -157,6 +160,7 @@ class Values(click.ParamType):
 @json_option
 @plot_option
 @overwrite_option
+@yes_option
 @verbosity_option
 def design_command(
     case: str,
@@ -176,6 +180,7 @@ def design_command(
     as_json: bool,
     plot_path: str | None,
     overwrite: bool,
+    yes: bool,
 ) -> None:
     """Search rod length (and diameter, rods, ring mass, damping where given) under the rod stress limit.
 
@@ -193,6 +198,12 @@ def design_command(
     ):
         if values is not None:
             allowed[key] = values
+    check_grid_size(  # before any computation (issue 16)
+        math.prod(len(v) for v in allowed.values()),
+        seconds_per_point=1e-4,
+        bytes_per_point=400.0,
+        yes=yes,
+    )
     space = DesignSpace.around(params, **allowed)
     design = design_absorber(
         params,

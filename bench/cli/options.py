@@ -12,7 +12,7 @@ from typing import Any, TypeVar
 
 import click
 
-from bench.errors import UnitError
+from bench.errors import ParameterError, UnitError
 from bench.model.eom import FORMULATIONS
 from bench.units import SI_UNITS, Kind, parse_quantity, parse_range
 
@@ -236,4 +236,41 @@ def output_option(help_text: str, *, metavar: str | None = "FILE") -> Callable[[
         default=None,
         metavar=metavar,
         help=help_text,
+    )
+
+
+#: grids beyond this many points need ``--yes`` (issue 16): the size and an estimate are printed first
+LARGE_GRID_POINTS = 1_000_000
+
+yes_option = click.option(
+    "--yes", is_flag=True, help=f"Run a grid of more than {LARGE_GRID_POINTS:,} points (refused otherwise)."
+)
+
+
+def check_grid_size(n_points: int, *, seconds_per_point: float, bytes_per_point: float, yes: bool) -> None:
+    """Refuse a grid of more than :data:`LARGE_GRID_POINTS` points unless ``--yes``, with an estimate.
+
+    Parameters
+    ----------
+    n_points : int
+        Points in the grid [1].
+    seconds_per_point : float
+        Computing time per point on one core [s], for the estimate.
+    bytes_per_point : float
+        Memory per point of the result [bytes], for the estimate.
+    yes : bool
+        The user insists (``--yes``).
+
+    Raises
+    ------
+    ParameterError
+        If the grid is larger than the limit and ``yes`` is false (one line with the estimate).
+    """
+    if n_points <= LARGE_GRID_POINTS or yes:
+        return
+    hours = n_points * seconds_per_point / 3600
+    gigabytes = n_points * bytes_per_point / 1e9
+    raise ParameterError(
+        f"the grid holds {n_points:.3g} points: about {hours:.3g} h on one core and {gigabytes:.3g} GB of "
+        f"results; pass --yes to run it anyway, or use at most {LARGE_GRID_POINTS:,} points"
     )

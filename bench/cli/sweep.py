@@ -13,6 +13,7 @@ from bench.cli.helpers import echo, echo_json, format_table, load_params
 from bench.cli.options import (
     Quantity,
     case_option,
+    check_grid_size,
     formulation_option,
     json_option,
     output_option,
@@ -21,6 +22,7 @@ from bench.cli.options import (
     set_option,
     verbosity,
     verbosity_option,
+    yes_option,
     yield_option,
 )
 from bench.model.eom import Formulation
@@ -75,6 +77,7 @@ BEST_ROWS = 3
 @formulation_option
 @json_option
 @overwrite_option
+@yes_option
 @verbosity_option
 def sweep_command(
     case: str,
@@ -92,6 +95,7 @@ def sweep_command(
     formulation: Formulation,
     as_json: bool,
     overwrite: bool,
+    yes: bool,
 ) -> None:
     """Evaluate every combination of the --vary axes: orbit radii at A and B, ring orbit, rod stress and
     reductions against the mistuned machine, one row per point (k_a and the rods tied by Eq. 26).
@@ -108,6 +112,12 @@ def sweep_command(
         formulation=formulation,
         yield_strength=yield_strength,
         reference=load_case(reference),
+    )
+    check_grid_size(  # before any computation (issue 16)
+        spec.n_points,
+        seconds_per_point=1 / 300 if nonlinear else 1e-5,
+        bytes_per_point=8.0 * (len(spec.axes) + 16),
+        yes=yes,
     )
     interactive = not as_json and verbosity() >= 0 and sys.stderr.isatty()
     started = time.perf_counter()

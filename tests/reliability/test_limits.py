@@ -186,3 +186,17 @@ def test_sweep_failing_before_its_first_part_leaves_no_parts_folder(tmp_path, mo
     with pytest.raises(OSError, match="No space"):
         run_sweep(_spec(), output=tmp_path / "s.csv", chunk_size=2)
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["sweep", "--case", "tuned", "--vary", "k_a=30000:60000:100000", "--vary", "d_a=5:100:100000"],
+        ["design", "--case", "tuned", "--length", "80mm:160mm:10000000"],
+    ],
+)
+def test_huge_grids_need_yes_and_say_their_size(tmp_path, monkeypatch, args):
+    monkeypatch.chdir(tmp_path)
+    result = _bench(*args)
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "points: about", "--yes")
+    assert list(tmp_path.iterdir()) == []
