@@ -123,6 +123,8 @@ _PLAUSIBLE_MAX: Final = {
     "L": 100.0, "L_B": 100.0, "L_D": 100.0, "L_C": 100.0, "e_D": 100.0,
     "rod_length": 100.0, "rod_diameter": 1.0, "n_rods": 1e4,
 }  # fmt: skip
+#: lower bounds of plausibility: a rod of 1e-238 m made Eq. (26) divide by zero
+_PLAUSIBLE_MIN: Final = {"rod_length": 1e-4, "rod_diameter": 1e-5}
 _ABSORBER_MODES: Final = {"locked": False, "free": True}
 _CASES_PACKAGE: Final = "bench"
 _CASES_DIR: Final = ("data", "cases")
@@ -336,6 +338,11 @@ def _check_value(where: str, key: str, value: object) -> None:
     if key in _PLAUSIBLE_MAX and abs(value) > _PLAUSIBLE_MAX[key]:
         raise ParameterError(
             f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at most {_PLAUSIBLE_MAX[key]:g} "
+            f"{UNITS[key]}); check the unit"
+        )
+    if key in _PLAUSIBLE_MIN and abs(value) < _PLAUSIBLE_MIN[key]:
+        raise ParameterError(
+            f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at least {_PLAUSIBLE_MIN[key]:g} "
             f"{UNITS[key]}); check the unit"
         )
 

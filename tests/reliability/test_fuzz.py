@@ -177,6 +177,7 @@ SET_VALUES = st.one_of(
 @given(key=st.sampled_from(sorted(PARAMETER_KEYS)), value=SET_VALUES)
 @example(key="rod_length", value="0")
 @example(key="k_a", value="0")
+@example(key="rod_length", value="1.5205646821969455e-238")  # found by the long run: ZeroDivisionError
 def test_any_override_is_a_result_or_one_line(key, value):
     result = CliRunner().invoke(cli, ["response", "--case", "tuned", "--set", f"{key}={value}", "--json"])
     assert result.exit_code in (0, 2), (result.exit_code, result.stderr, result.exception)
@@ -237,7 +238,7 @@ ATTR_VALUES = st.one_of(
     st.none(),
     st.integers(-(2**63), 2**63 - 1),
     st.floats(allow_nan=True, allow_infinity=True),
-    st.text(max_size=10),
+    st.text(st.characters(blacklist_characters="\x00"), max_size=10),  # h5py cannot store a NUL
     st.lists(st.floats(allow_nan=True), max_size=4),
     st.binary(min_size=1, max_size=8),
 )
