@@ -42,6 +42,14 @@ _VERBOSITY_KEY = "bench.verbosity"
 _LAST: dict[str, int] = {"verbosity": 0}
 
 
+class _NeverRaised(click.UsageError):
+    """Stands in for click's NoArgsIsHelpError on click < 8.2."""
+
+
+#: click's "no arguments: show the help" (click >= 8.2), not an error to squeeze into one line
+_NO_ARGS_IS_HELP: type[click.UsageError] = getattr(click.exceptions, "NoArgsIsHelpError", _NeverRaised)
+
+
 def _one_line(message: str) -> str:
     return " ".join(str(message).split())
 
@@ -175,6 +183,9 @@ class BenchGroup(click.Group):
         with _terminating_signals(), _quiet_libraries() as caught:
             try:
                 rv = super().main(args, prog_name, complete_var, standalone_mode=False, **extra)
+            except _NO_ARGS_IS_HELP as err:  # ``bench`` alone: the help, as click shows it
+                err.show()
+                sys.exit(err.exit_code)
             except click.UsageError as err:
                 hint = ""
                 if err.ctx is not None and not isinstance(err, click.BadParameter):

@@ -366,3 +366,46 @@ def test_sigkill_leftover_is_cleaned_by_the_next_write(tmp_path):
     assert done.returncode == 0, done.stderr
     assert sorted(p.name for p in tmp_path.iterdir()) == ["m.h5"]
     write_record(read_record(tmp_path / "m.h5"), tmp_path / "again.h5")  # the new file is whole
+
+
+# ----------------------------------------------------------------------------------- usage errors
+
+
+@pytest.mark.parametrize(
+    ("args", "needle"),
+    [
+        (["frobnicate"], "No such command 'frobnicate'"),
+        (["response", "--bogus"], "No such option '--bogus'"),
+        (["info", "a.h5", "b.h5"], "unexpected extra argument"),
+        (["record"], "Missing option '--case'"),
+    ],
+)
+def test_usage_errors_are_one_line(args, needle):
+    result = CliRunner().invoke(cli, args, catch_exceptions=False)
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, needle)
+
+
+def test_bench_alone_still_shows_the_help():
+    result = CliRunner().invoke(cli, [], catch_exceptions=False)
+    assert "Usage:" in result.output
+    assert "Commands:" in result.output
+
+
+def test_a_bug_is_an_internal_error_with_the_traceback_only_under_v(monkeypatch):
+    import bench.cli.info as info
+
+    def broken(path):
+        raise ZeroDivisionError("float division by zero")
+
+    monkeypatch.setattr("bench.inputs.open_input", broken)
+    assert info  # the command module is imported lazily; patch where it looks the function up
+    quiet = CliRunner().invoke(cli, ["info", "x.h5"], catch_exceptions=False)
+    assert quiet.exit_code == 2
+    assert quiet.stderr.splitlines() == [
+        "Error: internal error: ZeroDivisionError: float division by zero (a bug in bench; rerun with -v "
+        "for the traceback and report it)"
+    ]
+    loud = CliRunner().invoke(cli, ["info", "x.h5", "-v"], catch_exceptions=False)
+    assert loud.exit_code == 2
+    assert "Traceback" in loud.stderr
+    assert loud.stderr.splitlines()[-1].startswith("Error: internal error: ZeroDivisionError")
