@@ -123,8 +123,13 @@ _PLAUSIBLE_MAX: Final = {
     "L": 100.0, "L_B": 100.0, "L_D": 100.0, "L_C": 100.0, "e_D": 100.0,
     "rod_length": 100.0, "rod_diameter": 1.0, "n_rods": 1e4,
 }  # fmt: skip
-#: lower bounds of plausibility: a rod of 1e-238 m made Eq. (26) divide by zero
-_PLAUSIBLE_MIN: Final = {"rod_length": 1e-4, "rod_diameter": 1e-5}
+#: lower bounds of plausibility, SI: a rod of 1e-238 m made Eq. (26) divide by zero, a basket of
+#: 1e-308 kg filled the linear algebra with NaN (both found by the long fuzz run)
+_PLAUSIBLE_MIN: Final = {
+    "rod_length": 1e-4, "rod_diameter": 1e-5, "m": 1e-3, "m_a": 1e-3, "m_D": 1e-6,
+    "I_P": 1e-6, "I_T": 1e-6, "k": 1e-3, "k_t": 1e-3, "k_a": 1e-3, "E_rod": 1e3,
+    "L_B": 1e-4, "L_C": 1e-4, "e_D": 1e-4, "spin_hz": 1e-3,
+}  # fmt: skip
 _ABSORBER_MODES: Final = {"locked": False, "free": True}
 _CASES_PACKAGE: Final = "bench"
 _CASES_DIR: Final = ("data", "cases")
