@@ -122,6 +122,8 @@ _PLAUSIBLE_MAX: Final = {
     "m": 1e4, "m_a": 1e4, "m_D": 1e3, "spin_hz": 1e4,
     "L": 100.0, "L_B": 100.0, "L_D": 100.0, "L_C": 100.0, "e_D": 100.0,
     "rod_length": 100.0, "rod_diameter": 1.0, "n_rods": 1e4,
+    "I_P": 1e4, "I_T": 1e4, "k": 1e12, "k_t": 1e12, "k_a": 1e12, "E_rod": 1e13,
+    "d": 1e9, "d_t": 1e9, "d_a": 1e9,
 }  # fmt: skip
 #: lower bounds of plausibility, SI: a rod of 1e-238 m made Eq. (26) divide by zero, a basket of
 #: 1e-308 kg filled the linear algebra with NaN (both found by the long fuzz run)

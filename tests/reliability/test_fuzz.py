@@ -179,6 +179,7 @@ SET_VALUES = st.one_of(
 @example(key="k_a", value="0")
 @example(key="rod_length", value="1.5205646821969455e-238")  # found by the long run: ZeroDivisionError
 @example(key="m", value="1.1125369292536007e-308")  # found by the long run: NaN in the linear algebra
+@example(key="I_P", value="2.2008595719856248e+306")  # found by the long run: NaN in the linear algebra
 def test_any_override_is_a_result_or_one_line(key, value):
     result = CliRunner().invoke(cli, ["response", "--case", "tuned", "--set", f"{key}={value}", "--json"])
     assert result.exit_code in (0, 2), (result.exit_code, result.stderr, result.exception)
