@@ -111,7 +111,14 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     quoted = any('"' in line for line in head[:50])
 
     def split(line: str) -> list[str]:
-        return next(csv.reader([line], delimiter=delimiter)) if quoted else line.split(delimiter)
+        if not quoted:
+            return line.split(delimiter)
+        try:
+            return next(csv.reader([line], delimiter=delimiter))
+        except csv.Error as err:  # a lone carriage return inside a line (issue 16, found by fuzzing)
+            raise InputFormatError(
+                f"{path}: a lone carriage return or a broken quote in a line: {err}"
+            ) from err
 
     first = [offset + k for k, line in enumerate(head) if line.strip()][:60]
     body_cells = [c for i in first for c in split(lines[i])]

@@ -30,8 +30,11 @@ __all__ = ["HEADER_TAGS", "read_nicsv"]
 HEADER_TAGS = ("Timestamp", "Interval", "Channel name", "Unit")
 
 
-def _split(line: str, delimiter: str) -> list[str]:
-    return next(csv.reader([line], delimiter=delimiter))
+def _split(line: str, delimiter: str, where: str) -> list[str]:
+    try:
+        return next(csv.reader([line], delimiter=delimiter))
+    except csv.Error as err:  # a lone carriage return inside a line (issue 16)
+        raise InputFormatError(f"{where}: a lone carriage return or a broken quote: {err}") from err
 
 
 def read_nicsv(tf: TextFile) -> Export:
@@ -56,7 +59,7 @@ def read_nicsv(tf: TextFile) -> Export:
     delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
     header: list[list[str]] = []
     for k, tag in enumerate(HEADER_TAGS):
-        cells = _split(lines[k], delimiter) if k < len(lines) else []
+        cells = _split(lines[k], delimiter, f"{path}: line {k + 1}") if k < len(lines) else []
         while cells and not cells[-1].strip():
             cells.pop()
         if not cells or cells[0].strip() != tag or len(cells) % 2:
@@ -75,7 +78,7 @@ def read_nicsv(tf: TextFile) -> Export:
         line = lines[j]
         if not line.strip():
             continue
-        cells = _split(line, delimiter)
+        cells = _split(line, delimiter, f"{path}: line {j + 1}")
         while len(cells) > width and not cells[-1].strip():
             cells.pop()
         if len(cells) != width:

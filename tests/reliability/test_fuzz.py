@@ -320,3 +320,12 @@ def test_bytes_flipped_anywhere_never_crash_the_reader(tmp_path, small_record):
     assert len(outcomes) == len(files)
     bad = [o for o in outcomes if o not in ("ok", "refused")]
     assert bad == []
+
+
+def test_a_lone_carriage_return_in_a_quoted_export_is_one_line(tmp_path):
+    """Found by the long run: csv.Error escaped the delimited reader."""
+    path = tmp_path / "cr.lvm"
+    path.write_bytes(b'"bVIEW Measurement\t\n\rriter_Version\t2\n')
+    with pytest.raises(InputFormatError, match="lone carriage return") as err:
+        import_file(path)
+    _one_line(err.value)
