@@ -202,7 +202,12 @@ def run_sweep(
         manifest = {"spec": spec.to_dict(), "chunk_size": size, "n_points": spec.n_points}
         grid_hash = hashlib.sha256(json.dumps(manifest, sort_keys=True, default=str).encode()).hexdigest()
         fresh = not parts_dir(out_path).exists()
-        found = prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
+        try:
+            found = prepare_parts(out_path, manifest, resume=resume, overwrite=overwrite)
+        except BaseException:
+            if fresh:  # e.g. the manifest could not be written (a full disk): leave no .parts folder
+                shutil.rmtree(parts_dir(out_path), ignore_errors=True)
+            raise
         parts = {i: read_part(p) for i, p in sorted(found.items()) if i < len(chunks)}
         # damaged parts, and parts that are not their chunk's (copied from another chunk or sweep), are redone
         owned = {i: _own(part, chunks[i], grid_hash) for i, part in parts.items() if part is not None}

@@ -209,13 +209,17 @@ def write_table(table: pd.DataFrame, path: Path, *, overwrite: bool) -> None:
         import h5py
 
         def write(tmp: Path) -> None:
-            with h5py.File(tmp, "w") as f:
+            # built in memory, written by Python: a full disk is an OSError, not an HDF5 crash (issue 16)
+            with h5py.File(tmp.name, "w", driver="core", backing_store=False) as f:
                 group = f.create_group("sweep")
                 group.attrs["spec"] = meta
                 group.attrs["columns"] = json.dumps(list(table.columns))
                 for name in table.columns:
                     values = table[name].to_numpy()
                     group.create_dataset(name, data=values.astype("S") if name == "status" else values)
+                f.flush()
+                image = f.id.get_file_image()
+            tmp.write_bytes(image)
 
         write_atomic(path, write, overwrite=overwrite)
     else:

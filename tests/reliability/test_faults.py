@@ -409,3 +409,13 @@ def test_a_bug_is_an_internal_error_with_the_traceback_only_under_v(monkeypatch)
     assert loud.exit_code == 2
     assert "Traceback" in loud.stderr
     assert loud.stderr.splitlines()[-1].startswith("Error: internal error: ZeroDivisionError")
+
+
+@pytest.mark.parametrize("suffix", [".h5", ".csv"])
+def test_sweep_under_a_file_size_limit_leaves_no_parts(tmp_path, suffix):
+    proc = run_bench(
+        "sweep", "--case", "tuned", "--vary", "k_a=30000:60000:2000", "-o", f"s{suffix}",
+        cwd=tmp_path, preexec_fn=_limit_file_size(20_000),
+    )  # fmt: skip
+    assert_one_line_error(proc.returncode, proc.stdout, proc.stderr, "File too large")
+    assert list(tmp_path.iterdir()) == []
