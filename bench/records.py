@@ -38,6 +38,10 @@ SENSOR_NAMES = ("bottom-x", "bottom-y", "top-x", "top-y")
 
 Source = Literal["simulation", "import"]
 
+#: plausible sample rates [Hz]: a time column spaced 1e-300 s (or 1e300 s) is damage, not a rate
+MIN_RATE_HZ = 1e-3
+MAX_RATE_HZ = 1e9
+
 
 @dataclass(frozen=True)
 class ChannelInfo:
@@ -197,8 +201,10 @@ class Record:
         names = [ch.name for ch in self.channels]
         if len(set(names)) != len(names):
             raise ValueError(f"channel names must be unique, got {names}")
-        if not (np.isfinite(self.sample_rate) and self.sample_rate > 0):
-            raise ValueError(f"sample_rate must be > 0 Hz, got {self.sample_rate}")
+        if not (np.isfinite(self.sample_rate) and MIN_RATE_HZ <= self.sample_rate <= MAX_RATE_HZ):
+            raise ValueError(
+                f"sample_rate must lie between {MIN_RATE_HZ:g} and {MAX_RATE_HZ:g} Hz, got {self.sample_rate}"
+            )
         if not np.isfinite(self.start_time):
             raise ValueError(f"start_time must be finite, got {self.start_time}")
         if self.codes is not None and self.codes.shape != self.data.shape:

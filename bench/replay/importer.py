@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.errors import InputFormatError
+from bench.errors import BenchError, InputFormatError
 from bench.inputs import regular_file
 from bench.records import SENSOR_NAMES, ChannelInfo, PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, ChannelSpec, load_channel_map
@@ -138,12 +138,22 @@ def import_file(
     path = regular_file(path)  # before the hashing thread opens it (a FIFO would block it)
     # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
     # the GIL), so it costs no time where a second core is free
-    with ThreadPoolExecutor(1) as pool:
-        digest = pool.submit(_sha256, path)
-        export = read_export(path, fmt=fmt, progress=progress)
-        cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
-        sha256 = digest.result()
-    return _to_record(export, _file_facts(export.path, sha256), channel_map=cmap, rate=rate, segment=segment)
+    try:
+        with ThreadPoolExecutor(1) as pool:
+            digest = pool.submit(_sha256, path)
+            export = read_export(path, fmt=fmt, progress=progress)
+            cmap = (
+                load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
+            )
+            sha256 = digest.result()
+        facts = _file_facts(export.path, sha256)
+        return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
+    except BenchError:
+        raise
+    except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
+        raise InputFormatError(f"{path}: numbers too large for a time axis or a rate: {err}") from err
+    except ValueError as err:  # the record refuses what the file states (a rate of 1e-300 Hz, ...)
+        raise InputFormatError(f"{path}: {err}") from err
 
 
 def _rate(

@@ -200,3 +200,18 @@ def test_huge_grids_need_yes_and_say_their_size(tmp_path, monkeypatch, args):
     result = _bench(*args)
     assert_one_line_error(result.exit_code, result.stdout, result.stderr, "points: about", "--yes")
     assert list(tmp_path.iterdir()) == []
+
+
+@pytest.mark.parametrize(
+    ("times", "needle"),
+    [(("0", "1e999", "2e999"), "too large"), (("0", "1e-300", "2e-300"), "too large"),
+     (("0", "1e300", "2e300"), "sample_rate must lie between")],
+)  # fmt: skip
+def test_absurd_time_columns_are_one_line(tmp_path, times, needle):
+    path = tmp_path / "t.csv"
+    path.write_text(
+        "time,a,b\n" + "".join(f"{t},{i},{i + 1}\n" for i, t in enumerate(times)), encoding="utf-8"
+    )
+    result = _bench("import", str(path), "-o", str(tmp_path / "t.h5"))
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, needle)
+    assert not (tmp_path / "t.h5").exists()
