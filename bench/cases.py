@@ -33,14 +33,14 @@ import dataclasses
 import difflib
 import math
 import os
-import tomllib
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from importlib import resources
 from pathlib import Path
 from typing import Any, Final
 
-from bench.errors import InputFormatError, ParameterError, UnitError
+from bench.errors import ParameterError, UnitError
+from bench.inputs import parse_side_toml, read_side_text
 from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity
 
 __all__ = [
@@ -118,6 +118,22 @@ _POSITIVE: Final = frozenset(
     {"m", "I_P", "I_T", "k", "k_t", "m_D", "spin_hz", "L_B", "e_D", "m_a", "k_a", "L_C"} | set(ROD_KEYS)
 )
 _NON_NEGATIVE: Final = frozenset({"d", "d_t", "d_a"})
+#: upper bounds of plausibility (a domestic or industrial washer, generously): beyond them a value is
+#: a slip of the unit (1e9 kg, 1e9 Hz), refused before any computation, in the key's SI unit
+_PLAUSIBLE_MAX: Final = {
+    "m": 1e4, "m_a": 1e4, "m_D": 1e3, "spin_hz": 1e4,
+    "L": 100.0, "L_B": 100.0, "L_D": 100.0, "L_C": 100.0, "e_D": 100.0,
+    "rod_length": 100.0, "rod_diameter": 1.0, "n_rods": 1e4,
+    "I_P": 1e4, "I_T": 1e4, "k": 1e12, "k_t": 1e12, "k_a": 1e12, "E_rod": 1e13,
+    "d": 1e9, "d_t": 1e9, "d_a": 1e9,
+}  # fmt: skip
+#: lower bounds of plausibility, SI: a rod of 1e-238 m made Eq. (26) divide by zero, a basket of
+#: 1e-308 kg filled the linear algebra with NaN (both found by the long fuzz run)
+_PLAUSIBLE_MIN: Final = {
+    "rod_length": 1e-4, "rod_diameter": 1e-5, "m": 1e-3, "m_a": 1e-3, "m_D": 1e-6,
+    "I_P": 1e-6, "I_T": 1e-6, "k": 1e-3, "k_t": 1e-3, "k_a": 1e-3, "E_rod": 1e3,
+    "L_B": 1e-4, "L_C": 1e-4, "e_D": 1e-4, "spin_hz": 1e-3,
+}  # fmt: skip
 _ABSORBER_MODES: Final = {"locked": False, "free": True}
 _CASES_PACKAGE: Final = "bench"
 _CASES_DIR: Final = ("data", "cases")
@@ -315,9 +331,12 @@ class Params:
 
 
 def _check_value(where: str, key: str, value: object) -> None:
-    """Refuse a value of ``key`` that is not a finite number or breaks the key's sign rule."""
+    """Refuse a value of ``key`` that is not a finite number, breaks the key's sign rule or is beyond
+    plausibility (:data:`_PLAUSIBLE_MAX`)."""
     if isinstance(value, bool) or not isinstance(value, int | float):
         raise ParameterError(f"{where}: {key} must be a number, got {value!r}")
+    if isinstance(value, int) and value.bit_length() > 63:
+        raise ParameterError(f"{where}: {key} = {value} is out of range")
     hint = " (omit it or give inf for a perfect clamp)" if key == "k_clamp" else ""
     if not math.isfinite(value):
         raise ParameterError(f"{where}: {key} must be finite{hint}, got {value!r}")
@@ -325,6 +344,16 @@ def _check_value(where: str, key: str, value: object) -> None:
         raise ParameterError(f"{where}: {key} must be > 0 {UNITS[key]}{hint}, got {value!r}")
     if key in _NON_NEGATIVE and not value >= 0:
         raise ParameterError(f"{where}: {key} must be >= 0 {UNITS[key]}, got {value!r}")
+    if key in _PLAUSIBLE_MAX and abs(value) > _PLAUSIBLE_MAX[key]:
+        raise ParameterError(
+            f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at most {_PLAUSIBLE_MAX[key]:g} "
+            f"{UNITS[key]}); check the unit"
+        )
+    if key in _PLAUSIBLE_MIN and abs(value) < _PLAUSIBLE_MIN[key]:
+        raise ParameterError(
+            f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at least {_PLAUSIBLE_MIN[key]:g} "
+            f"{UNITS[key]}); check the unit"
+        )
 
 
 def rod_second_moment(diameter: float) -> float:
@@ -544,24 +573,17 @@ def load_case(name_or_path: str | os.PathLike[str]) -> Params:
         text = _cases_dir().joinpath(f"{name_or_path}.toml").read_text(encoding="utf-8")
         return _from_toml(text, name=name_or_path, source=name_or_path)
     path = Path(name_or_path)
-    if not path.is_file():
+    if not os.path.lexists(path):
         raise ParameterError(
             f"unknown case {str(name_or_path)!r}{did_you_mean(str(name_or_path), builtin_cases())}: not a "
             f"built-in case ({', '.join(builtin_cases())}) nor an existing file"
         )
-    try:
-        text = path.read_text(encoding="utf-8")
-    except UnicodeDecodeError as err:
-        raise InputFormatError(f"{path}: case file is not valid UTF-8: {err}") from err
+    text = read_side_text(path, "case file")  # a FIFO, device, directory, non-UTF-8 file: one line
     return _from_toml(text, name=path.stem, source=str(path))
 
 
 def _from_toml(text: str, *, name: str, source: str) -> Params:
-    try:
-        data = tomllib.loads(text)
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{source}: invalid TOML: {err}") from err
-    return _from_mapping(data, name=name, source=source)
+    return _from_mapping(parse_side_toml(text, where=source), name=name, source=source)
 
 
 def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:

@@ -1,5 +1,6 @@
 """``bench design``: absorber search under the rod-stress limit; linear search, nonlinear confirmation."""
 
+import math
 from typing import Any
 
 import click
@@ -17,6 +18,7 @@ from bench.cli.helpers import (
 )
 from bench.cli.options import (
     Quantity,
+    check_grid_size,
     formulation_option,
     json_option,
     overwrite_option,
@@ -24,6 +26,7 @@ from bench.cli.options import (
     reference_option,
     set_option,
     verbosity_option,
+    yes_option,
     yield_option,
 )
 from bench.design import (
@@ -166,6 +169,7 @@ class Values(click.ParamType):
 @json_option
 @plot_option
 @overwrite_option
+@yes_option
 @verbosity_option
 def design_command(
     case: str,
@@ -185,6 +189,7 @@ def design_command(
     as_json: bool,
     plot_path: str | None,
     overwrite: bool,
+    yes: bool,
 ) -> None:
     """Search rod length (and diameter, rods, ring mass, damping where given) under the rod stress limit.
 
@@ -202,6 +207,12 @@ def design_command(
     ):
         if values is not None:
             allowed[key] = values
+    check_grid_size(  # before any computation (issue 16)
+        math.prod(len(v) for v in allowed.values()),
+        seconds_per_point=1e-4,
+        bytes_per_point=400.0,
+        yes=yes,
+    )
     space = DesignSpace.around(params, **allowed)
     design = design_absorber(
         params,

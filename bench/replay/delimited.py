@@ -114,10 +114,19 @@ class _Layout:
     name_line: int  # 1-based line of the names row (0: none)
 
     def split(self, line: str) -> list[str]:
-        """The cells of a line."""
-        return (
-            next(csv.reader([line], delimiter=self.delimiter)) if self.quoted else line.split(self.delimiter)
-        )
+        """The cells of a line.
+
+        Parameters
+        ----------
+        line : str
+            One line of the file, without its line end.
+        """
+        if not self.quoted:
+            return line.split(self.delimiter)
+        try:
+            return next(csv.reader([line], delimiter=self.delimiter))
+        except csv.Error as err:  # a lone carriage return or a broken quote (issue 16, found by fuzzing)
+            raise InputFormatError(f"a lone carriage return or a broken quote in a line: {err}") from err
 
 
 def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:

@@ -12,7 +12,6 @@ map become :attr:`Record.geometry`. See ``docs/replay.md``.
 from __future__ import annotations
 
 import hashlib
-import mmap
 import os
 from collections.abc import Callable
 from concurrent.futures import ThreadPoolExecutor
@@ -23,7 +22,8 @@ from typing import Any
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.errors import InputFormatError
+from bench.errors import BenchError, InputFormatError
+from bench.inputs import regular_file
 from bench.records import PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, load_channel_map
 from bench.replay.channels import channels_of
@@ -138,15 +138,25 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    path = Path(path)
+    path = regular_file(path)  # before the hashing thread opens it (a FIFO would block it)
     # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
     # the GIL), so it costs no time where a second core is free
-    with ThreadPoolExecutor(1) as pool:
-        digest = pool.submit(_sha256, path)
-        export = read_export(path, fmt=fmt, progress=progress)
-        cmap = load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
-        sha256 = digest.result()
-    return _to_record(export, _file_facts(export.path, sha256), channel_map=cmap, rate=rate, segment=segment)
+    try:
+        with ThreadPoolExecutor(1) as pool:
+            digest = pool.submit(_sha256, path)
+            export = read_export(path, fmt=fmt, progress=progress)
+            cmap = (
+                load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
+            )
+            sha256 = digest.result()
+        facts = _file_facts(export.path, sha256)
+        return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
+    except BenchError:
+        raise
+    except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
+        raise InputFormatError(f"{path}: numbers too large for a time axis or a rate: {err}") from err
+    except ValueError as err:  # the record refuses what the file states (a rate of 1e-300 Hz, ...)
+        raise InputFormatError(f"{path}: {err}") from err
 
 
 def _rate(
@@ -203,12 +213,13 @@ def _default_interval(step: RateEstimate, seg: Segment, time: NDArray | None) ->
 
 
 def _sha256(path: Path) -> str:
-    """SHA-256 of a file, over a map of it (no copy; hashlib releases the GIL while it hashes)."""
+    """SHA-256 of a file, read in blocks (hashlib releases the GIL while it hashes; no map, so a file
+    that shrinks meanwhile cannot raise SIGBUS)."""
+    h = hashlib.sha256()
     with path.open("rb") as f:
-        if os.fstat(f.fileno()).st_size == 0:
-            return hashlib.sha256().hexdigest()
-        with mmap.mmap(f.fileno(), 0, access=mmap.ACCESS_READ) as mm:
-            return hashlib.sha256(mm).hexdigest()
+        while block := f.read(1 << 20):
+            h.update(block)
+    return h.hexdigest()
 
 
 def _ends_with_line_break(path: Path) -> bool:

@@ -39,8 +39,12 @@ def _is_number(cell: str) -> bool:
     return True
 
 
-def _split(line: str, delimiter: str) -> list[str]:
-    return next(csv.reader([line], delimiter=delimiter))
+def _split(line: str, delimiter: str, where: str = "") -> list[str]:
+    try:
+        return next(csv.reader([line], delimiter=delimiter))
+    except csv.Error as err:  # a lone carriage return or a broken quote (issue 16, found by fuzzing)
+        prefix = f"{where}: " if where else ""
+        raise InputFormatError(f"{prefix}a lone carriage return or a broken quote in a line: {err}") from err
 
 
 def read_nicsv(tf: TextFile) -> Export:
@@ -65,7 +69,7 @@ def read_nicsv(tf: TextFile) -> Export:
     delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
     header: list[list[str]] = []
     for k, tag in enumerate(HEADER_TAGS):
-        cells = _split(lines[k], delimiter) if k < len(lines) else []
+        cells = _split(lines[k], delimiter, f"{path}: line {k + 1}") if k < len(lines) else []
         while cells and not cells[-1].strip():
             cells.pop()
         if not cells or cells[0].strip() != tag or len(cells) % 2:
