@@ -1,0 +1,127 @@
+"""Order tracking (``bench.signal.track``) against known truth: synthetic chirps and a simulated slow ramp."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from bench.errors import InputFormatError
+from bench.records import ChannelInfo, Record
+from bench.signal.track import track_record
+
+FS = 1000.0
+NAMES = ("bottom-x", "bottom-y", "top-x", "top-y")
+
+
+def _envelope(t: np.ndarray, e0: complex, slope: float) -> tuple[np.ndarray, np.ndarray]:
+    """A linear amplitude law ``E = e0 (1 + slope t)`` and its derivative [m], [m/s]."""
+    return e0 * (1.0 + slope * t), e0 * slope * np.ones_like(t)
+
+
+def chirp_record(
+    f0: float = 5.0, rate: float = 0.5, duration: float = 20.0, noise: float = 1e-3, seed: int = 0
+) -> tuple[Record, dict[str, tuple[complex, complex, float]]]:
+    """Four channels of a linear chirp, forward and backward whirl with linear amplitude laws.
+
+    The acceleration is the exact second derivative of ``Re(E(t) e^{j theta(t)})``; white noise [m/s^2 rms].
+    """
+    t = np.arange(round(duration * FS)) / FS
+    theta = 2 * np.pi * (f0 * t + 0.5 * rate * t**2)
+    w = 2 * np.pi * (f0 + rate * t)
+    wd = 2 * np.pi * rate
+    laws = {"bottom": (1.0e-3, 0.2e-3, 0.03), "top": (2.0e-3 * np.exp(0.5j), 0.6e-3 * np.exp(-1j), -0.02)}
+    rng = np.random.default_rng(seed)
+    cols = []
+    for rf0, rb0, slope in laws.values():
+        # z = x + j y = Rf e^{j theta} + conj(Rb) e^{-j theta}: a forward and a backward component
+        z_dd = np.zeros(t.size, dtype=complex)
+        for amp, sign in ((rf0, 1), (np.conj(rb0), -1)):
+            e, ed = _envelope(t, amp, slope)
+            z_dd += (2j * sign * w * ed + 1j * sign * wd * e - w**2 * e) * np.exp(1j * sign * theta)
+        cols += [z_dd.real, z_dd.imag]
+    data = np.column_stack(cols) + noise * rng.standard_normal((t.size, 4))
+    record = Record(
+        data=data,
+        channels=tuple(ChannelInfo(name=n) for n in NAMES),
+        sample_rate=FS,
+        source="simulation",
+        metadata={"created_by": "tests/signal/test_track.py"},
+    )
+    return record, laws
+
+
+def test_chirp_speed_and_order_amplitudes_within_1_percent() -> None:
+    record, laws = chirp_record()
+    track = track_record(record)
+    t = track.time
+    truth_speed = 5.0 + 0.5 * t
+    inner = (t > 2.0) & (t < 18.0)  # away from the ends
+    assert inner.sum() > 100
+    np.testing.assert_allclose(track.speed_hz[inner], truth_speed[inner], rtol=2e-4)
+    for plane, (rf0, rb0, slope) in laws.items():
+        p = track.planes[plane]
+        fwd = abs(rf0) * (1 + slope * t)
+        bwd = abs(rb0) * (1 + slope * t)
+        np.testing.assert_allclose(np.abs(p.forward)[inner], fwd[inner], rtol=0.01)
+        np.testing.assert_allclose(np.abs(p.backward)[inner], bwd[inner], rtol=0.01)
+        np.testing.assert_allclose(p.semi_major[inner], (fwd + bwd)[inner], rtol=0.01)
+        np.testing.assert_allclose(p.semi_minor[inner], (fwd - bwd)[inner], rtol=0.01)
+        assert set(p.precession) == {"forward"}
+    # the top's forward component leads the bottom-x reference by the law's phase (0.5 rad on a bottom
+    # forward circle with its own backward part: reference = Cx of the bottom = Rf + conj(Rb))
+    ref = 1.0e-3 + np.conj(0.2e-3)
+    expected = np.degrees(np.angle(2.0e-3 * np.exp(0.5j) / ref))
+    np.testing.assert_allclose(track.planes["top"].phase_deg[inner], expected, atol=0.5)
+
+
+def test_chirp_speed_stderr_is_honest() -> None:
+    record, _ = chirp_record(noise=0.2)
+    track = track_record(record)
+    inner = (track.time > 2.0) & (track.time < 18.0)
+    err = track.speed_hz[inner] - (5.0 + 0.5 * track.time[inner])
+    se = track.speed.speed_stderr_hz[inner]
+    ratio = np.sqrt(np.mean(err**2)) / np.sqrt(np.mean(se**2))
+    assert 0.3 < ratio < 3.0  # windows overlap (correlated errors): a loose check of the scale
+
+
+def test_json_contract_keys() -> None:
+    record, _ = chirp_record(duration=6.0)
+    doc = track_record(record).to_dict()
+    assert {"time_s", "speed_hz", "planes", "peak"} <= set(doc)
+    n = len(doc["time_s"])
+    for plane in ("bottom", "top"):
+        entry = doc["planes"][plane]
+        for key in ("semi_major_mm", "semi_minor_mm", "phase_deg", "precession"):
+            assert len(entry[key]) == n
+        assert set(doc["peak"][plane]) == {"semi_major_mm", "speed_hz", "time_s"}
+
+
+@pytest.mark.parametrize(
+    ("duration", "match"),
+    [(1.5, "too short to track"), (2.5, "too short to track|no clear 1X")],
+)
+def test_too_short_records_are_refused(duration: float, match: str) -> None:
+    record, _ = chirp_record(f0=1.2, rate=0.0, duration=duration)
+    with pytest.raises(InputFormatError, match=match):
+        track_record(record)
+
+
+def test_nan_is_refused() -> None:
+    record, _ = chirp_record(duration=4.0)
+    data = record.data.copy()
+    data[100, 2] = np.nan
+    bad = Record(data=data, channels=record.channels, sample_rate=FS, source="simulation")
+    with pytest.raises(InputFormatError, match="top-x has 1 empty or non-finite"):
+        track_record(bad)
+
+
+def test_noise_only_is_refused() -> None:
+    rng = np.random.default_rng(1)
+    record = Record(
+        data=1e-3 * rng.standard_normal((5000, 4)),
+        channels=tuple(ChannelInfo(name=n) for n in NAMES),
+        sample_rate=FS,
+        source="simulation",
+    )
+    with pytest.raises(InputFormatError, match="no clear 1X"):
+        track_record(record)
