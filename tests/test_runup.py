@@ -57,6 +57,7 @@ def test_cli_profile(tmp_path: Path) -> None:
     res = CliRunner().invoke(cli, ["orbits", str(out)])
     assert res.exit_code == 2
     assert "speed changes" in res.output
+    assert "bench track" in res.output
 
 
 @pytest.mark.parametrize(

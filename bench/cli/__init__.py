@@ -66,6 +66,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "orbits_command",
         "Orbits of both planes from acceleration records (Figs. 8/11): 1X ellipse, Smax, whirl mode.",
     ),
+    "track": (
+        "bench.cli.track",
+        "track_command",
+        "Order tracking of a run-up or coast-down: speed, 1X orbit of each plane versus speed.",
+    ),
     "fit": (
         "bench.cli.fit",
         "fit_command",

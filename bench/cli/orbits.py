@@ -106,7 +106,7 @@ def orbits_command(
         text = record.metadata["profile"].get("text", "")
         raise ParameterError(
             f"{input_path}: the speed changes in this record (profile {text!r}); bench orbits needs a "
-            "constant speed (order tracking, bench track, is not built yet)"
+            "constant speed; order-track it with `bench track`"
         )
     orbits = record_orbits(
         record,

@@ -125,3 +125,36 @@ def test_noise_only_is_refused() -> None:
     )
     with pytest.raises(InputFormatError, match="no clear 1X"):
         track_record(record)
+
+
+@pytest.fixture(scope="module")
+def slow_ramp() -> tuple[Record, object]:
+    """The tuned case at 500 g through the virtual bench: 0 -> 3 Hz in 3 s, then 0.1 Hz/s to 8 Hz."""
+    from bench.cases import load_case, with_unbalance
+    from bench.daq.config import DaqConfig
+    from bench.model.profile import parse_profile
+    from bench.runup import simulate_runup
+
+    params = with_unbalance(load_case("tuned"), 0.5)
+    profile = parse_profile("ramp:0Hz:3Hz:3s,ramp:3Hz:8Hz:50s")
+    return simulate_runup(params, profile, config=DaqConfig(oversample=10), seed=3), params
+
+
+def test_slow_ramp_matches_the_steady_state_response(slow_ramp: tuple[Record, object]) -> None:
+    from bench.model.response import unbalance_response
+
+    record, params = slow_ramp
+    track = track_record(record)
+    truth = record.truth
+    assert truth is not None
+    true_speed = np.interp(track.time, record.time, truth.series["speed_hz"])
+    after = track.time > 1.0
+    np.testing.assert_allclose(track.speed_hz[after], true_speed[after], rtol=2e-3)  # speed within 0.2 %
+    inside = (track.speed_hz > 3.3) & (track.speed_hz < 7.8)  # away from the kink at 3 Hz and the end
+    assert inside.sum() > 30
+    response = unbalance_response(params, track.speed_hz[inside])  # type: ignore[arg-type]
+    scale = params.m_D * params.e_D  # type: ignore[attr-defined]
+    for plane, point in (("bottom", "A"), ("top", "B")):
+        model = scale * response.amplitude(point)
+        np.testing.assert_allclose(track.planes[plane].semi_major[inside], model, rtol=0.02)
+    assert {track.whirl_mode[i] for i in np.flatnonzero(inside)} == {"inverse-cone"}
