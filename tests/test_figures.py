@@ -88,7 +88,18 @@ def figures(runs) -> dict[str, Figure]:
     params = load_case("tuned")
     space = DesignSpace.around(params, rod_length=tuple(np.linspace(0.08, 0.13, 51)))
     figs["design --plot"] = plot_design(design_absorber(params, space, confirm=False))
+    figs["track --plot"] = _track_figure()
     return figs
+
+
+def _track_figure() -> Figure:
+    """``bench track --plot`` of a synthetic chirp (Bode, polar, cascade)."""
+    from bench.plots.track import plot_track
+    from bench.signal.track import track_record
+    from tests.signal.test_track import chirp_record
+
+    record, _ = chirp_record(duration=8.0)
+    return plot_track(track_record(record), acc=record.data, sample_rate=record.sample_rate, title="chirp.h5")
 
 
 def test_every_reproduction_figure_is_rendered(figures) -> None:
@@ -104,6 +115,7 @@ def test_every_reproduction_figure_is_rendered(figures) -> None:
         "response --plot",
         "campbell --plot",
         "design --plot",
+        "track --plot",
     ],
 )
 def test_figure_layout(figures, name: str) -> None:
