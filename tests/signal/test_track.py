@@ -74,6 +74,26 @@ def test_chirp_speed_and_order_amplitudes_within_1_percent() -> None:
     np.testing.assert_allclose(track.planes["top"].phase_deg[inner], expected, atol=0.5)
 
 
+def test_vold_kalman_and_least_squares_agree_on_the_chirp() -> None:
+    """The two order trackers on the same angle: both within 1 % of the amplitude law (and of each other)."""
+    from bench.signal.track import vold_kalman
+
+    record, laws = chirp_record()
+    track = track_record(record)
+    ok = np.isfinite(track.speed.angle)
+    t = record.time[ok]
+    x = vold_kalman(record.data[ok], track.speed.angle[ok], FS, 1.0)
+    disp = x / -((2 * np.pi * track.speed.sample_speed_hz[ok])[:, None] ** 2)
+    inner = (t > 2.0) & (t < 18.0)
+    for i, (plane, (rf0, rb0, slope)) in enumerate(laws.items()):
+        cx, cy = disp[:, 2 * i], disp[:, 2 * i + 1]
+        major = np.abs(cx + 1j * cy) / 2 + np.abs(cx - 1j * cy) / 2
+        truth = (abs(rf0) + abs(rb0)) * (1 + slope * t)
+        np.testing.assert_allclose(major[inner], truth[inner], rtol=0.01)
+        ls = np.interp(t, track.time, track.planes[plane].semi_major)
+        np.testing.assert_allclose(major[inner], ls[inner], rtol=0.01)
+
+
 def test_chirp_speed_stderr_is_honest() -> None:
     record, _ = chirp_record(noise=0.2)
     track = track_record(record)
