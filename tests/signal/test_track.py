@@ -178,3 +178,19 @@ def test_slow_ramp_matches_the_steady_state_response(slow_ramp: tuple[Record, ob
         model = scale * response.amplitude(point)
         np.testing.assert_allclose(track.planes[plane].semi_major[inside], model, rtol=0.02)
     assert {track.whirl_mode[i] for i in np.flatnonzero(inside)} == {"inverse-cone"}
+
+
+def test_a_constant_speed_record_agrees_with_bench_orbits() -> None:
+    """A steady 3 s record of the paper's machine: the tracked 1X equals the orbit pipeline's."""
+    from bench.cases import load_case, with_unbalance
+    from bench.signal.pipeline import record_orbits
+    from bench.simulate import simulate_record
+
+    record = simulate_record(with_unbalance(load_case("mistuned"), 0.25), seed=1)
+    track = track_record(record)
+    orbits = record_orbits(record)
+    np.testing.assert_allclose(track.speed_hz, orbits.speed_hz, rtol=1e-5)
+    for plane, orbit in orbits.planes.items():
+        np.testing.assert_allclose(track.planes[plane].semi_major, orbit.semi_major, rtol=2e-4)
+        np.testing.assert_allclose(track.planes[plane].phase_deg, orbit.phase_deg, atol=0.05)
+    assert set(track.whirl_mode) == {orbits.whirl_mode}
