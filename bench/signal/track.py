@@ -47,7 +47,6 @@ from numpy.typing import NDArray
 
 from bench.errors import InputFormatError, ParameterError
 from bench.records import Record
-from bench.signal import calibrate
 from bench.signal.orbits import WhirlThresholds, ellipse, whirl_mode
 from bench.signal.pipeline import (
     ChainCorrection,
@@ -341,6 +340,44 @@ def _weight(n: int, window: Window) -> NDArray:
     return np.sin(np.pi * (np.arange(n) + 0.5) / n) ** 2
 
 
+#: windows fitted at once (memory: windows x samples x columns)
+BATCH = 256
+
+
+def _gather(wins: list[tuple[int, int, float]], window: Window) -> tuple[NDArray, NDArray, NDArray]:
+    """Sample indices (K, L) of a batch of windows, their weights (0 past a window's end), centres (K,)."""
+    lo = np.array([a for a, _, _ in wins])
+    length = np.array([b - a for a, b, _ in wins])
+    span = int(length.max())
+    pos = np.arange(span)[None, :]
+    inside = pos < length[:, None]
+    idx = lo[:, None] + np.where(inside, pos, 0)
+    if window == "rectangular":
+        weight = inside.astype(float)
+    else:
+        weight = np.where(inside, np.sin(np.pi * (pos + 0.5) / length[:, None]) ** 2, 0.0)
+    return idx, weight, np.array([c for _, _, c in wins])
+
+
+def _solve(design: NDArray, weight: NDArray, y: NDArray) -> tuple[NDArray, NDArray, NDArray]:
+    """Weighted least squares of a batch: coefficients (K, p, c), variance (K, c), covariance (K, p, p).
+
+    The covariance is the sandwich ``G^-1 (X^T W^2 X) G^-1 / mean(w)`` with ``G = X^T W X``, times the
+    weighted residual variance: the white-noise covariance of a weighted fit.
+    """
+    wd = design * weight[:, :, None]
+    wdt = wd.transpose(0, 2, 1)
+    inv = np.linalg.inv(wdt @ design)
+    coef = inv @ (wdt @ y)
+    resid = y - design @ coef
+    n_eff = np.sum(weight > 0, axis=1)
+    dof = np.maximum(n_eff - design.shape[2], 1)
+    mean_w = np.sum(weight, axis=1) / n_eff
+    var = np.sum(weight[:, :, None] * resid**2, axis=1) / dof[:, None] / mean_w[:, None]
+    cov = inv @ ((wdt * weight[:, None, :]) @ design) @ inv
+    return coef, var, cov
+
+
 def _angle(t: NDArray, f: NDArray) -> NDArray:
     """Cumulative trapezoid of ``2 pi f`` over ``t`` [rad], starting at 0."""
     out = np.zeros_like(f)
@@ -437,38 +474,35 @@ def track_speed(
                 f"the record is too short to track: fewer than {revolutions} revolutions in its "
                 f"{n / sample_rate:.3g} s at about {np.nanmedian(c_f):.3g} Hz"
             )
-        est_t, est_f, est_se, shift = (np.empty(len(wins)) for _ in range(4))
-        for i, (a, b, centre) in enumerate(wins):
-            tc = float(np.interp(centre, theta[a:b], ts[a:b]))
-            tau = ts[a:b] - tc
-            th = theta[a:b] - centre
+        parts = []
+        for k0 in range(0, len(wins), BATCH):
+            idx, weight, centre = _gather(wins[k0 : k0 + BATCH], "hann")
+            tc = np.interp(centre, theta, ts)  # the angle increases: the time of each window's centre
+            tau = ts[idx] - tc[:, None]
+            th = theta[idx] - centre[:, None]
             cos, sin = np.cos(th), np.sin(th)
-            design = np.column_stack(
-                [np.ones_like(tau), tau, cos, -sin, tau * cos, -tau * sin, np.cos(2 * th), -np.sin(2 * th)]
+            design = np.stack(
+                [np.ones_like(tau), tau, cos, -sin, tau * cos, -tau * sin, np.cos(2 * th), -np.sin(2 * th)],
+                axis=2,
             )
-            y = acc[lo + a : lo + b]
-            weight = np.sin(np.pi * (np.arange(b - a) + 0.5) / (b - a)) ** 2  # Hann: low side lobes
-            wd = design * weight[:, None]
-            inv = np.linalg.inv(wd.T @ design)
-            coef = inv @ (wd.T @ y)
-            resid = y - design @ coef
-            dof = max(b - a - design.shape[1], 1)
-            var = np.sum(weight[:, None] * resid**2, axis=0) / dof  # weighted residual variance
-            inv = inv @ ((wd * weight[:, None]).T @ design) @ inv / np.mean(weight)  # sandwich
-            cc = coef[2] + 1j * coef[3]
-            dd = coef[4] + 1j * coef[5]
+            coef, var, cov = _solve(design, weight, acc[lo + idx])
+            cc = coef[:, 2] + 1j * coef[:, 3]
+            dd = coef[:, 4] + 1j * coef[:, 5]
             mag2 = np.abs(cc) ** 2
-            var_d = var * 0.5 * (inv[4, 4] + inv[5, 5])
+            var_d = var * 0.5 * (cov[:, 4, 4] + cov[:, 5, 5])[:, None]
             w = np.where(mag2 > 0, mag2 / np.maximum(var_d, 1e-300), 0.0)
             dw = np.imag(dd * np.conj(cc)) / np.where(mag2 > 0, mag2, 1.0)  # Im(D / C) [rad/s]
-            total = float(np.sum(w))
+            total = np.sum(w, axis=1)
             # the phase slope is the speed error of the angle used, on average over the window: the
             # estimate is the weighted mean speed used plus that error, at the weighted mean time
-            f_used = float(np.sum(weight * f[a:b]) / np.sum(weight))
-            est_t[i] = float(np.sum(weight * ts[a:b]) / np.sum(weight))
-            est_f[i] = f_used + (float(np.sum(w * dw)) / total if total > 0 else 0.0) / (2.0 * np.pi)
-            est_se[i] = 1.0 / np.sqrt(total) / (2.0 * np.pi) if total > 0 else np.inf
-            shift[i] = est_f[i] - float(np.interp(est_t[i], ts, f))
+            sw = np.sum(weight, axis=1)
+            t_w = np.sum(weight * ts[idx], axis=1) / sw
+            f_used = np.sum(weight * f[idx], axis=1) / sw
+            safe = np.where(total > 0, total, 1.0)
+            f_new = f_used + np.where(total > 0, np.sum(w * dw, axis=1) / safe, 0.0) / (2.0 * np.pi)
+            se = np.where(total > 0, 1.0 / np.sqrt(safe) / (2.0 * np.pi), np.inf)
+            parts.append((t_w, f_new, se, f_new - np.interp(t_w, ts, f)))
+        est_t, est_f, est_se, shift = (np.concatenate([q[j] for q in parts]) for j in range(4))
         f = np.interp(ts, est_t, est_f)
         if i_pass == len(schedule) - 1:
             break
@@ -486,14 +520,18 @@ def track_speed(
 
 
 def _tilt(amps: NDArray, var: NDArray, f: NDArray, spacing: float) -> None:
-    """Remove the gravity tilt per harmonic in place (as ``pipeline.harmonic_displacement``)."""
+    """Remove the gravity tilt per harmonic in place (as ``pipeline.harmonic_displacement``).
+
+    ``amps``, ``var``: shape (..., harmonics, 4) (columns bottom-x, bottom-y, top-x, top-y); ``f``: the
+    harmonics' frequencies [Hz], shape (..., harmonics).
+    """
     k = -G_N / (spacing * (2.0 * np.pi * f) ** 2)
     for axis in (0, 1):
-        b, t = amps[:, axis].copy(), amps[:, 2 + axis].copy()
-        vb, vt = var[:, axis].copy(), var[:, 2 + axis].copy()
-        amps[:, axis], amps[:, 2 + axis] = b + k * (t - b), t + k * (t - b)
-        var[:, axis] = (1 - k) ** 2 * vb + k**2 * vt
-        var[:, 2 + axis] = k**2 * vb + (1 + k) ** 2 * vt
+        b, t = amps[..., axis].copy(), amps[..., 2 + axis].copy()
+        vb, vt = var[..., axis].copy(), var[..., 2 + axis].copy()
+        amps[..., axis], amps[..., 2 + axis] = b + k * (t - b), t + k * (t - b)
+        var[..., axis] = (1 - k) ** 2 * vb + k**2 * vt
+        var[..., 2 + axis] = k**2 * vb + (1 + k) ** 2 * vt
 
 
 def order_track(
@@ -557,51 +595,43 @@ def order_track(
     hs = np.arange(1, harmonics + 1)
     response = None if correction is None else correction.response
     delays = None if correction is None else correction.delays
-    keep = []
-    for a, b, centre in wins:  # only where the speed settled
-        tc = float(np.interp(centre, theta[a:b], ts[a:b]))
-        if speed.time[0] <= tc <= speed.time[-1]:
-            keep.append((a, b, centre))
-    if not keep:
+    at = np.interp([c for _, _, c in wins], theta, ts)
+    keep = [win for win, t_c in zip(wins, at, strict=True) if speed.time[0] <= t_c <= speed.time[-1]]
+    if not keep:  # only where the speed settled
         raise InputFormatError(f"the record is too short to track: fewer than {revolutions} revolutions")
     wins = keep
-    times, speeds = np.empty(len(wins)), np.empty(len(wins))
-    amps = np.empty((len(wins), harmonics, n_ch), dtype=complex)
-    errs = np.empty((len(wins), harmonics, n_ch))
-    for i, (a, b, centre) in enumerate(wins):
-        tc = float(np.interp(centre, theta[a:b], ts[a:b]))
-        fc = float(np.interp(tc, ts, f_s))
-        th = theta[a:b]
-        w = 2.0 * np.pi * f_s[a:b]
-        wd = 2.0 * np.pi * dfdt[a:b]
-        cols = [np.ones(b - a), ts[a:b] - tc]
+    parts = []
+    for k0 in range(0, len(wins), BATCH):
+        sel, weight, centre = _gather(wins[k0 : k0 + BATCH], window)
+        tc = np.interp(centre, theta, ts)
+        fc = np.interp(tc, ts, f_s)
+        th = theta[sel] - centre[:, None]
+        w = 2.0 * np.pi * f_s[sel]
+        wdot = 2.0 * np.pi * dfdt[sel]
+        cols = [np.ones_like(th), ts[sel] - tc[:, None]]
         for h in hs:
-            g = (1j * h * wd - (h * w) ** 2) * np.exp(1j * h * (th - centre))  # Eq.: d^2/dt^2 e^{j h theta}
+            g = (1j * h * wdot - (h * w) ** 2) * np.exp(1j * h * th)  # d^2/dt^2 of e^{j h theta}
             cols += [g.real, -g.imag]
-        design = np.column_stack(cols)
-        y = acc[idx[a] : idx[a] + (b - a)]
-        weight = _weight(b - a, window)
-        wd = design * weight[:, None]
-        inv = np.linalg.inv(wd.T @ design)
-        coef = inv @ (wd.T @ y)
-        resid = y - design @ coef
-        var = np.sum(weight[:, None] * resid**2, axis=0) / max(b - a - design.shape[1], 1) / np.mean(weight)
-        inv_diag = np.diag(inv @ ((wd * weight[:, None]).T @ design) @ inv)
-        d = coef[2::2] + 1j * coef[3::2]  # (harmonics, n_ch), phase relative to the window's centre angle
-        d = d * np.exp(-1j * hs * centre)[:, None]  # relative to the angle's origin
-        v = var[None, :] * (0.5 * (inv_diag[2::2] + inv_diag[3::2]))[:, None]
-        fh = hs * fc
-        factor = np.ones(harmonics, dtype=complex) if response is None else response(fh)
-        per = np.repeat(factor[:, None], n_ch, axis=1)
+        coef, var, cov = _solve(np.stack(cols, axis=2), weight, acc[idx[sel]])
+        diag = np.diagonal(cov, axis1=1, axis2=2)
+        d = coef[:, 2::2] + 1j * coef[:, 3::2]  # (K, harmonics, n_ch), phase relative to the centre angle
+        d = d * np.exp(-1j * hs[None, :] * centre[:, None])[:, :, None]  # relative to the angle's origin
+        v = var[:, None, :] * (0.5 * (diag[:, 2::2] + diag[:, 3::2]))[:, :, None]
+        fh = hs[None, :] * fc[:, None]  # (K, harmonics) [Hz]
+        factor = (
+            np.ones(fh.shape, dtype=complex) if response is None else response(fh.ravel()).reshape(fh.shape)
+        )
+        per = np.repeat(factor[:, :, None], n_ch, axis=2)
         if delays is not None:
             for c, delay in enumerate(delays):
                 if delay:
-                    per[:, c] *= calibrate.delay_correction(fh, delay)
+                    per[:, :, c] *= np.exp(-2j * np.pi * fh * delay)  # calibrate.delay_correction
         d = d * per
         v = v * np.abs(per) ** 2
         if tilt_spacing is not None and n_ch == 4:
             _tilt(d, v, fh, tilt_spacing)
-        times[i], speeds[i], amps[i], errs[i] = tc, fc, d, np.sqrt(v)
+        parts.append((tc, fc, d, np.sqrt(v)))
+    times, speeds, amps, errs = (np.concatenate([q[j] for q in parts]) for j in range(4))
     return times, speeds, amps, errs
 
 
