@@ -9,7 +9,7 @@ What ``bench track`` calls (:func:`track_record`). Three stages, each a function
 2. :func:`track_speed`: the speed refined by a local phase fit. With the angle integrated from the
    current speed, each window of ``revolutions`` whole revolutions is fitted by least squares with a 1X
    whose complex amplitude changes linearly in time, ``Re((C + D tau) e^{j theta})``: the phase slope
-   ``Im(D / C)`` is the speed error [rad/s], combined over channels by inverse variance. Three passes.
+   ``Im(D / C)`` is the speed error [rad/s], combined over channels by inverse variance. Passes on windows of 2, 4, then N revolutions (three).
    Its standard error comes from the same fit.
 3. :func:`order_track`: per window of ``revolutions`` revolutions, stepped by ``step`` revolutions, a
    least-squares fit on each channel's calibrated acceleration of a constant, a trend and the
@@ -22,11 +22,11 @@ What ``bench track`` calls (:func:`track_record`). Three stages, each a function
    the regressors are functions of the shaft angle at each sample (the exact samples, no interpolation
    onto an angle grid), over a whole number of revolutions, so the orders and the mean are orthogonal.
 
-Bandwidth: a rectangular window of ``N`` revolutions passes an order's envelope with an equivalent
-noise bandwidth of ``1/N`` orders, ``f/N`` [Hz] (``13/8 = 1.6`` Hz at 13 Hz, ``0.38`` Hz at 3 Hz), the
--3 dB half-bandwidth of its envelope being ``0.443 f/N``; components more than ``f/N`` from the order
-are rejected by the sinc's nulls and side lobes (-13 dB and falling). Constant in orders, as order
-analysis asks; Vold-Kalman (not built) would set it in Hz.
+Bandwidth: the windows are Hann-weighted by default: an order's envelope passes with an equivalent
+noise bandwidth of ``1.5/N`` orders, ``1.5 f/N`` [Hz] (0.19 order at N = 8: 2.4 Hz at 13 Hz, 0.56 Hz at
+3 Hz), side lobes at -31 dB. The rectangular window has ``1/N`` orders and side lobes at -13 dB.
+Constant in orders, as order analysis asks; :func:`vold_kalman` (second generation, bandwidth in Hz) is
+the alternative it is compared with (``docs/orbits.md``).
 
 References
 ----------
