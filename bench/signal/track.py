@@ -9,7 +9,8 @@ What ``bench track`` calls (:func:`track_record`). Three stages, each a function
 2. :func:`track_speed`: the speed refined by a local phase fit. With the angle integrated from the
    current speed, each window of ``revolutions`` whole revolutions is fitted by least squares with a 1X
    whose complex amplitude changes linearly in time, ``Re((C + D tau) e^{j theta})``: the phase slope
-   ``Im(D / C)`` is the speed error [rad/s], combined over channels by inverse variance. Passes on windows of 2, 4, then N revolutions (three).
+   ``Im(D / C)`` is the speed error [rad/s], combined over channels by inverse variance.
+   Passes on windows of 2, 4, then N revolutions (three times).
    Its standard error comes from the same fit.
 3. :func:`order_track`: per window of ``revolutions`` revolutions, stepped by ``step`` revolutions, a
    least-squares fit on each channel's calibrated acceleration of a constant, a trend and the
