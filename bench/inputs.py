@@ -38,7 +38,7 @@ def open_input(
     fmt: str | None = None,
     rate: float | None = None,
 ) -> Record:
-    """Read a bench record, or import a lab export (CSV, LVM, TDMS, ...) into a record.
+    """Read a bench record, or import a lab export (CSV, LVM, TDMS, bench's .mat, ...) into a record.
 
     Parameters
     ----------
@@ -61,7 +61,12 @@ def open_input(
         raise InputFormatError(f"{path}: no such file")
     if fmt is None and is_hdf5(path):
         return read_record(path)
+    from bench.export import read_bench_file
     from bench.export.notes import restore
+
+    own = read_bench_file(path) if fmt is None else None  # a .mat of bench export
+    if own is not None:
+        return own
     from bench.replay import import_file
 
     return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))

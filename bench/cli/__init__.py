@@ -50,7 +50,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),
-    "export": ("bench.cli.export", "export_command", "Write a record as plain CSV or LabVIEW .lvm."),
+    "export": (
+        "bench.cli.export",
+        "export_command",
+        "Write a record as CSV, LabVIEW .lvm, MATLAB .mat or TDMS.",
+    ),
     "compare": (
         "bench.cli.compare",
         "compare_command",

@@ -1,4 +1,4 @@
-"""``bench export``: write a record as a plain CSV or a LabVIEW Measurement File (``.lvm``)."""
+"""``bench export``: write a record as a plain CSV, a LabVIEW ``.lvm``, a MATLAB ``.mat`` or a TDMS file."""
 
 from __future__ import annotations
 
@@ -24,17 +24,17 @@ PROGRESS_ROWS = 100_000
     "fmt",
     type=click.Choice(get_args(ExportFormat)),
     default=None,
-    help="csv: time + one column per channel; lvm: LabVIEW Measurement File [default: from the suffix "
-    "of -o, like --plot].",
+    help="csv: time + one column per channel; lvm: LabVIEW Measurement File; mat: MATLAB (scipy.io.savemat); "
+    "tdms: NI TDMS with waveform properties [default: from the suffix of -o, like --plot].",
 )
-@output_option("File to write [default: RECORD's stem + .csv or .lvm in the current directory].")
+@output_option("File to write [default: RECORD's stem + .csv, .lvm, .mat or .tdms in the current directory].")
 @overwrite_option
 @json_option
 @verbosity_option
 def export_command(
     record_path: str, fmt: ExportFormat | None, output: str | None, overwrite: bool, as_json: bool
 ) -> None:
-    """Write a record (or any input bench reads) as CSV or LVM, every sample at full precision.
+    """Write a record (or any input bench reads) as CSV, LVM, MATLAB .mat or TDMS, every sample exact.
 
     The format is --format, else the suffix of -o (m.lvm: LVM).
     """
@@ -53,7 +53,8 @@ def export_command(
     # the import derives the rate from the time column; say so when it will not give this one back
     time = record.time[: min(record.n_samples, 1_000_000)]
     texts = [f"{t:#.17g}" for t in time[:100].tolist()]
-    report = analyse_time(time, None, print_resolution(texts)) if record.n_samples > 1 else None
+    text = fmt in ("csv", "lvm")  # the binary formats carry the rate exactly
+    report = analyse_time(time, None, print_resolution(texts)) if text and record.n_samples > 1 else None
     if report is not None and report.rate is not None and report.rate.rate_hz != record.sample_rate:
         warnings.append(
             f"the rate {record.sample_rate!r} Hz is not a round rate; importing this file will give "
@@ -101,7 +102,7 @@ def _format(fmt: ExportFormat | None, output: str | None) -> ExportFormat:
             return suffix
         where = f"the suffix of -o {output}" if output is not None else "a missing -o"
         raise click.BadParameter(
-            f"cannot tell the format from {where}; give -o FILE.csv or FILE.lvm, or --format "
+            f"cannot tell the format from {where}; give -o FILE.csv, .lvm, .mat or .tdms, or --format "
             f"{'|'.join(formats)}",
             param_hint="--format",
         )

@@ -1,11 +1,47 @@
 """The writing direction: records become lab exports (``bench export``), apart from the import.
 
-:mod:`~bench.export.writers` writes a plain CSV or a LabVIEW Measurement File; :mod:`~bench.export.notes`
-owns the JSON that an exported LVM carries in ``Notes`` (written, and applied again on import by
-:func:`~bench.export.notes.restore`). The reading direction is :mod:`bench.replay`.
+:mod:`~bench.export.writers` writes a plain CSV or a LabVIEW Measurement File and dispatches the
+binary formats: :mod:`~bench.export.mat` (MATLAB, with its reader :func:`~bench.export.mat.read_mat`)
+and :mod:`~bench.export.tdms` (NI TDMS, read back by :mod:`bench.replay.tdms`);
+:mod:`~bench.export.notes` owns the JSON that an exported LVM (and TDMS, and ``.mat``) carries in
+``Notes`` (written, and applied again on import by :func:`~bench.export.notes.restore`). The reading
+direction of lab exports is :mod:`bench.replay`; :func:`read_bench_file` reads the formats only bench
+writes, which :mod:`bench.replay` does not know.
 """
+
+from __future__ import annotations
+
+import os
 
 from bench.export.notes import restore
 from bench.export.writers import EXPORT_FORMATS, ExportFormat, export_record
+from bench.records import Record
 
-__all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "restore"]
+__all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "read_bench_file", "restore"]
+
+
+def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
+    """The record in a file of a format only bench's export writes (MATLAB ``.mat``), else None.
+
+    Detected by content, not by the extension.
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+
+    Returns
+    -------
+    Record or None
+        The record (:func:`bench.export.mat.read_mat`), or None when the file is of another format.
+
+    Raises
+    ------
+    InputFormatError
+        If the file is of such a format but bench did not write it, or it is damaged.
+    """
+    from bench.export.mat import is_mat, read_mat
+
+    if is_mat(path):
+        return read_mat(path)
+    return None

@@ -45,12 +45,16 @@ from bench.records import Record
 
 __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "lvm_text_rows", "write_csv", "write_lvm"]
 
-ExportFormat = Literal["csv", "lvm"]
+ExportFormat = Literal["csv", "lvm", "mat", "tdms"]
 #: format name -> what ``bench export`` writes
 EXPORT_FORMATS: Final[dict[str, str]] = {
     "csv": "plain CSV: time + one column per channel, a names row and a units row, full precision",
     "lvm": "LabVIEW Measurement File (Writer_Version 2, Tab, X_Columns One), full precision",
+    "mat": "MATLAB .mat (scipy.io.savemat, v5): data, time, channel facts, chain, geometry, case, truth",
+    "tdms": "NI TDMS (npTDMS) with NI's waveform properties, for DIAdem, SignalExpress and LabVIEW",
 }
+#: the binary formats, written whole by a writer of their own (no rows to stream)
+BINARY_FORMATS: Final = ("mat", "tdms")
 #: rows formatted per chunk
 CHUNK_ROWS = 65536
 
@@ -216,7 +220,7 @@ def export_record(
     overwrite: bool = False,
     progress: RowProgress | None = None,
 ) -> Path:
-    """Write ``record`` as a plain CSV or an LVM file, atomically.
+    """Write ``record`` as a plain CSV, an LVM, a MATLAB ``.mat`` or a TDMS file, atomically.
 
     Parameters
     ----------
@@ -224,12 +228,13 @@ def export_record(
         Any record (simulated or imported).
     path : path-like
         Output file; missing directories are created.
-    fmt : {"csv", "lvm"}
+    fmt : {"csv", "lvm", "mat", "tdms"}
         What to write (:data:`EXPORT_FORMATS`).
     overwrite : bool
         Replace an existing file.
     progress : callable, optional
-        ``progress(done_rows, total_rows)`` after every chunk of rows.
+        ``progress(done_rows, total_rows)`` after every chunk of rows (text formats; the binary
+        ones report once, at the end).
 
     Returns
     -------
@@ -245,6 +250,8 @@ def export_record(
     """
     if fmt not in EXPORT_FORMATS:
         raise ParameterError(f"unknown export format {fmt!r}; expected one of {', '.join(EXPORT_FORMATS)}")
+    if fmt in BINARY_FORMATS:
+        return _export_binary(record, path, fmt=fmt, overwrite=overwrite, progress=progress)
     writer = write_csv if fmt == "csv" else write_lvm
     _check_names(record, "\t" if fmt == "lvm" else ",")
 
@@ -254,3 +261,25 @@ def export_record(
             writer(record, f, progress=progress)
 
     return write_atomic(path, write, overwrite=overwrite)
+
+
+def _export_binary(
+    record: Record,
+    path: str | os.PathLike[str],
+    *,
+    fmt: ExportFormat,
+    overwrite: bool,
+    progress: RowProgress | None,
+) -> Path:
+    """A ``.mat`` (:mod:`bench.export.mat`) or TDMS (:mod:`bench.export.tdms`) file of ``record``."""
+    if fmt == "mat":
+        from bench.export.mat import write_mat
+
+        out = write_mat(record, path, overwrite=overwrite)
+    else:
+        from bench.export.tdms import write_tdms
+
+        out = write_tdms(record, path, overwrite=overwrite)
+    if progress is not None:
+        progress(record.n_samples, record.n_samples)
+    return out
