@@ -25,16 +25,17 @@ PROGRESS_ROWS = 100_000
     type=click.Choice(get_args(ExportFormat)),
     default=None,
     help="csv: time + one column per channel; lvm: LabVIEW Measurement File; mat: MATLAB (scipy.io.savemat); "
-    "tdms: NI TDMS with waveform properties [default: from the suffix of -o, like --plot].",
+    "tdms: NI TDMS with waveform properties; uff: UFF dataset 58 (.uff, .unv) [default: from the suffix "
+    "of -o, like --plot].",
 )
-@output_option("File to write [default: RECORD's stem + .csv, .lvm, .mat or .tdms in the current directory].")
+@output_option("File to write [default: RECORD's stem + the format's suffix in the current directory].")
 @overwrite_option
 @json_option
 @verbosity_option
 def export_command(
     record_path: str, fmt: ExportFormat | None, output: str | None, overwrite: bool, as_json: bool
 ) -> None:
-    """Write a record (or any input bench reads) as CSV, LVM, MATLAB .mat or TDMS, every sample exact.
+    """Write a record (or any input bench reads) as CSV, LVM, MATLAB .mat, TDMS or UFF 58, samples exact.
 
     The format is --format, else the suffix of -o (m.lvm: LVM).
     """
@@ -97,12 +98,13 @@ def _format(fmt: ExportFormat | None, output: str | None) -> ExportFormat:
     """The export format: ``--format``, else the suffix of ``-o``; the two must agree when both are given."""
     formats: tuple[ExportFormat, ...] = get_args(ExportFormat)
     suffix = "" if output is None else Path(output).suffix.lower().lstrip(".")
+    suffix = "uff" if suffix == "unv" else suffix  # I-DEAS' name for a universal file
     if fmt is None:
         if suffix in formats:
             return suffix
         where = f"the suffix of -o {output}" if output is not None else "a missing -o"
         raise click.BadParameter(
-            f"cannot tell the format from {where}; give -o FILE.csv, .lvm, .mat or .tdms, or --format "
+            f"cannot tell the format from {where}; give -o FILE.csv, .lvm, .mat, .tdms or .uff, or --format "
             f"{'|'.join(formats)}",
             param_hint="--format",
         )

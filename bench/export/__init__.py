@@ -1,8 +1,9 @@
 """The writing direction: records become lab exports (``bench export``), apart from the import.
 
 :mod:`~bench.export.writers` writes a plain CSV or a LabVIEW Measurement File and dispatches the
-binary formats: :mod:`~bench.export.mat` (MATLAB, with its reader :func:`~bench.export.mat.read_mat`)
-and :mod:`~bench.export.tdms` (NI TDMS, read back by :mod:`bench.replay.tdms`);
+binary formats: :mod:`~bench.export.mat` (MATLAB, with its reader :func:`~bench.export.mat.read_mat`),
+:mod:`~bench.export.uff` (UFF dataset 58 via pyuff, with :func:`~bench.export.uff.read_uff`) and
+:mod:`~bench.export.tdms` (NI TDMS, read back by :mod:`bench.replay.tdms`);
 :mod:`~bench.export.notes` owns the JSON that an exported LVM (and TDMS, and ``.mat``) carries in
 ``Notes`` (written, and applied again on import by :func:`~bench.export.notes.restore`). The reading
 direction of lab exports is :mod:`bench.replay`; :func:`read_bench_file` reads the formats only bench
@@ -21,7 +22,7 @@ __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "read_bench_file",
 
 
 def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
-    """The record in a file of a format only bench's export writes (MATLAB ``.mat``), else None.
+    """The record in a file of a format :mod:`bench.replay` does not read (MATLAB ``.mat``, UFF), else None.
 
     Detected by content, not by the extension.
 
@@ -33,7 +34,8 @@ def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
     Returns
     -------
     Record or None
-        The record (:func:`bench.export.mat.read_mat`), or None when the file is of another format.
+        The record (:func:`bench.export.mat.read_mat`, :func:`bench.export.uff.read_uff`), or None
+        when the file is of another format.
 
     Raises
     ------
@@ -41,7 +43,10 @@ def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
         If the file is of such a format but bench did not write it, or it is damaged.
     """
     from bench.export.mat import is_mat, read_mat
+    from bench.export.uff import is_uff, read_uff
 
     if is_mat(path):
         return read_mat(path)
+    if is_uff(path):
+        return read_uff(path)
     return None

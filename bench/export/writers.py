@@ -45,16 +45,17 @@ from bench.records import Record
 
 __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "lvm_text_rows", "write_csv", "write_lvm"]
 
-ExportFormat = Literal["csv", "lvm", "mat", "tdms"]
+ExportFormat = Literal["csv", "lvm", "mat", "tdms", "uff"]
 #: format name -> what ``bench export`` writes
 EXPORT_FORMATS: Final[dict[str, str]] = {
     "csv": "plain CSV: time + one column per channel, a names row and a units row, full precision",
     "lvm": "LabVIEW Measurement File (Writer_Version 2, Tab, X_Columns One), full precision",
     "mat": "MATLAB .mat (scipy.io.savemat, v5): data, time, channel facts, chain, geometry, case, truth",
     "tdms": "NI TDMS (npTDMS) with NI's waveform properties, for DIAdem, SignalExpress and LabVIEW",
+    "uff": "Universal File Format, one binary dataset 58 per channel (pyuff), for modal and NVH software",
 }
 #: the binary formats, written whole by a writer of their own (no rows to stream)
-BINARY_FORMATS: Final = ("mat", "tdms")
+BINARY_FORMATS: Final = ("mat", "tdms", "uff")
 #: rows formatted per chunk
 CHUNK_ROWS = 65536
 
@@ -220,7 +221,7 @@ def export_record(
     overwrite: bool = False,
     progress: RowProgress | None = None,
 ) -> Path:
-    """Write ``record`` as a plain CSV, an LVM, a MATLAB ``.mat`` or a TDMS file, atomically.
+    """Write ``record`` as a plain CSV, an LVM, a MATLAB ``.mat``, a TDMS or a UFF 58 file, atomically.
 
     Parameters
     ----------
@@ -228,7 +229,7 @@ def export_record(
         Any record (simulated or imported).
     path : path-like
         Output file; missing directories are created.
-    fmt : {"csv", "lvm", "mat", "tdms"}
+    fmt : {"csv", "lvm", "mat", "tdms", "uff"}
         What to write (:data:`EXPORT_FORMATS`).
     overwrite : bool
         Replace an existing file.
@@ -271,11 +272,15 @@ def _export_binary(
     overwrite: bool,
     progress: RowProgress | None,
 ) -> Path:
-    """A ``.mat`` (:mod:`bench.export.mat`) or TDMS (:mod:`bench.export.tdms`) file of ``record``."""
+    """A ``.mat`` (:mod:`bench.export.mat`), TDMS (:mod:`bench.export.tdms`) or UFF 58 file of ``record``."""
     if fmt == "mat":
         from bench.export.mat import write_mat
 
         out = write_mat(record, path, overwrite=overwrite)
+    elif fmt == "uff":
+        from bench.export.uff import write_uff
+
+        out = write_uff(record, path, overwrite=overwrite)
     else:
         from bench.export.tdms import write_tdms
 

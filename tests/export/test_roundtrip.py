@@ -42,7 +42,7 @@ def same_orbits(a: Record, b: Record) -> None:
         assert pa.semi_axes_stderr == pb.semi_axes_stderr
 
 
-@pytest.mark.parametrize("fmt", ["lvm", "mat", "tdms"])
+@pytest.mark.parametrize("fmt", ["lvm", "mat", "tdms", "uff"])
 def test_simulated_record_round_trips_with_its_facts(tmp_path: Path, washer: Record, fmt: str) -> None:
     back = open_input(export_record(washer, tmp_path / f"w.{fmt}", fmt=fmt))
     assert_array_equal(bits(back.data), bits(washer.data))
@@ -58,7 +58,8 @@ def test_simulated_record_round_trips_with_its_facts(tmp_path: Path, washer: Rec
         washer.spin_hz,
         washer.unbalance,
     )
-    assert back.metadata["case"] == washer.metadata["case"]
+    if fmt != "uff":  # UFF has 3 x 80 characters for what it has no field for: no case
+        assert back.metadata["case"] == washer.metadata["case"]
     assert back.warnings == []
     same_orbits(back, washer)
 
@@ -155,7 +156,7 @@ def test_tdms_has_ni_waveform_properties(tmp_path: Path) -> None:
     assert (back.start_time, back.start_datetime) == (-0.5, rec.start_datetime)
 
 
-@pytest.mark.parametrize("fmt", ["mat", "tdms"])
+@pytest.mark.parametrize("fmt", ["mat", "tdms", "uff"])
 def test_binary_formats_via_the_cli_refuse_overwrite(bench, tmp_path: Path, washer: Record, fmt: str) -> None:
     src = write_record(washer, tmp_path / "w.h5")
     out = tmp_path / f"o.{fmt}"
