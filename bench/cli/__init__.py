@@ -70,6 +70,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "orbits_command",
         "Orbits of both planes from acceleration records (Figs. 8/11): 1X ellipse, Smax, whirl mode.",
     ),
+    "batch": (
+        "bench.cli.batch",
+        "batch_command",
+        "A folder of runs through the orbit pipeline: summary table, pairs scored like compare.",
+    ),
     "fit": (
         "bench.cli.fit",
         "fit_command",

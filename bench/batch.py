@@ -1,0 +1,466 @@
+"""A folder of runs through the orbit pipeline: a summary row per run, and pairs scored as ``bench compare``.
+
+:func:`find_runs` lists every file under a folder (recursively) that is a bench record or an export
+bench reads, by content (:func:`bench.inputs.is_hdf5`, bench's own ``.mat``/UFF,
+:func:`bench.replay.detect_format`), never by extension. :func:`process_run` opens one
+(:func:`bench.inputs.open_input`) and runs :func:`bench.signal.pipeline.record_orbits`; a file that fails
+becomes a row with its one-line reason, and the batch goes on. :func:`run_batch` does every file,
+in this process (the default) or on Dask workers (``n_workers`` or ``scheduler``; the ``cluster``
+extra), then pairs the runs by machine state and scores each pair with
+:func:`bench.compare.compare_runs` (the two files of a pair are read again for that).
+
+Pairing: with a pairs file (TOML, ``[[pair]]`` tables with ``baseline`` and ``candidate`` paths
+relative to the folder), exactly those pairs; otherwise from the records' case metadata: runs of the
+same unbalance, the baseline being the run whose case has its absorber ``locked`` (the paper's
+mistuned machine) and every run with a ``free`` absorber a candidate. Runs without case metadata are
+paired only by a pairs file.
+"""
+
+from __future__ import annotations
+
+import os
+import tomllib
+from collections.abc import Callable, Mapping, Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+from bench.errors import BenchError, InputFormatError
+
+__all__ = ["BatchResult", "PairRow", "RunRow", "find_runs", "load_pairs", "process_run", "run_batch"]
+
+Progress = Callable[[int, int], None]
+#: plane quantities of a run row, in the order of the table's columns [mm]
+PLANE_KEYS = ("semi_major_mm", "semi_major_stderr_mm", "semi_minor_mm", "semi_minor_stderr_mm", "smax_mm")
+
+
+@dataclass(frozen=True)
+class RunRow:
+    """One run of the batch: its 1X orbit summary, or why it failed."""
+
+    #: the file, relative to the batch folder
+    file: str
+    #: "ok" or "failed"
+    status: str
+    #: the one-line reason of a failure, else None
+    reason: str | None = None
+    #: "bench-record" or the export format (``lvm``, ``tdms``, ``mat``, ``uff``, ...)
+    format: str | None = None
+    #: 1X speed [Hz]
+    speed_hz: float | None = None
+    #: plane -> :data:`PLANE_KEYS` [mm] (a standard error is None when unknown)
+    planes: Mapping[str, Mapping[str, float | None]] = field(default_factory=dict)
+    whirl_mode: str | None = None
+    warnings: tuple[str, ...] = ()
+    #: the case name, its absorber mode ("locked"/"free") and unbalance [kg], when the record says
+    case: str | None = None
+    absorber: str | None = None
+    unbalance_kg: float | None = None
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``runs`` entry of ``bench batch --json`` (sizes in mm)."""
+        return {
+            "file": self.file,
+            "status": self.status,
+            "reason": self.reason,
+            "format": self.format,
+            "speed_hz": self.speed_hz,
+            "planes": {p: dict(v) for p, v in self.planes.items()},
+            "whirl_mode": self.whirl_mode,
+            "warnings": list(self.warnings),
+        }
+
+    def to_row(self) -> dict[str, Any]:
+        """The row of the summary table: one column per plane quantity (``top_semi_major_mm``, ...)."""
+        row: dict[str, Any] = {
+            "file": self.file,
+            "status": self.status,
+            "reason": self.reason or "",
+            "format": self.format or "",
+            "speed_hz": self.speed_hz,
+            "whirl_mode": self.whirl_mode or "",
+        }
+        for plane in ("bottom", "top"):
+            for key in PLANE_KEYS:
+                row[f"{plane}_{key}"] = self.planes.get(plane, {}).get(key)
+        row["warnings"] = "; ".join(self.warnings)
+        return row
+
+
+@dataclass(frozen=True)
+class PairRow:
+    """A candidate run scored against its baseline (as ``bench compare``), or why it could not be."""
+
+    baseline: str
+    candidate: str
+    #: what paired them: "pairs file" or "unbalance 0.25 kg"
+    state: str
+    status: str
+    reason: str | None = None
+    #: plane -> :meth:`bench.compare.PlaneScore.to_dict` (mm, %)
+    planes: Mapping[str, Mapping[str, float]] = field(default_factory=dict)
+    warnings: tuple[str, ...] = ()
+
+    def to_dict(self) -> dict[str, Any]:
+        """The ``pairs`` entry of ``bench batch --json``."""
+        return {
+            "baseline": self.baseline,
+            "candidate": self.candidate,
+            "state": self.state,
+            "status": self.status,
+            "reason": self.reason,
+            "planes": {p: dict(v) for p, v in self.planes.items()},
+            "warnings": list(self.warnings),
+        }
+
+    def to_row(self) -> dict[str, Any]:
+        """The row of the pairs table (``top_reduction_pct``, ...)."""
+        row: dict[str, Any] = {
+            "baseline": self.baseline,
+            "candidate": self.candidate,
+            "state": self.state,
+            "status": self.status,
+            "reason": self.reason or "",
+        }
+        for plane in ("bottom", "top"):
+            for key in ("baseline_mm", "candidate_mm", "reduction_pct", "reduction_smax_pct"):
+                row[f"{plane}_{key}"] = self.planes.get(plane, {}).get(key)
+        row["warnings"] = "; ".join(self.warnings)
+        return row
+
+
+@dataclass(frozen=True)
+class BatchResult:
+    """Every run of a folder and the pairs scored."""
+
+    runs: tuple[RunRow, ...]
+    pairs: tuple[PairRow, ...]
+    #: e.g. "in-process" or "dask LocalCluster, 2 worker(s)"
+    backend: str = "in-process"
+
+    def to_dict(self) -> dict[str, Any]:
+        """``{"runs": [...], "pairs": [...]}`` (the ``bench batch --json`` contract)."""
+        return {"runs": [r.to_dict() for r in self.runs], "pairs": [p.to_dict() for p in self.pairs]}
+
+    def runs_frame(self) -> Any:
+        """The summary table, one row per run (pandas.DataFrame)."""
+        import pandas as pd
+
+        return pd.DataFrame([r.to_row() for r in self.runs])
+
+    def pairs_frame(self) -> Any:
+        """The pairs table, one row per pair (pandas.DataFrame)."""
+        import pandas as pd
+
+        return pd.DataFrame([p.to_row() for p in self.pairs])
+
+
+def _recognised(path: Path) -> bool:
+    from bench.export.mat import is_mat
+    from bench.export.uff import is_uff
+    from bench.inputs import is_hdf5
+    from bench.replay import detect_format
+
+    if is_hdf5(path) or is_mat(path) or is_uff(path):
+        return True
+    try:
+        detect_format(path)
+    except InputFormatError:
+        return False
+    return True
+
+
+def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()) -> list[Path]:
+    """Every record or export under ``directory`` (recursive, sorted), recognised by content.
+
+    Parameters
+    ----------
+    directory : path-like
+        The folder.
+    exclude : sequence of pathlib.Path
+        Files to leave out (the channel map, the pairs file, the output); hidden files are left out too.
+
+    Returns
+    -------
+    list of pathlib.Path
+
+    Raises
+    ------
+    InputFormatError
+        If ``directory`` is not a folder.
+    """
+    root = Path(directory)
+    if not root.is_dir():
+        raise InputFormatError(f"{root}: not a folder")
+    skip = {p.resolve() for p in exclude}
+    files = sorted(
+        p
+        for p in root.rglob("*")
+        if p.is_file()
+        and not any(part.startswith(".") for part in p.relative_to(root).parts)
+        and p.resolve() not in skip
+        and p.suffix.lower() != ".toml"
+    )
+    return [p for p in files if _recognised(p)]
+
+
+def _format(record: Any) -> str:
+    meta = record.metadata.get("import")
+    if isinstance(meta, Mapping) and meta.get("format"):
+        return str(meta["format"])
+    return "bench-record"
+
+
+def _case(record: Any) -> tuple[str | None, str | None, float | None]:
+    case = record.metadata.get("case")
+    if not isinstance(case, Mapping):
+        return None, None, record.unbalance
+    absorber = case.get("absorber")  # a record keeps it as a flag (free: true), a case file as text
+    if isinstance(absorber, str):
+        mode = absorber if absorber in ("locked", "free") else None
+    else:
+        mode = None if absorber is None else ("free" if bool(absorber) else "locked")
+    return None if case.get("name") is None else str(case["name"]), mode, record.unbalance
+
+
+def _one_line(err: BaseException) -> str:
+    text = str(err).strip().splitlines()
+    return text[0] if text else type(err).__name__
+
+
+def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunRow:
+    """One file through :func:`bench.inputs.open_input` and the orbit pipeline, as a :class:`RunRow`.
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+    root : pathlib.Path
+        The batch folder (the row names the file relative to it).
+    channels : pathlib.Path, optional
+        Channel map for the exports.
+
+    Returns
+    -------
+    RunRow
+        ``status = "failed"`` with the error's first line when the file cannot be read or processed.
+    """
+    from bench.inputs import open_input
+    from bench.signal.pipeline import record_orbits
+
+    name = str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
+    try:
+        record = open_input(path, channels=channels)
+        orbits = record_orbits(record)
+    except (BenchError, ValueError, OSError) as err:
+        return RunRow(file=name, status="failed", reason=_one_line(err))
+    planes: dict[str, dict[str, float | None]] = {}
+    for plane, orbit in orbits.planes.items():
+        stderr = orbit.semi_axes_stderr
+        planes[plane] = {
+            "semi_major_mm": 1e3 * orbit.semi_major,
+            "semi_major_stderr_mm": None if stderr is None else 1e3 * stderr[0],
+            "semi_minor_mm": 1e3 * orbit.semi_minor,
+            "semi_minor_stderr_mm": None if stderr is None else 1e3 * stderr[1],
+            "smax_mm": 1e3 * orbit.smax,
+        }
+    case, absorber, unbalance = _case(record)
+    return RunRow(
+        file=name,
+        status="ok",
+        format=_format(record),
+        speed_hz=orbits.speed_hz,
+        planes=planes,
+        whirl_mode=None if orbits.whirl_mode is None else str(orbits.whirl_mode),
+        warnings=(*record.warnings, *orbits.settings.get("warnings", [])),
+        case=case,
+        absorber=absorber,
+        unbalance_kg=unbalance,
+    )
+
+
+def load_pairs(path: str | os.PathLike[str]) -> list[tuple[str, str]]:
+    """``(baseline, candidate)`` file names of a pairs file: ``[[pair]]`` tables of two paths.
+
+    Parameters
+    ----------
+    path : path-like
+        The TOML file; paths in it are relative to the batch folder.
+
+    Returns
+    -------
+    list of (str, str)
+
+    Raises
+    ------
+    InputFormatError
+        If the file is missing, not TOML, or a pair lacks ``baseline`` or ``candidate``.
+    """
+    path = Path(path)
+    try:
+        doc = tomllib.loads(path.read_text(encoding="utf-8"))
+    except OSError as err:
+        raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err
+    except tomllib.TOMLDecodeError as err:
+        raise InputFormatError(f"{path}: not TOML: {err}") from err
+    pairs = doc.get("pair")
+    if not isinstance(pairs, list) or not pairs:
+        raise InputFormatError(f'{path}: no [[pair]] tables (baseline = "...", candidate = "...")')
+    out = []
+    for k, pair in enumerate(pairs, start=1):
+        if not (isinstance(pair, dict) and isinstance(pair.get("baseline"), str)):
+            raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
+        if not isinstance(pair.get("candidate"), str):
+            raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
+        out.append((pair["baseline"], pair["candidate"]))
+    return out
+
+
+def _auto_pairs(runs: Sequence[RunRow]) -> list[tuple[str, str, str]]:
+    """Pairs from the case metadata: per unbalance, the locked-absorber run against each free one."""
+    groups: dict[float, list[RunRow]] = {}
+    for run in runs:
+        if run.status == "ok" and run.absorber is not None and run.unbalance_kg is not None:
+            groups.setdefault(round(run.unbalance_kg, 9), []).append(run)
+    out = []
+    for unbalance, members in sorted(groups.items()):
+        baselines = [r for r in members if r.absorber == "locked"]
+        if not baselines:
+            continue
+        for cand in members:
+            if cand.absorber != "locked":
+                out.append((baselines[0].file, cand.file, f"unbalance {unbalance:g} kg"))
+    return out
+
+
+def _score(
+    root: Path, pair: tuple[str, str, str], runs: Mapping[str, RunRow], channels: Path | None
+) -> PairRow:
+    from bench.compare import compare_runs
+    from bench.inputs import open_input
+    from bench.signal.pipeline import record_orbits
+
+    base, cand, state = pair
+    for name in (base, cand):
+        run = runs.get(name)
+        if run is None or run.status != "ok":
+            why = "not in the folder" if run is None else f"failed: {run.reason}"
+            return PairRow(base, cand, state, "failed", f"{name}: {why}")
+    try:
+        sides = []
+        for name in (base, cand):
+            record = open_input(root / name, channels=channels)
+            sides.append((record_orbits(record), record, name))
+        comparison = compare_runs(sides[0], sides[1])
+    except (BenchError, ValueError, OSError) as err:
+        return PairRow(base, cand, state, "failed", _one_line(err))
+    planes = {p: s.to_dict() for p, s in comparison.planes.items()}
+    return PairRow(base, cand, state, "ok", None, planes, tuple(comparison.warnings))
+
+
+def run_batch(
+    directory: str | os.PathLike[str],
+    *,
+    channels: str | os.PathLike[str] | None = None,
+    pairs: str | os.PathLike[str] | None = None,
+    exclude: Sequence[Path] = (),
+    n_workers: int = 0,
+    scheduler: str | None = None,
+    progress: Progress | None = None,
+) -> BatchResult:
+    """Every run under ``directory`` through the orbit pipeline, then the pairs scored.
+
+    Parameters
+    ----------
+    directory : path-like
+        The folder (searched recursively; files recognised by content).
+    channels : path-like, optional
+        Channel map (TOML) for the exports.
+    pairs : path-like, optional
+        Pairs file (:func:`load_pairs`); without it, pairs come from the case metadata.
+    exclude : sequence of pathlib.Path
+        Files to leave out (the output, for instance).
+    n_workers : int
+        0: in this process (the default); N >= 1: a Dask ``LocalCluster`` of N single-threaded workers.
+    scheduler : str, optional
+        Address of a running Dask scheduler (instead of a local cluster).
+    progress : callable, optional
+        ``progress(done_files, total_files)`` after each file.
+
+    Returns
+    -------
+    BatchResult
+
+    Raises
+    ------
+    InputFormatError
+        If ``directory`` is not a folder or the pairs file is malformed.
+    BenchError
+        If Dask is asked for but not installed, or the scheduler cannot be reached.
+    """
+    root = Path(directory)
+    channel_map = None if channels is None else Path(channels)
+    skip = [*exclude, *(p for p in (channel_map, None if pairs is None else Path(pairs)) if p is not None)]
+    named = load_pairs(pairs) if pairs is not None else None
+    files = find_runs(root, exclude=skip)
+    rows: list[RunRow]
+    backend = "in-process"
+    if n_workers or scheduler:
+        rows, backend = _run_dask(files, root, channel_map, n_workers, scheduler, progress)
+    else:
+        rows = []
+        for k, path in enumerate(files, start=1):
+            rows.append(process_run(path, root=root, channels=channel_map))
+            if progress is not None:
+                progress(k, len(files))
+    by_name = {r.file: r for r in rows}
+    todo = [(b, c, "pairs file") for b, c in named] if named is not None else _auto_pairs(rows)
+    scored = tuple(_score(root, pair, by_name, channel_map) for pair in todo)
+    return BatchResult(runs=tuple(rows), pairs=scored, backend=backend)
+
+
+def _run_dask(
+    files: Sequence[Path],
+    root: Path,
+    channels: Path | None,
+    n_workers: int,
+    scheduler: str | None,
+    progress: Progress | None,
+) -> tuple[list[RunRow], str]:
+    """The runs on Dask workers, in file order; the backend's description."""
+    import importlib.util
+
+    if importlib.util.find_spec("distributed") is None:
+        raise BenchError("--workers/--scheduler need dask.distributed: pip install '.[cluster]'")
+    import dask
+    from dask.distributed import Client, LocalCluster, as_completed
+
+    cluster = None
+    if scheduler is None:
+        with dask.config.set({"distributed.worker.profile.enabled": False}):
+            cluster = LocalCluster(
+                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+            )
+        client = Client(cluster)
+        backend = f"dask LocalCluster, {n_workers} worker(s)"
+    else:
+        try:
+            client = Client(scheduler, timeout="10s")
+        except (OSError, TimeoutError) as err:
+            raise BenchError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from err
+        backend = f"dask scheduler {scheduler}"
+    try:
+        futures = {
+            client.submit(process_run, path, root=root, channels=channels, pure=False): k
+            for k, path in enumerate(files)
+        }
+        out: list[RunRow | None] = [None] * len(files)
+        for done, future in enumerate(as_completed(futures), start=1):
+            out[futures[future]] = future.result()
+            if progress is not None:
+                progress(done, len(files))
+    finally:
+        client.close()
+        if cluster is not None:
+            cluster.close()
+    return [r for r in out if r is not None], backend

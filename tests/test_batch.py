@@ -1,0 +1,116 @@
+"""``bench batch``: a folder of records and exports, one row per run, failures listed, pairs scored."""
+
+import json
+from pathlib import Path
+
+import pandas as pd
+import pytest
+
+from bench.batch import find_runs, load_pairs, run_batch
+from bench.cases import load_case, with_unbalance
+from bench.cli import cli
+from bench.errors import InputFormatError
+from bench.export import export_record
+from bench.records import write_record
+from bench.simulate import DaqConfig, simulate_record
+
+RUN_KEYS = {"file", "status", "reason", "format", "speed_hz", "planes", "whirl_mode", "warnings"}
+PLANE_KEYS = {"semi_major_mm", "semi_major_stderr_mm", "semi_minor_mm", "semi_minor_stderr_mm", "smax_mm"}
+
+
+@pytest.fixture(scope="module")
+def folder(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """Mistuned and tuned at 250 g as records; the tuned one also as TDMS and UFF; a broken LVM; a note."""
+    root = tmp_path_factory.mktemp("runs")
+    (root / "sub").mkdir()
+    for case in ("mistuned", "tuned"):
+        rec = simulate_record(with_unbalance(load_case(case), 0.25), config=DaqConfig(duration=1.0), seed=1)
+        write_record(rec, root / f"{case}.h5")
+        if case == "tuned":
+            export_record(rec, root / "sub" / "tuned.data", fmt="tdms")  # by content, not by extension
+            export_record(rec, root / "sub" / "tuned.uff", fmt="uff")
+    (root / "broken.lvm").write_text("LabVIEW Measurement\t\nWriter_Version\t2\n")
+    (root / "README").write_text("runs of 14 March\n")
+    return root
+
+
+def test_find_runs_by_content(folder: Path) -> None:
+    names = [str(p.relative_to(folder)) for p in find_runs(folder)]
+    assert names == ["broken.lvm", "mistuned.h5", "sub/tuned.data", "sub/tuned.uff", "tuned.h5"]
+    with pytest.raises(InputFormatError, match="not a folder"):
+        find_runs(folder / "missing")
+
+
+def test_rows_failures_and_pairs_from_the_case(folder: Path) -> None:
+    result = run_batch(folder)
+    rows = {r.file: r for r in result.runs}
+    assert rows["broken.lvm"].status == "failed"
+    assert "End_of_Header" in rows["broken.lvm"].reason
+    assert "\n" not in rows["broken.lvm"].reason
+    assert [rows[f].format for f in ("mistuned.h5", "sub/tuned.data", "sub/tuned.uff")] == [
+        "bench-record",
+        "tdms",
+        "uff",
+    ]
+    top = rows["tuned.h5"].planes["top"]
+    assert set(top) == PLANE_KEYS
+    assert top["semi_major_stderr_mm"] > 0
+    for exported in ("sub/tuned.data", "sub/tuned.uff"):  # the exports give the record's orbits exactly
+        assert rows[exported].planes == rows["tuned.h5"].planes
+    assert rows["tuned.h5"].speed_hz == pytest.approx(13.0, rel=1e-3)
+    pairs = {(p.baseline, p.candidate): p for p in result.pairs}
+    # UFF carries no case: it is paired only by a pairs file
+    assert set(pairs) == {("mistuned.h5", "sub/tuned.data"), ("mistuned.h5", "tuned.h5")}
+    score = pairs[("mistuned.h5", "tuned.h5")]
+    assert score.status == "ok"
+    assert score.state == "unbalance 0.25 kg"
+    assert score.planes["top"]["reduction_pct"] > 50
+
+
+def test_pairs_file(folder: Path, tmp_path: Path) -> None:
+    pairs = tmp_path / "pairs.toml"
+    pairs.write_text(
+        '[[pair]]\nbaseline = "mistuned.h5"\ncandidate = "sub/tuned.uff"\n\n'
+        '[[pair]]\nbaseline = "broken.lvm"\ncandidate = "tuned.h5"\n'
+    )
+    assert load_pairs(pairs) == [("mistuned.h5", "sub/tuned.uff"), ("broken.lvm", "tuned.h5")]
+    result = run_batch(folder, pairs=pairs)
+    assert [(p.status, p.state) for p in result.pairs] == [("ok", "pairs file"), ("failed", "pairs file")]
+    assert result.pairs[1].reason.startswith("broken.lvm: failed: ")
+    pairs.write_text('[[pair]]\nbaseline = "a"\n')
+    with pytest.raises(InputFormatError, match="pair 1: needs baseline and candidate"):
+        load_pairs(pairs)
+
+
+def test_cli_json_contract_and_tables(folder: Path, tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    out = tmp_path / "summary.csv"
+    result = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out), "--json"], catch_exceptions=False)
+    assert result.exit_code == 0, result.stderr
+    doc = json.loads(result.stdout)
+    assert set(doc) == {"runs", "pairs", "warnings"}
+    assert all(set(r) == RUN_KEYS for r in doc["runs"])
+    ok = next(r for r in doc["runs"] if r["file"] == "tuned.h5")
+    assert set(ok["planes"]) == {"bottom", "top"}
+    assert set(ok["planes"]["top"]) == PLANE_KEYS
+    assert doc["warnings"] == [f"broken.lvm: {doc['runs'][0]['reason']}"]
+    table = pd.read_csv(out)
+    assert list(table["file"]) == [r["file"] for r in doc["runs"]]
+    assert "top_semi_major_stderr_mm" in table.columns
+    assert len(pd.read_csv(tmp_path / "summary.pairs.csv")) == 2
+    again = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out)])
+    assert again.exit_code == 2
+    assert "--overwrite" in again.stderr
+    bad = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(tmp_path / "s.xlsx")])
+    assert bad.exit_code == 2
+    assert "FILE.csv or FILE.parquet" in bad.stderr
+
+
+def test_two_dask_workers_give_the_in_process_rows(folder: Path) -> None:
+    pytest.importorskip("distributed")
+    local = run_batch(folder)
+    remote = run_batch(folder, n_workers=2)
+    assert remote.backend == "dask LocalCluster, 2 worker(s)"
+    assert [r.to_dict() for r in remote.runs] == [r.to_dict() for r in local.runs]
+    assert [p.to_dict() for p in remote.pairs] == [p.to_dict() for p in local.pairs]
