@@ -30,6 +30,8 @@ from bench.errors import BenchError, InputFormatError
 __all__ = ["BatchResult", "PairRow", "RunRow", "find_runs", "load_pairs", "process_run", "run_batch"]
 
 Progress = Callable[[int, int], None]
+#: most files in one Dask task (a task holds about a quarter of a worker's share, at most this many)
+CHUNK_FILES = 50
 #: plane quantities of a run row, in the order of the table's columns [mm]
 PLANE_KEYS = ("semi_major_mm", "semi_major_stderr_mm", "semi_minor_mm", "semi_minor_stderr_mm", "smax_mm")
 
@@ -419,6 +421,11 @@ def run_batch(
     return BatchResult(runs=tuple(rows), pairs=scored, backend=backend)
 
 
+def _process_many(paths: Sequence[Path], root: Path, channels: Path | None) -> list[RunRow]:
+    """:func:`process_run` of several files (one Dask task)."""
+    return [process_run(path, root=root, channels=channels) for path in paths]
+
+
 def _run_dask(
     files: Sequence[Path],
     root: Path,
@@ -450,13 +457,20 @@ def _run_dask(
             raise BenchError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from err
         backend = f"dask scheduler {scheduler}"
     try:
+        # a file takes ~15 ms: tasks of several files keep the scheduler's per-task cost out of the way
+        workers = max(1, len(client.scheduler_info().get("workers", {})))
+        size = max(1, min(CHUNK_FILES, -(-len(files) // (4 * workers))))
+        chunks = [list(range(a, min(a + size, len(files)))) for a in range(0, len(files), size)]
         futures = {
-            client.submit(process_run, path, root=root, channels=channels, pure=False): k
-            for k, path in enumerate(files)
+            client.submit(_process_many, [files[k] for k in chunk], root, channels, pure=False): chunk
+            for chunk in chunks
         }
         out: list[RunRow | None] = [None] * len(files)
-        for done, future in enumerate(as_completed(futures), start=1):
-            out[futures[future]] = future.result()
+        done = 0
+        for future in as_completed(futures):
+            for k, row in zip(futures[future], future.result(), strict=True):
+                out[k] = row
+            done += len(futures[future])
             if progress is not None:
                 progress(done, len(files))
     finally:
