@@ -38,7 +38,7 @@ def open_input(
     fmt: str | None = None,
     rate: float | None = None,
 ) -> Record:
-    """Read a bench record, or import a lab export (CSV, LVM, TDMS, bench's .mat, ...) into a record.
+    """Read a bench record, or import a lab export (CSV, LVM, TDMS, UFF 58, bench's .mat, ...) into a record.
 
     Parameters
     ----------
@@ -64,7 +64,7 @@ def open_input(
     from bench.export import read_bench_file
     from bench.export.notes import restore
 
-    own = read_bench_file(path) if fmt is None else None  # a .mat of bench export
+    own = read_bench_file(path) if fmt is None else None  # bench's .mat, UFF 58 (read by bench.export)
     if own is not None:
         return own
     from bench.replay import import_file

@@ -53,7 +53,7 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
     "export": (
         "bench.cli.export",
         "export_command",
-        "Write a record as CSV, LabVIEW .lvm, MATLAB .mat or TDMS.",
+        "Write a record as CSV, LabVIEW .lvm, MATLAB .mat, TDMS or UFF 58.",
     ),
     "compare": (
         "bench.cli.compare",
