@@ -139,6 +139,8 @@ class BatchResult:
     pairs: tuple[PairRow, ...]
     #: e.g. "in-process" or "dask LocalCluster, 2 worker(s)"
     backend: str = "in-process"
+    #: runs taken from the journal of an interrupted batch, not processed again
+    resumed: int = 0
 
     def to_dict(self) -> dict[str, Any]:
         """``{"runs": [...], "pairs": [...]}`` (the ``bench batch --json`` contract)."""
@@ -281,6 +283,41 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
     )
 
 
+def _key(path: Path) -> str:
+    """What identifies one version of a file in the journal: its size and modification time."""
+    st = path.stat()
+    return f"{st.st_size}:{st.st_mtime_ns}"
+
+
+def _read_journal(journal: Path) -> dict[str, tuple[str, RunRow]]:
+    """file -> (key, row) of the runs a previous batch finished (a cut last line is ignored)."""
+    import json
+
+    out: dict[str, tuple[str, RunRow]] = {}
+    if not journal.is_file():
+        return out
+    text = journal.read_text(encoding="utf-8")
+    if text and not text.endswith("\n"):  # cut short: the next entry starts on a line of its own
+        with journal.open("a", encoding="utf-8") as f:
+            f.write("\n")
+    for line in text.splitlines():
+        try:
+            entry = json.loads(line)
+            row = RunRow(**{**entry["row"], "warnings": tuple(entry["row"]["warnings"])})
+        except (ValueError, KeyError, TypeError):
+            continue  # the line being written when the batch stopped
+        out[row.file] = (str(entry["key"]), row)
+    return out
+
+
+def _append_journal(journal: Path, key: str, row: RunRow) -> None:
+    import json
+    from dataclasses import asdict
+
+    with journal.open("a", encoding="utf-8") as f:
+        f.write(json.dumps({"key": key, "row": asdict(row)}, allow_nan=True) + "\n")
+
+
 def load_pairs(path: str | os.PathLike[str]) -> list[tuple[str, str]]:
     """``(baseline, candidate)`` file names of a pairs file: ``[[pair]]`` tables of two paths.
 
@@ -369,6 +406,7 @@ def run_batch(
     n_workers: int = 0,
     scheduler: str | None = None,
     progress: Progress | None = None,
+    journal: str | os.PathLike[str] | None = None,
 ) -> BatchResult:
     """Every run under ``directory`` through the orbit pipeline, then the pairs scored.
 
@@ -388,6 +426,10 @@ def run_batch(
         Address of a running Dask scheduler (instead of a local cluster).
     progress : callable, optional
         ``progress(done_files, total_files)`` after each file.
+    journal : path-like, optional
+        A JSON-lines file of finished runs: runs found there for the same file version (size and
+        modification time) are not processed again, and every new run is appended as it finishes, so
+        that an interrupted batch resumes. The caller removes it once the tables are written.
 
     Returns
     -------
@@ -405,20 +447,42 @@ def run_batch(
     skip = [*exclude, *(p for p in (channel_map, None if pairs is None else Path(pairs)) if p is not None)]
     named = load_pairs(pairs) if pairs is not None else None
     files = find_runs(root, exclude=skip)
-    rows: list[RunRow]
+    done = _read_journal(Path(journal)) if journal is not None else {}
+    keys = {p: _key(p) for p in files}
+    names = {p: str(p.relative_to(root)) for p in files}
+    kept = {p: done[names[p]][1] for p in files if names[p] in done and done[names[p]][0] == keys[p]}
+    todo_files = [p for p in files if p not in kept]
+
+    def finished(path: Path, row: RunRow) -> None:
+        if journal is not None:
+            _append_journal(Path(journal), keys[path], row)
+
     backend = "in-process"
-    if n_workers or scheduler:
-        rows, backend = _run_dask(files, root, channel_map, n_workers, scheduler, progress)
-    else:
-        rows = []
-        for k, path in enumerate(files, start=1):
-            rows.append(process_run(path, root=root, channels=channel_map))
+    if progress is not None:
+        progress(len(kept), len(files))
+    if todo_files and (n_workers or scheduler):
+        count = [len(kept)]
+
+        def arrived(k: int, row: RunRow) -> None:
+            finished(todo_files[k], row)
+            count[0] += 1
             if progress is not None:
-                progress(k, len(files))
+                progress(count[0], len(files))
+
+        new, backend = _run_dask(todo_files, root, channel_map, n_workers, scheduler, arrived)
+    else:
+        new = []
+        for k, path in enumerate(todo_files, start=1):
+            new.append(process_run(path, root=root, channels=channel_map))
+            finished(path, new[-1])
+            if progress is not None:
+                progress(len(kept) + k, len(files))
+    fresh = dict(zip(todo_files, new, strict=True))
+    rows = [kept[p] if p in kept else fresh[p] for p in files]
     by_name = {r.file: r for r in rows}
     todo = [(b, c, "pairs file") for b, c in named] if named is not None else _auto_pairs(rows)
     scored = tuple(_score(root, pair, by_name, channel_map) for pair in todo)
-    return BatchResult(runs=tuple(rows), pairs=scored, backend=backend)
+    return BatchResult(runs=tuple(rows), pairs=scored, backend=backend, resumed=len(kept))
 
 
 def _process_many(paths: Sequence[Path], root: Path, channels: Path | None) -> list[RunRow]:
@@ -432,9 +496,10 @@ def _run_dask(
     channels: Path | None,
     n_workers: int,
     scheduler: str | None,
-    progress: Progress | None,
+    arrived: Callable[[int, RunRow], None],
 ) -> tuple[list[RunRow], str]:
-    """The runs on Dask workers, in file order; the backend's description."""
+    """The runs on Dask workers, in file order, each handed to ``arrived(index, row)`` as it comes back;
+    the backend's description."""
     import importlib.util
 
     if importlib.util.find_spec("distributed") is None:
@@ -466,13 +531,10 @@ def _run_dask(
             for chunk in chunks
         }
         out: list[RunRow | None] = [None] * len(files)
-        done = 0
         for future in as_completed(futures):
             for k, row in zip(futures[future], future.result(), strict=True):
                 out[k] = row
-            done += len(futures[future])
-            if progress is not None:
-                progress(done, len(files))
+                arrived(k, row)
     finally:
         client.close()
         if cluster is not None:

@@ -114,3 +114,38 @@ def test_two_dask_workers_give_the_in_process_rows(folder: Path) -> None:
     assert remote.backend == "dask LocalCluster, 2 worker(s)"
     assert [r.to_dict() for r in remote.runs] == [r.to_dict() for r in local.runs]
     assert [p.to_dict() for p in remote.pairs] == [p.to_dict() for p in local.pairs]
+
+
+def test_an_interrupted_batch_resumes_from_its_journal(folder: Path, tmp_path: Path) -> None:
+    import shutil
+
+    from bench.batch import RunRow
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    journal = tmp_path / "s.csv.parts.jsonl"
+    first = run_batch(folder, journal=journal)
+    assert len(journal.read_text().splitlines()) == len(first.runs)
+    # keep two finished runs and a line cut short, as a batch stopped mid-write leaves them
+    lines = journal.read_text().splitlines()
+    journal.write_text("\n".join(lines[:2]) + "\n" + lines[2][:30])
+    again = run_batch(folder, journal=journal)
+    assert again.resumed == 2
+    assert [r.to_dict() for r in again.runs] == [r.to_dict() for r in first.runs]
+    assert isinstance(again.runs[0], RunRow)
+    # a file changed since: processed again
+    (folder / "broken.lvm").write_text("LabVIEW Measurement\t\nWriter_Version\t2\n\n")
+    assert run_batch(folder, journal=journal).resumed == len(first.runs) - 1
+
+
+def test_cli_resume(folder: Path, tmp_path: Path) -> None:
+    from click.testing import CliRunner
+
+    out = tmp_path / "s.csv"
+    bad = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out), "--resume"])
+    assert bad.exit_code == 2
+    assert "to resume from" in bad.stderr
+    run_batch(folder, journal=tmp_path / "s.csv.parts.jsonl")
+    ok = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out), "--resume"], catch_exceptions=False)
+    assert ok.exit_code == 0, ok.stderr
+    assert "5 resumed" in ok.stdout
+    assert not (tmp_path / "s.csv.parts.jsonl").exists()

@@ -44,6 +44,9 @@ SUFFIXES = (".csv", ".parquet")
     help="Run on a local Dask cluster of N workers [default: in-process].",
 )
 @click.option("--scheduler", default=None, metavar="tcp://HOST:PORT", help="Run on an existing Dask cluster.")
+@click.option(
+    "--resume", is_flag=True, help="Continue an interrupted batch from FILE.parts.jsonl (finished runs kept)."
+)
 @overwrite_option
 @json_option
 @verbosity_option
@@ -54,6 +57,7 @@ def batch_command(
     output: str,
     workers: int | None,
     scheduler: str | None,
+    resume: bool,
     overwrite: bool,
     as_json: bool,
 ) -> None:
@@ -72,8 +76,13 @@ def batch_command(
     if workers is not None and scheduler is not None:
         raise click.BadParameter("give --workers or --scheduler, not both")
     pairs_target = target.with_name(f"{target.stem}.pairs{target.suffix}")
+    journal = target.with_name(f"{target.name}.parts.jsonl")
     check_output(target, overwrite=overwrite)
     check_output(pairs_target, overwrite=overwrite)
+    if resume and not journal.is_file():
+        raise click.BadParameter(f"no {journal} to resume from; run without --resume", param_hint="--resume")
+    if journal.is_file() and not resume:
+        journal.unlink()  # a batch that was not resumed starts afresh
     show = not as_json and verbosity() >= 0 and sys.stderr.isatty()
     bar: Any = click.progressbar(length=1, label="batch", file=sys.stderr) if show else None
 
@@ -91,12 +100,14 @@ def batch_command(
             n_workers=workers or 0,
             scheduler=scheduler,
             progress=progress,
+            journal=journal,
         )
     finally:
         if bar is not None:
             bar.render_finish()
     _write(result.runs_frame(), target, overwrite)
     _write(result.pairs_frame(), pairs_target, overwrite)
+    journal.unlink(missing_ok=True)
     failed = [r for r in result.runs if r.status == "failed"]
     warnings = [f"{r.file}: {r.reason}" for r in failed]
     if as_json:
@@ -104,8 +115,9 @@ def batch_command(
         return
     _print(result)
     emit_warnings(warnings)
+    resumed = f", {result.resumed} resumed" if result.resumed else ""
     echo(
-        f"wrote {target} ({len(result.runs)} runs, {len(failed)} failed) and {pairs_target} "
+        f"wrote {target} ({len(result.runs)} runs, {len(failed)} failed{resumed}) and {pairs_target} "
         f"({result.backend})"
     )
 
