@@ -64,7 +64,9 @@ def open_input(
     from bench.export import read_bench_file
     from bench.export.notes import restore
 
-    own = read_bench_file(path) if fmt is None else None  # bench's .mat, UFF 58 (read by bench.export)
+    own = (
+        read_bench_file(path, channels=channels) if fmt is None else None
+    )  # bench's .mat, UFF 58 (read by bench.export)
     if own is not None:
         return own
     from bench.replay import import_file

@@ -21,7 +21,9 @@ from bench.records import Record
 __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "read_bench_file", "restore"]
 
 
-def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
+def read_bench_file(
+    path: str | os.PathLike[str], *, channels: str | os.PathLike[str] | None = None
+) -> Record | None:
     """The record in a file of a format :mod:`bench.replay` does not read (MATLAB ``.mat``, UFF), else None.
 
     Detected by content, not by the extension.
@@ -30,6 +32,9 @@ def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
     ----------
     path : path-like
         The file.
+    channels : path-like, optional
+        A channel map given for it: not applied to these formats (their files name their channels);
+        a warning in ``metadata["import"]["warnings"]`` says so.
 
     Returns
     -------
@@ -46,7 +51,14 @@ def read_bench_file(path: str | os.PathLike[str]) -> Record | None:
     from bench.export.uff import is_uff, read_uff
 
     if is_mat(path):
-        return read_mat(path)
-    if is_uff(path):
-        return read_uff(path)
-    return None
+        record = read_mat(path)
+    elif is_uff(path):
+        record = read_uff(path)
+    else:
+        return None
+    if channels is not None:
+        meta = record.metadata["import"]
+        meta["warnings"].append(
+            f"channel map {channels} not applied: {meta['format']} files name their channels"
+        )
+    return record
