@@ -64,9 +64,8 @@ def open_input(
     from bench.export import read_bench_file
     from bench.export.notes import restore
 
-    own = (
-        read_bench_file(path, channels=channels) if fmt is None else None
-    )  # bench's .mat, UFF 58 (read by bench.export)
+    # bench's .mat and UFF 58 are read by bench.export
+    own = read_bench_file(path, channels=channels) if fmt is None else None
     if own is not None:
         return own
     from bench.replay import import_file

@@ -70,9 +70,8 @@ def import_command(
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE.h5", param_hint="-o")
     check_output(target, overwrite=overwrite)
     size = source.stat().st_size if source.is_file() else 0
-    own = (
-        read_bench_file(source, channels=channel_map) if fmt is None and source.is_file() else None
-    )  # bench's .mat, UFF 58
+    # bench's .mat and UFF 58 are read by bench.export
+    own = read_bench_file(source, channels=channel_map) if fmt is None and source.is_file() else None
     if own is not None:
         record = own
     elif size >= PROGRESS_BYTES and not as_json and verbosity() >= 0 and sys.stderr.isatty():
