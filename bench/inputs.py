@@ -209,7 +209,7 @@ def open_input(
     fmt: str | None = None,
     rate: float | None = None,
 ) -> Record:
-    """Read a bench record, or import a lab export (CSV, LVM, TDMS, ...) into a record.
+    """Read a bench record, or import a lab export (CSV, LVM, TDMS, UFF 58, bench's .mat, ...) into a record.
 
     Parameters
     ----------
@@ -233,7 +233,13 @@ def open_input(
         from bench.records import read_record
 
         return read_record(path)
+    from bench.export import read_bench_file
     from bench.export.notes import restore
+
+    # bench's .mat and UFF 58 are read by bench.export
+    own = read_bench_file(path, channels=channels) if fmt is None else None
+    if own is not None:
+        return own
     from bench.replay import import_file
 
     return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))

@@ -50,7 +50,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "import_command",
         "Read a LabVIEW/SignalExpress/NI CSV/TDMS export into a record.",
     ),
-    "export": ("bench.cli.export", "export_command", "Write a record as plain CSV or LabVIEW .lvm."),
+    "export": (
+        "bench.cli.export",
+        "export_command",
+        "Write a record as CSV, LabVIEW .lvm, MATLAB .mat, TDMS or UFF 58.",
+    ),
     "compare": (
         "bench.cli.compare",
         "compare_command",
@@ -70,6 +74,11 @@ COMMANDS: dict[str, tuple[str, str, str]] = {
         "bench.cli.track",
         "track_command",
         "Order tracking of a run-up or coast-down: speed, 1X orbit of each plane versus speed.",
+    ),
+    "batch": (
+        "bench.cli.batch",
+        "batch_command",
+        "A folder of runs through the orbit pipeline: summary table, pairs scored like compare.",
     ),
     "fit": (
         "bench.cli.fit",
