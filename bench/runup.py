@@ -31,10 +31,10 @@ from bench.daq.timechain import filter_signal, white_noise
 from bench.errors import ParameterError
 from bench.model.absorber import DEFAULT_YIELD, rod_bending_stress
 from bench.model.eom import Formulation
-from bench.model.kinematics import point_motion
 from bench.model.profile import SpeedProfile
 from bench.model.transient import Transient, simulate_transient
-from bench.records import ChannelInfo, Record, Truth
+from bench.records import Record, Truth
+from bench.simulate import digitize, plane_displacement
 
 __all__ = ["DEFAULT_GAP", "RunupSummary", "simulate_runup", "summarize_runup"]
 
@@ -235,38 +235,11 @@ def simulate_runup(
         )
         if progress is not None:
             progress(0.7 + 0.3 * (c + 1) / n_ch)
-    range_v = cfg.range_v if cfg.range_v is not None else usb6009.choose_range(float(np.max(np.abs(volts))))
-    codes = np.empty((n, n_ch), dtype=np.int16)
-    infos, warnings = [], []
-    for c, sensor in enumerate(sensors):
-        qz = usb6009.quantize(volts[:, c], range_v)
-        codes[:, c] = qz.codes
-        if qz.clipped:
-            warnings.append(f"channel {sensor.name}: {qz.clipped} samples clipped at +-{range_v:g} V")
-        infos.append(
-            ChannelInfo(
-                name=sensor.name,
-                unit="m/s^2",
-                position=sensor.position,
-                axis=sensor.axis,
-                sensitivity=cfg.sensitivity,
-                range_v=range_v,
-                code_scale=qz.step,
-                delay=float(delays[c]),
-                clipped=qz.clipped,
-                extra={
-                    "transverse": sensor.transverse,
-                    "gain_error": float(gains[c] - 1.0),
-                    "phase_error_deg": float(np.degrees(phases[c])),
-                },
-            )
-        )
+    dig = digitize(volts, sensors, cfg, delays, gains, phases)
+    codes, infos, warnings, range_v = dig.codes, list(dig.infos), dig.warnings, dig.range_v
     data = codes.astype(float) * usb6009.code_step(range_v) / cfg.sensitivity
     motion = tr.evaluate(t_nom)
-    planes = np.empty((n, 2, 3))
-    for i, z in enumerate((0.0, params.L_B)):
-        r = np.broadcast_to([0.0, 0.0, z], (n, 3))
-        planes[:, i] = point_motion(motion.q, motion.qd, motion.qdd, r).position - np.array([0.0, 0.0, z])
+    planes = plane_displacement(motion, params.L_B)
     series = {"speed_hz": profile.speed(t_nom), "angle_rad": profile.angle(t_nom)}
     if params.absorber:
         absorber = motion.q[:, 4:6]

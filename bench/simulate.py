@@ -11,6 +11,8 @@ orbit pipeline.
 
 from __future__ import annotations
 
+from collections.abc import Sequence
+from dataclasses import dataclass
 from typing import Any
 
 import numpy as np
@@ -118,32 +120,8 @@ def simulate_record(
         truth_disp[:, c] = displacement(motion, sensor)
         truth_acc[:, c] = specific_force(motion, sensor) @ np.asarray(sensor.axis)
 
-    range_v = cfg.range_v if cfg.range_v is not None else usb6009.choose_range(float(np.max(np.abs(volts))))
-    codes = np.empty((n, n_ch), dtype=np.int16)
-    infos, warnings = [], []
-    for c, sensor in enumerate(sensors):
-        qz = usb6009.quantize(volts[:, c], range_v)
-        codes[:, c] = qz.codes
-        if qz.clipped:
-            warnings.append(f"channel {sensor.name}: {qz.clipped} samples clipped at +-{range_v:g} V")
-        infos.append(
-            ChannelInfo(
-                name=sensor.name,
-                unit="m/s^2",
-                position=sensor.position,
-                axis=sensor.axis,
-                sensitivity=cfg.sensitivity,
-                range_v=range_v,
-                code_scale=qz.step,
-                delay=float(delays[c]),
-                clipped=qz.clipped,
-                extra={
-                    "transverse": sensor.transverse,
-                    "gain_error": float(gains[c] - 1.0),
-                    "phase_error_deg": float(np.degrees(phases[c])),
-                },
-            )
-        )
+    dig = digitize(volts, sensors, cfg, delays, gains, phases)
+    codes, infos, warnings, range_v = dig.codes, list(dig.infos), dig.warnings, dig.range_v
     nyquist = cfg.sample_rate / 2.0
     if not cfg.chain.has_lowpass or cfg.chain.cutoff >= nyquist:
         cut = (
@@ -158,10 +136,7 @@ def simulate_record(
     data = codes.astype(float) * step / cfg.sensitivity
 
     motion = ss.evaluate(t_nom)
-    planes = np.empty((n, 2, 3))
-    for i, z in enumerate((0.0, params.L_B)):
-        r = np.broadcast_to([0.0, 0.0, z], (n, 3))
-        planes[:, i] = point_motion(motion.q, motion.qd, motion.qdd, r).position - np.array([0.0, 0.0, z])
+    planes = plane_displacement(motion, params.L_B)
     absorber = motion.q[:, 4:6] if params.absorber else np.full((n, 2), np.nan)
 
     metadata: dict[str, Any] = {
@@ -194,6 +169,91 @@ def simulate_record(
     )
 
 
+@dataclass(frozen=True)
+class Digitized:
+    """The converter's output for every channel: codes, samples, channel facts and warnings."""
+
+    #: raw 14-bit codes, shape (n_samples, n_channels)
+    codes: NDArray
+    #: the channel facts (sensor, position, axis, sensitivity, range, code scale, delay, clipping)
+    infos: tuple[ChannelInfo, ...]
+    #: clipped channels, one line each
+    warnings: list[str]
+    #: input range used, +- [V]
+    range_v: float
+
+
+def digitize(
+    volts: NDArray,
+    sensors: Sequence[Sensor],
+    cfg: DaqConfig,
+    delays: NDArray,
+    gains: NDArray,
+    phases: NDArray,
+) -> Digitized:
+    """Quantize every channel's volts with the USB-6009 and describe the channels (steady and run-up).
+
+    Parameters
+    ----------
+    volts : numpy.ndarray, shape (n_samples, n_channels)
+        Analog input at the channels' sample instants [V].
+    sensors : sequence of Sensor
+        One per column.
+    cfg : DaqConfig
+        The acquisition settings (range, sensitivity).
+    delays : numpy.ndarray, shape (n_channels,)
+        Multiplexer delay of each channel [s].
+    gains, phases : numpy.ndarray, shape (n_channels,)
+        Calibration gain [-] and phase error [rad] drawn for each channel.
+    """
+    n, n_ch = volts.shape
+    range_v = cfg.range_v if cfg.range_v is not None else usb6009.choose_range(float(np.max(np.abs(volts))))
+    codes = np.empty((n, n_ch), dtype=np.int16)
+    infos, warnings = [], []
+    for c, sensor in enumerate(sensors):
+        qz = usb6009.quantize(volts[:, c], range_v)
+        codes[:, c] = qz.codes
+        if qz.clipped:
+            warnings.append(f"channel {sensor.name}: {qz.clipped} samples clipped at +-{range_v:g} V")
+        infos.append(
+            ChannelInfo(
+                name=sensor.name,
+                unit="m/s^2",
+                position=sensor.position,
+                axis=sensor.axis,
+                sensitivity=cfg.sensitivity,
+                range_v=range_v,
+                code_scale=qz.step,
+                delay=float(delays[c]),
+                clipped=qz.clipped,
+                extra={
+                    "transverse": sensor.transverse,
+                    "gain_error": float(gains[c] - 1.0),
+                    "phase_error_deg": float(np.degrees(phases[c])),
+                },
+            )
+        )
+    return Digitized(codes=codes, infos=tuple(infos), warnings=warnings, range_v=range_v)
+
+
+def plane_displacement(motion: Any, L_B: float) -> NDArray:
+    """Displacement of the plane centres A (bottom) and B (top) [m], shape (n_samples, 2, 3).
+
+    Parameters
+    ----------
+    motion : SteadyMotion or the transient's motion
+        ``q``, ``qd``, ``qdd`` at the instants, shape (n_samples, n_dof).
+    L_B : float
+        Height of B above A [m].
+    """
+    n = motion.q.shape[0]
+    planes = np.empty((n, 2, 3))
+    for i, z in enumerate((0.0, L_B)):
+        r = np.broadcast_to([0.0, 0.0, z], (n, 3))
+        planes[:, i] = point_motion(motion.q, motion.qd, motion.qdd, r).position - np.array([0.0, 0.0, z])
+    return planes
+
+
 def default_output_name(params: Params) -> str:
     """``<case>-<unbalance>g.h5``, e.g. ``mistuned-250g.h5``.
 
@@ -207,4 +267,11 @@ def default_output_name(params: Params) -> str:
     return f"{params.name}-{text}g.h5"
 
 
-__all__ = ["DaqConfig", "default_output_name", "simulate_record"]
+__all__ = [
+    "DaqConfig",
+    "Digitized",
+    "default_output_name",
+    "digitize",
+    "plane_displacement",
+    "simulate_record",
+]
