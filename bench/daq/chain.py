@@ -18,6 +18,7 @@ conditioner). See ``docs/daq.md``.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -115,5 +116,16 @@ def noise(
     if corner > 0:
         shape[1:] = np.sqrt(1.0 + corner / f[1:])
         shape[0] = 0.0
-    out = np.fft.irfft(spec * shape * chain.response(f), n)
+    rot = np.exp(1j * chain.phase * np.sign(f))
+    response = chain.sensitivity * chain.gain * rot * _analog_on_grid(chain.analog, n, fs)
+    out = np.fft.irfft(spec * shape * response, n)
     return out[::m]
+
+
+@functools.lru_cache(maxsize=4)
+def _analog_on_grid(analog: AnalogChain, n: int, fs: float) -> NDArray:
+    """The shared analog response on the rfft grid of ``n`` samples at ``fs`` [Hz], computed once for
+    all channels of a record (read-only; the 8-pole response costs ~0.5 us a frequency)."""
+    out = analog.response(np.fft.rfftfreq(n, 1.0 / fs))
+    out.flags.writeable = False
+    return out

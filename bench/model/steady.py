@@ -303,13 +303,42 @@ def _shooting(
     return fourier_coefficients(final.sol(t).T[:, :n]), iteration
 
 
+#: instants per period at which the Jacobian along the orbit is evaluated (harmonics up to 15 of it;
+#: it is trigonometrically interpolated to the Runge-Kutta stages in between) [-]
+JACOBIAN_SAMPLES = 32
+
+
+def _periodic_jacobian(
+    params: Params, coefficients: NDArray, formulation: Formulation, tt: NDArray, m: int
+) -> NDArray:
+    """``dF/dy`` along the orbit at the instants ``tt``, shape (len(tt), 2n, 2n), by forward differences
+    at ``m`` equally spaced instants of the period and trigonometric interpolation in between."""
+    period = 1.0 / params.spin_hz
+    tj = np.arange(m) * period / m
+    mo = _synthesize(coefficients, params.spin, tj)
+    y = np.concatenate([mo.q, mo.qd], axis=1)  # (m, 2n) along the orbit
+    eps = 1e-7 * np.maximum(np.abs(y).max(axis=0), 1e-9)  # per-state perturbation
+    states = np.concatenate([y[:, None, :], y[:, None, :] + np.diag(eps)[None]], axis=1)
+    f = state_derivative(params, tj[:, None], states, formulation=formulation)
+    aj = np.swapaxes((f[:, 1:] - f[:, :1]) / eps[None, :, None], 1, 2)  # (m, 2n, 2n)
+    spec = np.fft.fft(aj, axis=0) / m
+    k = np.fft.fftfreq(m, 1.0 / m)  # harmonic numbers, the Nyquist one split evenly below
+    if m % 2 == 0:
+        spec[m // 2] /= 2.0
+        spec = np.concatenate([spec, spec[m // 2 : m // 2 + 1]])
+        k = np.concatenate([k, [m // 2]])
+    phase = np.exp(2j * np.pi * np.outer(tt / period, k))  # (len(tt), harmonics)
+    return np.real(np.tensordot(phase, spec, axes=(1, 0)))
+
+
 def floquet_multipliers(
     params: Params, coefficients: NDArray, *, formulation: Formulation = "paper", n_steps: int | None = None
 ) -> NDArray:
     """Floquet multipliers of a periodic orbit: eigenvalues of its monodromy matrix.
 
     The variational equation ``Phi' = A(t) Phi`` along the orbit, ``A`` the Jacobian of
-    :func:`bench.model.eom.state_derivative` (forward differences), is integrated over one period
+    :func:`bench.model.eom.state_derivative` (forward differences at :data:`JACOBIAN_SAMPLES` instants,
+    trigonometrically interpolated: ``A`` is periodic and smooth), is integrated over one period
     with classical Runge-Kutta at fixed steps (numpy only). The orbit is asymptotically stable when
     every multiplier lies inside the unit circle; one outside means the periodic orbit, although it
     solves the equations, is not what the machine settles to.
@@ -344,12 +373,7 @@ def floquet_multipliers(
         n_steps = max(64, int(np.ceil(2.0 * fastest * period)))
     step = period / n_steps
     tt = np.arange(2 * n_steps + 1) * (step / 2)
-    m = _synthesize(coefficients, params.spin, tt)
-    y = np.concatenate([m.q, m.qd], axis=1)  # (K, 2n) along the orbit, at half steps
-    eps = 1e-7 * np.maximum(np.abs(y).max(axis=0), 1e-9)  # per-state perturbation
-    states = np.concatenate([y[:, None, :], y[:, None, :] + np.diag(eps)[None]], axis=1)
-    f = state_derivative(params, tt[:, None], states, formulation=formulation)
-    a = np.swapaxes((f[:, 1:] - f[:, :1]) / eps[None, :, None], 1, 2)  # a[k] = dF/dy at tt[k]
+    a = _periodic_jacobian(params, coefficients, formulation, tt, min(JACOBIAN_SAMPLES, 2 * n_steps))
     phi = np.eye(n2)
     for i in range(n_steps):  # classical RK4 on Phi' = A(t) Phi
         a0, a1, a2 = a[2 * i], a[2 * i + 1], a[2 * i + 2]
