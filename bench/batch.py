@@ -25,6 +25,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
+from bench.cluster import dask_client
 from bench.errors import BenchError, InputFormatError
 
 __all__ = ["BatchResult", "PairRow", "RunRow", "find_runs", "load_pairs", "process_run", "run_batch"]
@@ -500,28 +501,9 @@ def _run_dask(
 ) -> tuple[list[RunRow], str]:
     """The runs on Dask workers, in file order, each handed to ``arrived(index, row)`` as it comes back;
     the backend's description."""
-    import importlib.util
+    from dask.distributed import as_completed
 
-    if importlib.util.find_spec("distributed") is None:
-        raise BenchError("--workers/--scheduler need dask.distributed: pip install '.[cluster]'")
-    import dask
-    from dask.distributed import Client, LocalCluster, as_completed
-
-    cluster = None
-    if scheduler is None:
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
-            cluster = LocalCluster(
-                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
-            )
-        client = Client(cluster)
-        backend = f"dask LocalCluster, {n_workers} worker(s)"
-    else:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as err:
-            raise BenchError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from err
-        backend = f"dask scheduler {scheduler}"
-    try:
+    with dask_client(n_workers=n_workers, scheduler=scheduler) as (client, backend):
         # a file takes ~15 ms: tasks of several files keep the scheduler's per-task cost out of the way
         workers = max(1, len(client.scheduler_info().get("workers", {})))
         size = max(1, min(CHUNK_FILES, -(-len(files) // (4 * workers))))
@@ -535,8 +517,4 @@ def _run_dask(
             for k, row in zip(futures[future], future.result(), strict=True):
                 out[k] = row
                 arrived(k, row)
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     return [r for r in out if r is not None], backend

@@ -23,6 +23,7 @@ from typing import TYPE_CHECKING, Any
 import numpy as np
 from numpy.typing import NDArray
 
+from bench.cluster import dask_client
 from bench.errors import BenchError, ParameterError
 from bench.outputs import check_output
 from bench.sweep.grid import SweepSpec, evaluate_chunk
@@ -283,25 +284,9 @@ def _run_dask(
     scheduler: str | None,
 ) -> str:
     """Submit the chunks to a Dask cluster and hand each result to ``finish`` as it completes."""
-    import dask
-    from dask.distributed import Client, LocalCluster, as_completed
+    from dask.distributed import as_completed
 
-    cluster = None
-    if scheduler is None:
-        # the workers' statistical profiler interrupts these Python-heavy tasks every 10 ms: off
-        with dask.config.set({"distributed.worker.profile.enabled": False}):
-            cluster = LocalCluster(
-                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
-            )
-        client = Client(cluster)
-        backend = f"dask LocalCluster, {n_workers} worker(s)"
-    else:
-        try:
-            client = Client(scheduler, timeout="10s")
-        except (OSError, TimeoutError) as err:
-            raise BenchError(f"cannot reach the Dask scheduler at {scheduler}: {err}") from err
-        backend = f"dask scheduler {scheduler}, {len(client.scheduler_info()['workers'])} worker(s)"
-    try:
+    with dask_client(n_workers=n_workers, scheduler=scheduler) as (client, backend):
         shared = client.scatter(spec, broadcast=True)
         futures = {
             client.submit(evaluate_chunk, shared, start, stop, pure=False): index
@@ -309,8 +294,4 @@ def _run_dask(
         }
         for future in as_completed(futures):
             finish(futures[future], future.result())
-    finally:
-        client.close()
-        if cluster is not None:
-            cluster.close()
     return backend
