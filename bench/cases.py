@@ -8,8 +8,9 @@ absorber's elastic elements for the rod stress check. All values are plain SI nu
 gives each unit, derived from the quantity kind of each key (:data:`KINDS`), which ``--set`` uses to
 parse values with units.
 
-This module owns Eq. (26), the tie between ``k_a`` and the rods: ``k_a = n_rods 12 E I / l^3`` with
-``I = pi d^4 / 64`` (:func:`rod_stiffness`, :func:`rod_length`), and its extension to a compliant clamp,
+This module owns the tie between ``k_a`` and the rods, ``k_a = n_rods 12 E I / l^3`` with
+``I = pi d^4 / 64`` (Eq. 26; the rod equations themselves live in :mod:`bench.rods`: :func:`rod_stiffness`,
+:func:`rod_length`), and its extension to a compliant clamp,
 Eq. (26') of ``docs/model.md``: with a rotational spring ``k_clamp`` [N m/rad] at the basket end of every
 rod (the ring end stays guided), ``k_eq = 12 E I / l^3 (1 + phi) / (1 + 4 phi)``, ``phi = E I / (k_clamp l)``
 (:func:`clamp_ratio`). ``k_clamp`` omitted (or ``inf``; ``None`` in :class:`Params` and JSON) is the
@@ -41,6 +42,7 @@ from typing import Any, Final
 
 from bench.errors import ParameterError, UnitError
 from bench.inputs import parse_side_toml, read_side_text
+from bench.rods import clamp_ratio, rod_length, rod_second_moment, rod_stiffness
 from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity
 
 __all__ = [
@@ -354,151 +356,6 @@ def _check_value(where: str, key: str, value: object) -> None:
             f"{where}: {key} = {value:g} {UNITS[key]} is implausible (at least {_PLAUSIBLE_MIN[key]:g} "
             f"{UNITS[key]}); check the unit"
         )
-
-
-def rod_second_moment(diameter: float) -> float:
-    """Area moment of inertia of a round rod, ``I = pi d^4 / 64`` [m^4].
-
-    Parameters
-    ----------
-    diameter : float
-        Rod diameter [m].
-
-    Returns
-    -------
-    float
-        Second moment of area [m^4].
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1.
-    """
-    return math.pi * diameter**4 / 64.0  # Eq. (26)
-
-
-def clamp_ratio(E: float, diameter: float, length: float, k_clamp: float | None = None) -> float:
-    """Clamp compliance ratio of a rod, ``phi = E I / (k_clamp l)`` [1] (Eq. 26', docs/model.md).
-
-    The rod's own end rotational stiffness scale ``E I / l`` over the joint's ``k_clamp``: 0 for the
-    perfect clamp of Eq. (26), infinite for a pinned joint.
-
-    Parameters
-    ----------
-    E : float
-        Young modulus [Pa].
-    diameter, length : float
-        Rod diameter and free length [m].
-    k_clamp : float or None
-        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
-
-    Returns
-    -------
-    float
-        ``phi`` [1], exactly 0.0 for a perfect clamp.
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26') is bench's extension.
-
-    Examples
-    --------
-    >>> clamp_ratio(210e9, 2.5e-3, 0.095)
-    0.0
-    >>> round(clamp_ratio(210e9, 2.5e-3, 0.095, 42.387), 4)  # k_clamp = 10 E I / l
-    0.1
-    """
-    if k_clamp is None or k_clamp == math.inf:
-        return 0.0
-    return E * rod_second_moment(diameter) / (k_clamp * length)  # Eq. (26'), docs/model.md
-
-
-def rod_stiffness(E: float, diameter: float, length: float, k_clamp: float | None = None) -> float:
-    """Lateral stiffness of one rod, ``12 E I / l^3`` (Eq. 26), with a compliant clamp (Eq. 26') [N/m].
-
-    The rod is guided at the ring (no rotation) and clamped at the basket top; with ``k_clamp`` the
-    basket-end clamp is a rotational spring and ``k_eq = 12 E I / l^3 (1 + phi) / (1 + 4 phi)``,
-    ``phi = E I / (k_clamp l)`` (:func:`clamp_ratio`), i.e. in series
-    ``1 / k_eq = l^3 / (12 E I) + l^2 / (4 (k_clamp + E I / l))``. It falls from Eq. (26) (perfect clamp,
-    bit for bit) to ``3 E I / l^3`` (pinned). ``k_a`` of a case is ``n_rods`` times this.
-
-    Parameters
-    ----------
-    E : float
-        Young modulus [Pa].
-    diameter, length : float
-        Rod diameter and free length between ring and basket top [m].
-    k_clamp : float or None
-        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
-
-    Returns
-    -------
-    float
-        Stiffness of one rod [N/m].
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26'): docs/model.md,
-    section "Rod clamp compliance".
-
-    Examples
-    --------
-    >>> round(rod_stiffness(210e9, 2.5e-3, 0.095), 1)  # the paper's 5,635.8 N/m
-    5635.9
-    >>> round(rod_stiffness(210e9, 2.5e-3, 0.095, k_clamp=42.387), 1)  # phi = 0.1: x 1.1 / 1.4
-    4428.2
-    """
-    perfect = 12.0 * E * rod_second_moment(diameter) / length**3  # Eq. (26)
-    phi = clamp_ratio(E, diameter, length, k_clamp)
-    return perfect * ((1.0 + phi) / (1.0 + 4.0 * phi))  # Eq. (26'), docs/model.md (x 1.0 when perfect)
-
-
-def rod_length(E: float, diameter: float, stiffness: float, k_clamp: float | None = None) -> float:
-    """Rod length giving a per-rod stiffness (Eq. 26 inverted; Eq. 26' with a compliant clamp) [m].
-
-    Perfect clamp: ``l = (12 E I / k_eq)^(1/3)``. With ``k_clamp``, ``x = l / (12 E I / k_eq)^(1/3)`` is
-    the root in ``(4^(-1/3), 1]`` of ``x^4 + 4 phi_0 x^3 - x - phi_0 = 0`` with ``phi_0`` the clamp ratio
-    at the perfect-clamp length (Eq. 26' rearranged; convex, one positive root), found by Newton's method
-    from ``x = 1``, which converges monotonically to machine precision.
-
-    Parameters
-    ----------
-    E : float
-        Young modulus [Pa].
-    diameter : float
-        Rod diameter [m].
-    stiffness : float
-        Stiffness of one rod, ``k_a / n_rods`` [N/m].
-    k_clamp : float or None
-        Rotational stiffness of the rod-to-basket joint [N m/rad]; None or ``inf``: perfect clamp.
-
-    Returns
-    -------
-    float
-        Free rod length [m].
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eq. (26), DOI 10.1007/s40430-014-0161-1; Eq. (26'): docs/model.md.
-
-    Examples
-    --------
-    >>> round(rod_length(210e9, 2.5e-3, 4169.9) * 1e3, 1)  # the paper's 105 mm
-    105.0
-    >>> round(rod_length(210e9, 2.5e-3, 4169.9, k_clamp=30.0) * 1e3, 2)  # a compliant clamp: shorter rods
-    94.5
-    """
-    perfect = (12.0 * E * rod_second_moment(diameter) / stiffness) ** (1.0 / 3.0)  # Eq. (26)
-    phi0 = clamp_ratio(E, diameter, perfect, k_clamp)
-    if phi0 == 0.0:
-        return perfect
-    x = 1.0  # h(1) = 3 phi0 >= 0 and h is convex on x > 0: Newton steps decrease monotonically to the root
-    for _ in range(200):
-        h = x**4 + 4.0 * phi0 * x**3 - x - phi0  # Eq. (26') in x = l / l_perfect
-        step = h / (4.0 * x**3 + 12.0 * phi0 * x**2 - 1.0)
-        if not step > 0.0:  # converged: rounding stops the monotone decrease
-            break
-        x -= step
-    return x * perfect
 
 
 def _rods_k_a(p: Params) -> float:

@@ -6,9 +6,9 @@ with the ring: stiffness ``12 E I / l^3`` (Eq. 26) and, for a tip deflection ``d
 basket (``k_clamp``, clamp ratio ``phi = E I / (k_clamp l)``, Eq. 26' of docs/model.md) the end moments
 become ``6 E I delta / l^2 / (1 + 4 phi)`` at the basket and ``6 E I delta / l^2 (1 + 2 phi) / (1 + 4 phi)``
 at the ring, which then carries the peak stress (:func:`rod_end_moments`, :func:`rod_bending_stress`).
-Eq. (26), Eq. (26') and the tie of ``k_a`` to the rods are owned by :mod:`bench.cases` (floor 2);
-:func:`rod_stiffness`, :func:`rod_length`, :func:`rod_second_moment` and :func:`clamp_ratio` are
-imported from there and re-exported here. The ring whirls with the
+Eq. (26) and Eq. (26') are owned by :mod:`bench.rods` and the tie of ``k_a`` to the rods by
+:mod:`bench.cases`; :func:`rod_stiffness`, :func:`rod_length`, :func:`rod_second_moment` and
+:func:`clamp_ratio` are imported from there and re-exported here. The ring whirls with the
 basket, so a forward circular relative orbit is a *static* deflection in the basket's frame: the rods
 yield (as the 105 mm set did, Fig. 10) rather than fatigue, and the check is against the yield strength.
 
@@ -26,8 +26,9 @@ from typing import Any, TypeVar
 
 from numpy.typing import NDArray
 
-from bench.cases import Params, clamp_ratio, rod_length, rod_second_moment, rod_stiffness
+from bench.cases import Params
 from bench.errors import ParameterError
+from bench.rods import clamp_ratio, rod_length, rod_second_moment, rod_stiffness
 
 __all__ = [
     "DEFAULT_YIELD",
