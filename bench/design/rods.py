@@ -3,9 +3,9 @@
 * :func:`tuning_rod_length`: the rod length that tunes the ring to a frequency;
 * :func:`rod_set_frequency_hz`: the frequency of a ring on a rod set.
 
-Eq. (26) itself (and Eq. 26', its extension to a compliant clamp ``k_clamp``) and the tie of ``k_a`` to the
-rods (:data:`ROD_GEOMETRY_KEYS`) in every override are :mod:`bench.cases`' (:func:`bench.cases.rod_stiffness`,
-:meth:`bench.cases.Params.with_overrides`).
+Eq. (26) itself (and Eq. 26', its extension to a compliant clamp ``k_clamp``) is :mod:`bench.rods`'
+(:func:`bench.rods.rod_stiffness`); the tie of ``k_a`` to the rods (:data:`ROD_GEOMETRY_KEYS`) in every
+override is :mod:`bench.cases`' (:meth:`bench.cases.Params.with_overrides`).
 
 References
 ----------
@@ -16,8 +16,9 @@ from __future__ import annotations
 
 from typing import Final
 
-from bench.cases import ROD_KEYS, rod_length, rod_stiffness
+from bench.cases import ROD_KEYS
 from bench.model.absorber import absorber_frequency_hz, tuning_stiffness
+from bench.rods import rod_length, rod_stiffness
 
 __all__ = ["ROD_GEOMETRY_KEYS", "rod_set_frequency_hz", "tuning_rod_length"]
 
