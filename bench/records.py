@@ -26,6 +26,7 @@ from bench import __version__
 from bench.analog import AnalogChain
 from bench.errors import BenchError, InputFormatError
 from bench.fields import field_rows, from_attrs, stored, stored_fields, to_attrs
+from bench.hdf5io import create_checked, read_attrs, read_dataset, write_attrs
 from bench.outputs import jsonable, write_atomic
 
 FORMAT_NAME = "bench-record"
@@ -323,103 +324,6 @@ def format_tables() -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
-def _write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
-    """Scalars become attributes; nested mappings become subgroups. None is omitted; bools are 0/1;
-    lists of strings are string arrays, other lists float arrays."""
-    import h5py
-
-    for key, value in values.items():
-        if isinstance(value, Mapping):
-            _write_attrs(obj.require_group(key), value)
-        elif value is None:
-            continue
-        elif isinstance(value, bool | np.bool_):
-            obj.attrs[key] = np.uint8(value)
-        elif isinstance(value, list | tuple):
-            if value and all(isinstance(v, str) for v in value):
-                obj.attrs.create(key, list(value), dtype=h5py.string_dtype())
-            else:
-                obj.attrs[key] = np.asarray(value, dtype=float)
-        else:
-            obj.attrs[key] = value
-
-
-#: deepest group nesting read from a record's attributes (metadata holds a few levels)
-MAX_GROUP_DEPTH = 16
-
-
-def _read_attrs(obj: Any, depth: int = 0) -> dict[str, Any]:
-    """Attributes of a group (and its subgroups as nested dicts). Only hard links are followed, to a
-    bounded depth: a soft-link loop or a group linked into itself is damage, not an endless walk."""
-    import h5py
-
-    if depth > MAX_GROUP_DEPTH:
-        raise ValueError(f"{obj.name}: groups nested more than {MAX_GROUP_DEPTH} deep (a link loop?)")
-    out: dict[str, Any] = {}
-    for key in obj.attrs:
-        try:
-            value = obj.attrs[key]
-            if isinstance(value, bytes):
-                value = value.decode()
-            elif isinstance(value, np.ndarray) and value.dtype.kind in "OSU":
-                value = [v.decode() if isinstance(v, bytes) else str(v) for v in value.tolist()]
-            elif isinstance(value, np.ndarray) and value.dtype.kind not in "biuf":
-                raise TypeError(f"holds {value.dtype} values")
-        except (OSError, TypeError, ValueError, UnicodeError) as err:
-            raise ValueError(f"attribute {key!r} of {obj.name} cannot be read: {err}") from err
-        out[key] = _python(value)
-    for key in obj:
-        link = obj.get(key, getlink=True)
-        if not isinstance(link, h5py.HardLink):
-            if depth == 0 and key in ("chain", "geometry", "metadata", "channels"):
-                raise ValueError(f"{obj.name.rstrip('/')}/{key} is a {type(link).__name__}, not a group")
-            continue
-        child = obj[key]
-        if isinstance(child, h5py.Group):
-            out[key] = _read_attrs(child, depth + 1)
-    return out
-
-
-def _dataset(group: Any, key: str, shape: tuple[int, ...], kinds: str = "fiu") -> NDArray:
-    """A dataset read after checking its type, shape and stored size, so that a damaged one is one
-    line (a retyped or reshaped dataset, an empty chunked dataset of 2^33 elements, a checksum error)."""
-    import h5py
-
-    where = f"{group.name.rstrip('/')}/{key}"
-    link = group.get(key, getlink=True)
-    if link is None:
-        raise ValueError(f"{where} is missing")
-    if not isinstance(link, h5py.HardLink):
-        raise ValueError(f"{where} is a {type(link).__name__}, not a dataset")
-    ds = group[key]
-    if not isinstance(ds, h5py.Dataset):
-        raise ValueError(f"{where} is a {type(ds).__name__}, not a dataset")
-    if ds.dtype.kind not in kinds:
-        raise ValueError(f"{where} holds {ds.dtype} values, not numbers")
-    if ds.shape != shape:
-        raise ValueError(f"{where} has shape {ds.shape}, expected {shape}")
-    nbytes = int(np.prod(shape, dtype=np.int64)) * ds.dtype.itemsize
-    if ds.compression is None and nbytes and ds.id.get_storage_size() < nbytes:
-        raise ValueError(
-            f"{where} declares {nbytes} bytes of samples but stores only {ds.id.get_storage_size()} "
-            "(truncated or never written)"
-        )
-    try:
-        return np.asarray(ds[...])
-    except OSError as err:
-        reason = "Fletcher-32 checksum mismatch (flipped bytes)" if ds.fletcher32 else err
-        raise ValueError(f"{where} cannot be read: {reason}") from err
-
-
-def _python(value: Any) -> Any:
-    """numpy scalars and arrays as Python values (NaN kept: a damaged value must stay visible)."""
-    if isinstance(value, np.ndarray):
-        return value.tolist()
-    if isinstance(value, np.generic):
-        return value.item()
-    return value
-
-
 def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
     """Write ``record`` to an HDF5 file atomically (layout: ``docs/record-format.md``).
 
@@ -440,24 +344,24 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
             "n_samples": record.n_samples,
             "channel_names": list(record.channel_names),
         }
-        _write_attrs(f, jsonable(root))
+        write_attrs(f, jsonable(root))
         if record.chain is not None:
-            _write_attrs(f.create_group("chain"), to_attrs(record.chain))
+            write_attrs(f.create_group("chain"), to_attrs(record.chain))
         if record.geometry is not None:
-            _write_attrs(f.create_group("geometry"), to_attrs(record.geometry))
-        t = _create_checked(f, "time", record.time)
+            write_attrs(f.create_group("geometry"), to_attrs(record.geometry))
+        t = create_checked(f, "time", record.time)
         t.attrs["unit"] = "s"
         chans = f.create_group("channels")
         for i, ch in enumerate(record.channels):
             g = chans.create_group(ch.name)
-            _write_attrs(g, jsonable({"index": i, **to_attrs(ch), **dict(ch.extra.items())}))
-            d = _create_checked(g, "data", np.ascontiguousarray(record.data[:, i]))
+            write_attrs(g, jsonable({"index": i, **to_attrs(ch), **dict(ch.extra.items())}))
+            d = create_checked(g, "data", np.ascontiguousarray(record.data[:, i]))
             d.attrs["unit"] = ch.unit
             if record.codes is not None:
-                c = _create_checked(g, "codes", np.ascontiguousarray(record.codes[:, i]))
+                c = create_checked(g, "codes", np.ascontiguousarray(record.codes[:, i]))
                 c.attrs["unit"] = "ADC code"
                 c.attrs["volts"] = "codes * code_scale_v + code_offset_v"
-        _write_attrs(f.create_group("metadata"), jsonable(record.metadata))
+        write_attrs(f.create_group("metadata"), jsonable(record.metadata))
         if record.truth is not None:
             _write_truth(f.create_group("truth"), record.truth)
 
@@ -475,14 +379,6 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
     return write_atomic(path, write, overwrite=overwrite)
 
 
-def _create_checked(group: Any, key: str, arr: NDArray) -> Any:
-    """A dataset with HDF5's Fletcher-32 checksum on every chunk, so flipped bytes are detected on
-    reading (a filter every HDF5 reader applies; records without it still open)."""
-    if arr.size == 0:
-        return group.create_dataset(key, data=arr)
-    return group.create_dataset(key, data=arr, fletcher32=True, chunks=True)
-
-
 def _write_truth(tg: Any, tr: Truth) -> None:
     import h5py
 
@@ -493,13 +389,13 @@ def _write_truth(tg: Any, tr: Truth) -> None:
         "absorber_displacement": (tr.absorber_displacement, "m"),
     }
     for key, (arr, unit) in items.items():
-        ds = _create_checked(tg, key, arr)
+        ds = create_checked(tg, key, arr)
         ds.attrs["unit"] = unit
     tg.attrs.create("planes", ["bottom", "top"], dtype=h5py.string_dtype())
     if tr.series:
         sg = tg.create_group("series")
         for key, arr in tr.series.items():
-            _create_checked(sg, key, np.asarray(arr, dtype=float)).attrs["unit"] = key.rsplit("_", 1)[-1]
+            create_checked(sg, key, np.asarray(arr, dtype=float)).attrs["unit"] = key.rsplit("_", 1)[-1]
 
 
 def _require(cond: bool, path: Path, what: str) -> None:
@@ -553,15 +449,15 @@ def _read_channel(g: Any, name: str, n: int, path: Path) -> tuple[NDArray, NDArr
 
     if not isinstance(g, h5py.Group):
         raise ValueError(f"channel {name!r} is not a group")
-    a = _read_attrs(g)
-    data = _dataset(g, "data", (n,))
+    a = read_attrs(g)
+    data = read_dataset(g, "data", (n,))
     known = {"index", *(spec.key for spec in stored_fields(ChannelInfo))}
     info = ChannelInfo(
         name=name,
         **{"unit": "", **from_attrs(ChannelInfo, a, where=f"channel {name!r}")},
         extra={k: v for k, v in a.items() if k not in known and not isinstance(v, dict)},
     )
-    codes = _dataset(g, "codes", (n,), kinds="iu") if "codes" in g else None
+    codes = read_dataset(g, "codes", (n,), kinds="iu") if "codes" in g else None
     return data.astype(float), codes, info
 
 
@@ -585,7 +481,7 @@ def _n_samples(value: Any) -> int:
 def _read_open(f: Any, path: Path) -> Record:
     import h5py
 
-    attrs = _read_attrs(f)
+    attrs = read_attrs(f)
     _require(attrs.get("format") == FORMAT_NAME, path, f"attribute format is {attrs.get('format')!r}")
     version = attrs.get("format_version")
     _require(
@@ -618,11 +514,13 @@ def _read_open(f: Any, path: Path) -> Record:
     if "truth" in f:
         tg, c = f["truth"], len(names)
         truth = Truth(
-            sensor_displacement=_dataset(tg, "sensor_displacement", (n, c, 3), "f"),
-            sensor_acceleration=_dataset(tg, "sensor_acceleration", (n, c), "f"),
-            plane_displacement=_dataset(tg, "plane_displacement", (n, 2, 3), "f"),
-            absorber_displacement=_dataset(tg, "absorber_displacement", (n, 2), "f"),
-            series={k: _dataset(tg["series"], k, (n,), "f") for k in tg["series"]} if "series" in tg else {},
+            sensor_displacement=read_dataset(tg, "sensor_displacement", (n, c, 3), "f"),
+            sensor_acceleration=read_dataset(tg, "sensor_acceleration", (n, c), "f"),
+            plane_displacement=read_dataset(tg, "plane_displacement", (n, 2, 3), "f"),
+            absorber_displacement=read_dataset(tg, "absorber_displacement", (n, 2), "f"),
+            series={k: read_dataset(tg["series"], k, (n,), "f") for k in tg["series"]}
+            if "series" in tg
+            else {},
         )
     metadata = attrs.get("metadata", {})
     typed = from_attrs(Record, attrs, where="root")

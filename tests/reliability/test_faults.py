@@ -323,10 +323,10 @@ def test_failed_run_leaves_no_output_it_created(tmp_path, small_record):
 SLOW_RECORD = (
     "import sys, time\n"
     "import bench.records as r\n"
-    "real = r._create_checked\n"
+    "real = r.create_checked\n"
     "def slow(*a, **k):\n"
     "    print('WRITING', flush=True); time.sleep(60); return real(*a, **k)\n"
-    "r._create_checked = slow\n"
+    "r.create_checked = slow\n"
     "from bench.cli import main\n"
     "sys.argv = ['bench', 'record', '--case', 'mistuned', '-o', 'm.h5']\n"
     "main()\n"
