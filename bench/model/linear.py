@@ -17,6 +17,7 @@ Campos & Nicoletti (2014), DOI 10.1007/s40430-014-0161-1, Eqs. (9), (13), (21), 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from typing import Literal
 
 import numpy as np
 from numpy.typing import ArrayLike, NDArray
@@ -118,52 +119,43 @@ def linear_system(params: Params, *, formulation: Formulation = "paper") -> Line
     return LinearSystem(dofs=dofs, M=M, C=C, G1=G1, K=K, f1=f1)
 
 
-def output_rows(params: Params) -> dict[str, NDArray]:
-    """Linear maps from ``q`` to the x-displacement of A, B and the absorber (relative, x_a).
+def output_rows(params: Params, axis: Literal["x", "y"] = "x") -> dict[str, NDArray]:
+    """Linear maps from ``q`` to the displacement of A, B and the absorber (relative) along one axis.
 
-    ``x_A = x``, ``x_B = x + L_B gamma`` (Eq. 4 with ``L_B k2``), ``x_a``; shape (n,) each [-, m].
+    ``x_A = x``, ``x_B = x + L_B gamma`` (Eq. 4 with ``L_B k2``), ``x_a``; ``y_A = y``,
+    ``y_B = y - L_B beta``, ``y_a``. Shape (n,) each [-, m].
 
     Parameters
     ----------
     params : Params
         The case; ``L_B`` [m] and whether it has an absorber are used.
+    axis : {"x", "y"}, optional
+        The displacement component.
 
     Returns
     -------
     dict of str to numpy.ndarray
         ``"A"``, ``"B"`` and, with an absorber, ``"absorber"`` -> row of shape (n,), ``n = params.n_dof``.
     """
-    n = params.n_dof
+    n, y = params.n_dof, axis == "y"
     rows = {"A": np.zeros(n), "B": np.zeros(n)}
-    rows["A"][0] = 1.0
-    rows["B"][[0, 3]] = 1.0, params.L_B
+    rows["A"][int(y)] = 1.0
+    rows["B"][[int(y), 2 if y else 3]] = 1.0, (-params.L_B if y else params.L_B)  # Eq. (4)
     if params.absorber:
         rows["absorber"] = np.zeros(n)
-        rows["absorber"][4] = 1.0
+        rows["absorber"][5 if y else 4] = 1.0
     return rows
 
 
 def output_rows_y(params: Params) -> dict[str, NDArray]:
-    """Same as :func:`output_rows` for the y-displacements (``y_B = y - L_B beta``).
+    """:func:`output_rows` for the y-displacements (``y_B = y - L_B beta``).
 
     Parameters
     ----------
     params : Params
-        The case; ``L_B`` [m] and whether it has an absorber are used.
-
-    Returns
-    -------
-    dict of str to numpy.ndarray
-        ``"A"``, ``"B"`` and, with an absorber, ``"absorber"`` -> row of shape (n,), ``n = params.n_dof``.
+        The case.
     """
-    n = params.n_dof
-    rows = {"A": np.zeros(n), "B": np.zeros(n)}
-    rows["A"][1] = 1.0
-    rows["B"][[1, 2]] = 1.0, -params.L_B
-    if params.absorber:
-        rows["absorber"] = np.zeros(n)
-        rows["absorber"][5] = 1.0
-    return rows
+    return output_rows(params, "y")
 
 
 def complex_response(params: Params, spin_hz: ArrayLike, *, formulation: Formulation = "paper") -> NDArray:
