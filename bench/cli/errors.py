@@ -4,9 +4,11 @@
 :class:`click.BadParameter` raised while parsing an option (units, ranges, choices), and whatever the
 operating system, h5py, the TOML parser or the decoders raise (:class:`OSError`,
 :class:`UnicodeError`, :class:`RecursionError`, :class:`OverflowError`, :class:`MemoryError`) become
-``Error: <message>`` on one line of stderr with exit status 2. Anything else is a bug in bench: it is
-reported as ``Error: internal error: ...`` (exit status 2 too), with the traceback only under ``-v``.
-Click's usage errors (unknown option or command, extra argument) take the same one-line form.
+``Error: <message>`` on one line of stderr with exit status 2 (a reader that goes away,
+``bench ... | head``, is not an error: the outputs stay, nothing is printed, exit status 141 as for
+SIGPIPE). Anything else is a bug in bench: it is reported as ``Error: internal error: ...`` (exit
+status 2 too), with the traceback only under ``-v``. Click's usage errors (unknown option or command,
+extra argument) take the same one-line form.
 
 Around the whole invocation (:meth:`BenchGroup.main`): SIGTERM and SIGHUP unwind the command like
 SIGINT does, so temporary files are removed (:func:`bench.outputs.write_atomic`); outputs the failed
@@ -35,6 +37,9 @@ __all__ = ["EXIT_BAD_INPUT", "BenchGroup", "CliError", "Terminated", "translate"
 
 #: exit status for bad input (unknown case, bad override, unstable system, existing output, ...)
 EXIT_BAD_INPUT = 2
+#: exit status when the reader of the output went away (``bench ... | head``): 128 + SIGPIPE, as the shell
+#: reports a tool killed by the signal
+EXIT_BROKEN_PIPE = 128 + 13
 
 #: the click context key of the verbosity (``bench.cli.options``)
 _VERBOSITY_KEY = "bench.verbosity"
@@ -136,6 +141,11 @@ class BenchGroup(click.Group):
             except (click.ClickException, click.exceptions.Exit, click.Abort):
                 discard_created()
                 raise
+            except BrokenPipeError:
+                # the reader of the output went away (``bench record ... | head -1``): what the command
+                # wrote is complete (every output is published atomically) and stays; nothing more is said
+                _detach_standard_streams()
+                raise SystemExit(EXIT_BROKEN_PIPE) from None
             except Exception as err:
                 discard_created()
                 message = translate(err)
@@ -206,6 +216,17 @@ class BenchGroup(click.Group):
                     for w in caught:
                         click.echo(f"warning: {_one_line(str(w.message))}", err=True)
         sys.exit(rv if isinstance(rv, int) and not isinstance(rv, bool) else 0)
+
+
+def _detach_standard_streams() -> None:
+    """Point stdout and stderr at /dev/null, so that the interpreter's last flush does not fail again."""
+    import os
+
+    devnull = os.open(os.devnull, os.O_WRONLY)
+    for stream in (sys.stdout, sys.stderr):
+        with contextlib.suppress(OSError, ValueError, AttributeError):
+            os.dup2(devnull, stream.fileno())
+    os.close(devnull)
 
 
 def _raise_terminated(signum: int, frame: object) -> None:

@@ -142,7 +142,8 @@ def _range(text: str) -> float | None:
     type=Quantity("length", positive=True),
     default="25mm",
     show_default=True,
-    help="Tub-to-cabinet gap for the run-up summary's clearance margin (with --profile).",
+    help="Tub-to-cabinet gap: the run-up summary's clearance margin (with --profile); a steady record "
+    "whose orbit reaches it is warned about.",
 )
 @yield_option("Yield strength of the absorber rods, for the warning when they yield.")
 @overwrite_option
@@ -214,7 +215,7 @@ def record_command(
         return
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
-    warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength)]
+    warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength, gap)]
     emit_warnings(warnings)
     if as_json:
         echo_json({"path": str(target), **rec.describe(), "warnings": warnings})
@@ -240,8 +241,8 @@ def record_command(
     echo(f"steady state: {rec.metadata['solver']['message']}", level=1)
 
 
-def _run_warnings(rec: Any, params: Any, yield_strength: float) -> list[str]:
-    """Rods above yield in the recorded steady state (as ``bench response`` says), and too few turns."""
+def _run_warnings(rec: Any, params: Any, yield_strength: float, gap: float) -> list[str]:
+    """Too few turns, an orbit reaching the tub-to-cabinet gap, rods above yield (as ``bench response``)."""
     import numpy as np
 
     from bench.model.absorber import rod_stress
@@ -254,6 +255,16 @@ def _run_warnings(rec: Any, params: Any, yield_strength: float) -> list[str]:
             f"fewer than {MIN_RECORD_REVOLUTIONS}: its 1X cannot be told from the noise; record longer "
             "(--duration) or spin faster (--spin)"
         )
+    if rec.truth is not None:
+        radius = np.hypot(rec.truth.plane_displacement[..., 0], rec.truth.plane_displacement[..., 1])
+        peak = radius.max(axis=0)  # per plane: bottom (A), top (B)
+        if peak.max() >= gap:
+            plane = ("bottom", "top")[int(np.argmax(peak))]
+            warnings.append(
+                f"the {plane} plane's orbit reaches {1e3 * peak.max():.1f} mm from its centre, at or beyond "
+                f"the {1e3 * gap:g} mm tub-to-cabinet gap (--gap): the tub would strike the cabinet, and "
+                "the model (no contact) no longer describes the machine"
+            )
     if params.absorber and rec.truth is not None:
         deflection = float(np.nanmax(np.hypot(*rec.truth.absorber_displacement.T)))
         stress = rod_stress(params, deflection, yield_strength=yield_strength)

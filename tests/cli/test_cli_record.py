@@ -73,6 +73,17 @@ def test_clipping_warns_on_stderr(bench, in_tmp):
     assert "clipped" in result.stderr
 
 
+def test_an_orbit_reaching_the_gap_is_warned_about(bench, in_tmp):
+    # mistuned at 2 kg: the top orbit's radius is 26.7 mm (the model's 1X, 13.35 mm/kg x 2 kg)
+    quiet = bench.json("record", "--case", "mistuned", "--unbalance", "2kg", "--gap", "30mm", "-o", "a.h5")
+    assert not [w for w in quiet["warnings"] if "gap" in w]
+    warned = bench.json("record", "--case", "mistuned", "--unbalance", "2kg", "--gap", "20mm", "-o", "b.h5")
+    (warning,) = [w for w in warned["warnings"] if "gap" in w]
+    assert "top plane's orbit reaches 26.7 mm" in warning
+    assert "20 mm tub-to-cabinet gap" in warning
+    assert bench("record", "--case", "mistuned", "-o", "c.h5").stderr == ""  # 250 g: 3.3 mm, nothing
+
+
 @pytest.mark.parametrize(
     ("args", "needles"),
     [

@@ -418,3 +418,21 @@ def test_sweep_under_a_file_size_limit_leaves_no_parts(tmp_path, suffix):
     )  # fmt: skip
     assert_one_line_error(proc.returncode, proc.stdout, proc.stderr, "File too large")
     assert list(tmp_path.iterdir()) == []
+
+
+def test_a_reader_that_goes_away_keeps_the_output_and_says_nothing(tmp_path):
+    # ``bench record ... | head -1``: the pipe's read end is closed before bench writes a byte, so every
+    # print fails with EPIPE; the record is complete and must stay, with no "Error: Broken pipe"
+    read_end, write_end = os.pipe()
+    os.close(read_end)
+    try:
+        proc = subprocess.run(
+            [*BENCH, "record", "--case", "mistuned", "-o", "m.h5"],
+            cwd=tmp_path, stdout=write_end, stderr=subprocess.PIPE, text=True, timeout=120, check=False,
+        )  # fmt: skip
+    finally:
+        os.close(write_end)
+    assert proc.returncode == 141, proc.stderr
+    assert proc.stderr == ""
+    assert read_record(tmp_path / "m.h5").n_samples == 3000
+    assert not [p for p in tmp_path.iterdir() if TMP_MARK in p.name]
