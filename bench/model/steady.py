@@ -14,8 +14,9 @@ mode (decay ~0.23 1/s) to die out, so the periodic orbit is solved for directly:
     ``solve_ivp``; Newton matrix ``exp(A T) - I`` of the linearized system, replaced by a finite-difference
     monodromy along the orbit when the iteration contracts slowly. Slower; kept as the independent check.
 
-Both return the orbit as a Fourier series, so the motion can be evaluated at any instant exactly (the
-record's sample times), with derivatives taken analytically.
+Both return the orbit as a Fourier series (:mod:`bench.model.fourier`), so the motion can be evaluated at
+any instant exactly (the record's sample times), with derivatives taken analytically; its stability is
+checked by its Floquet multipliers (:mod:`bench.model.floquet`). Both are re-exported here.
 """
 
 from __future__ import annotations
@@ -30,24 +31,23 @@ from numpy.typing import ArrayLike, NDArray
 from bench.cases import Params
 from bench.errors import ParameterError, SimulationError, StabilityError
 from bench.model.eom import Formulation, check_formulation, residual, state_derivative
+from bench.model.floquet import floquet_multipliers
+from bench.model.fourier import SteadyMotion, fourier_coefficients, harmonic_phasors, synthesize
 from bench.model.linear import complex_response, linear_system
+
+__all__ = [
+    "STEADY_METHODS",
+    "SteadyMethod",
+    "SteadyMotion",
+    "SteadyState",
+    "floquet_multipliers",
+    "fourier_coefficients",
+    "harmonic_phasors",
+    "periodic_steady_state",
+]
 
 SteadyMethod = Literal["harmonic-balance", "shooting"]
 STEADY_METHODS: tuple[str, ...] = get_args(SteadyMethod)
-
-
-@dataclass(frozen=True)
-class SteadyMotion:
-    """Coordinates of the steady motion at given instants, shape ``(n_times, n_dof)`` each."""
-
-    #: time [s], shape (n_times,)
-    t: NDArray
-    #: coordinates x, y [m], beta, gamma [rad], x_a, y_a [m]
-    q: NDArray
-    #: first time derivatives
-    qd: NDArray
-    #: second time derivatives
-    qdd: NDArray
 
 
 @dataclass(frozen=True)
@@ -102,7 +102,7 @@ class SteadyState:
     def evaluate(self, t: ArrayLike) -> SteadyMotion:
         """Steady motion at the instants ``t`` [s] (any values: the orbit repeats every period)."""
         t = np.atleast_1d(np.asarray(t, dtype=float))
-        return _synthesize(self.coefficients, self.params.spin, t)
+        return synthesize(self.coefficients, self.params.spin, t)
 
     def harmonics(self, n_harmonics: int = 3) -> NDArray:
         """Complex amplitudes ``Q_h``, ``h = 0 ... n_harmonics``, shape ``(n_harmonics + 1, n_dof)``."""
@@ -132,50 +132,6 @@ class SteadyState:
                 }
             ),
         }
-
-
-def harmonic_phasors(omega: float, t: NDArray, n: int) -> NDArray:
-    """``exp(j h omega t)`` for ``h = 0 ... n - 1``, shape (len(t), n) [-].
-
-    Powers of ``exp(j omega t)`` by repeated multiplication (one complex exponential per instant instead
-    of ``n``; the rounding grows as ``h`` times the machine epsilon, 1e-14 at ``h = 64``).
-
-    Parameters
-    ----------
-    omega : float
-        Fundamental angular frequency [rad/s].
-    t : numpy.ndarray, shape (n_times,)
-        Instants [s].
-    n : int
-        Number of harmonics including the constant term [-].
-    """
-    out = np.empty((t.size, n), dtype=complex)
-    out[:, 0] = 1.0
-    if n > 1:
-        out[:, 1:] = np.exp(1j * omega * t)[:, None]
-        np.cumprod(out[:, 1:], axis=1, out=out[:, 1:])
-    return out
-
-
-def _synthesize(coefficients: NDArray, spin: float, t: NDArray) -> SteadyMotion:
-    h = np.arange(coefficients.shape[0])
-    phase = harmonic_phasors(spin, t, coefficients.shape[0])  # (n_times, n_harmonics + 1)
-    jw = 1j * spin * h[:, None]
-    q = (phase @ coefficients).real
-    qd = (phase @ (jw * coefficients)).real
-    qdd = (phase @ (jw**2 * coefficients)).real
-    return SteadyMotion(t=t, q=q, qd=qd, qdd=qdd)
-
-
-def fourier_coefficients(samples: NDArray) -> NDArray:
-    """Coefficients ``c_h`` (h = 0 ... N/2 - 1) of real samples on a uniform grid over one period.
-
-    ``x(t) = Re(sum_h c_h exp(j h omega t))`` along axis 0; ``c_0`` is the mean.
-    """
-    n = samples.shape[0]
-    spec = np.fft.rfft(samples, axis=0) / n
-    spec[1:] *= 2.0
-    return spec[: n // 2]  # the Nyquist term is dropped: its derivative is not defined
 
 
 def _integrate_period(
@@ -241,7 +197,7 @@ def _harmonic_balance(
     scale = _residual_scale(params)
     err = np.inf
     for iteration in range(1, max_iterations + 1):
-        m = _synthesize(coeff, w, t)
+        m = synthesize(coeff, w, t)
         r = residual(params, m.q, m.qd, m.qdd, t, formulation=formulation)
         err = float(np.max(np.abs(r) / scale))
         if err < tol:
@@ -301,89 +257,6 @@ def _shooting(
     final = _integrate_period(params, formulation, y, period, dense=True, **kw)
     t = np.arange(n_points) * period / n_points
     return fourier_coefficients(final.sol(t).T[:, :n]), iteration
-
-
-#: instants per period at which the Jacobian along the orbit is evaluated (harmonics up to 15 of it;
-#: it is trigonometrically interpolated to the Runge-Kutta stages in between) [-]
-JACOBIAN_SAMPLES = 32
-
-
-def _periodic_jacobian(
-    params: Params, coefficients: NDArray, formulation: Formulation, tt: NDArray, m: int
-) -> NDArray:
-    """``dF/dy`` along the orbit at the instants ``tt``, shape (len(tt), 2n, 2n), by forward differences
-    at ``m`` equally spaced instants of the period and trigonometric interpolation in between."""
-    period = 1.0 / params.spin_hz
-    tj = np.arange(m) * period / m
-    mo = _synthesize(coefficients, params.spin, tj)
-    y = np.concatenate([mo.q, mo.qd], axis=1)  # (m, 2n) along the orbit
-    eps = 1e-7 * np.maximum(np.abs(y).max(axis=0), 1e-9)  # per-state perturbation
-    states = np.concatenate([y[:, None, :], y[:, None, :] + np.diag(eps)[None]], axis=1)
-    f = state_derivative(params, tj[:, None], states, formulation=formulation)
-    aj = np.swapaxes((f[:, 1:] - f[:, :1]) / eps[None, :, None], 1, 2)  # (m, 2n, 2n)
-    spec = np.fft.fft(aj, axis=0) / m
-    k = np.fft.fftfreq(m, 1.0 / m)  # harmonic numbers, the Nyquist one split evenly below
-    if m % 2 == 0:
-        spec[m // 2] /= 2.0
-        spec = np.concatenate([spec, spec[m // 2 : m // 2 + 1]])
-        k = np.concatenate([k, [m // 2]])
-    phase = np.exp(2j * np.pi * np.outer(tt / period, k))  # (len(tt), harmonics)
-    return np.real(np.tensordot(phase, spec, axes=(1, 0)))
-
-
-def floquet_multipliers(
-    params: Params, coefficients: NDArray, *, formulation: Formulation = "paper", n_steps: int | None = None
-) -> NDArray:
-    """Floquet multipliers of a periodic orbit: eigenvalues of its monodromy matrix.
-
-    The variational equation ``Phi' = A(t) Phi`` along the orbit, ``A`` the Jacobian of
-    :func:`bench.model.eom.state_derivative` (forward differences at :data:`JACOBIAN_SAMPLES` instants,
-    trigonometrically interpolated: ``A`` is periodic and smooth), is integrated over one period
-    with classical Runge-Kutta at fixed steps (numpy only). The orbit is asymptotically stable when
-    every multiplier lies inside the unit circle; one outside means the periodic orbit, although it
-    solves the equations, is not what the machine settles to.
-
-    Parameters
-    ----------
-    params : Params
-        The case (its spin sets the period).
-    coefficients : numpy.ndarray, shape (n_harmonics + 1, n_dof)
-        Complex Fourier coefficients of the orbit [m, rad] (:attr:`SteadyState.coefficients`).
-    formulation : {"paper", "consistent"}, optional
-        Equations of motion.
-    n_steps : int, optional
-        Runge-Kutta steps per period [1]; by default enough for the fastest linear mode
-        (``|lambda| h <= 0.5``, at least 64).
-
-    Returns
-    -------
-    numpy.ndarray, shape (2 n_dof,)
-        The multipliers [1] (complex), largest magnitude first.
-
-    References
-    ----------
-    Campos & Nicoletti (2014), Eqs. (14), (24), DOI 10.1007/s40430-014-0161-1; Floquet theory as in
-    Nayfeh & Balachandran, *Applied Nonlinear Dynamics* (1995), sec. 3.3.
-    """
-    n2 = 2 * params.n_dof
-    period = 1.0 / params.spin_hz
-    if n_steps is None:  # |lambda h| <= 0.5 for the fastest linear mode: RK4 accurate and stable
-        fastest = float(np.max(np.abs(np.linalg.eigvals(linear_system(params, formulation=formulation)
-                                                         .state_matrix(params.spin)))))  # fmt: skip
-        n_steps = max(64, int(np.ceil(2.0 * fastest * period)))
-    step = period / n_steps
-    tt = np.arange(2 * n_steps + 1) * (step / 2)
-    a = _periodic_jacobian(params, coefficients, formulation, tt, min(JACOBIAN_SAMPLES, 2 * n_steps))
-    phi = np.eye(n2)
-    for i in range(n_steps):  # classical RK4 on Phi' = A(t) Phi
-        a0, a1, a2 = a[2 * i], a[2 * i + 1], a[2 * i + 2]
-        k1 = a0 @ phi
-        k2 = a1 @ (phi + step / 2 * k1)
-        k3 = a1 @ (phi + step / 2 * k2)
-        k4 = a2 @ (phi + step * k3)
-        phi = phi + step / 6 * (k1 + 2 * k2 + 2 * k3 + k4)
-    mu = np.linalg.eigvals(phi)
-    return mu[np.argsort(-np.abs(mu), kind="stable")]
 
 
 def periodic_steady_state(
@@ -463,7 +336,7 @@ def periodic_steady_state(
             integrator=integrator,
         )
         t = np.arange(n_points) / params.spin_hz / n_points
-        m = _synthesize(coeff, params.spin, t)
+        m = synthesize(coeff, params.spin, t)
         r = residual(params, m.q, m.qd, m.qdd, t, formulation=formulation)
         err = float(np.max(np.abs(r) / _residual_scale(params)))
         used_rtol, used_atol = rtol, atol
