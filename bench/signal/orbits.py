@@ -6,7 +6,8 @@ orbit ``z = x + j y = R_f exp(j omega t) + R_b exp(-j omega t)`` splits into the
 components ``R_f = (C_x + j C_y) / 2`` and ``R_b = conj(C_x - j C_y) / 2``; the ellipse has semi-axes
 ``|R_f| + |R_b|`` and ``||R_f| - |R_b||``, its major axis at ``arg(R_f R_b) / 2`` and it precesses forward
 when ``|R_f| > |R_b|`` (Bently full spectrum; ROSS's signed ellipticity). The direct-orbit size is
-``Smax(pk)``, ISO 7919-1 Annex B method C: the largest distance from the time-averaged centre.
+``Smax(pk)``, ISO 7919-1 Annex B method C: the largest distance from the time-averaged centre. The
+two-plane whirl mode is :mod:`bench.signal.whirl`'s (re-exported here).
 
 References
 ----------
@@ -19,12 +20,12 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 from dataclasses import dataclass, field
-from typing import Any, Literal
+from typing import Any
 
 import numpy as np
 from numpy.typing import NDArray
 
-from bench.errors import ParameterError
+from bench.signal.whirl import WhirlMode, WhirlThresholds, node_height, whirl_mode, wrap_deg
 
 __all__ = [
     "DEFAULT_HARMONICS",
@@ -39,12 +40,11 @@ __all__ = [
     "peak_to_peak",
     "smax_pk",
     "whirl_mode",
+    "wrap_deg",
 ]
 
 #: harmonics fitted: 1X, 2X, 3X
 DEFAULT_HARMONICS = 3
-
-WhirlMode = Literal["cylindrical", "inverse-cone", "upside-cone", "bi-conical"]
 
 
 @dataclass(frozen=True)
@@ -178,111 +178,6 @@ def peak_to_peak(x: NDArray) -> float:
         Displacement samples [m].
     """
     return float(np.max(x) - np.min(x))
-
-
-def wrap_deg(angle_deg: float) -> float:
-    """Wrap an angle to (-180, 180] [deg].
-
-    Parameters
-    ----------
-    angle_deg : float
-        Angle [deg].
-
-    Examples
-    --------
-    >>> wrap_deg(190.0), wrap_deg(-180.0), wrap_deg(540.0)
-    (-170.0, 180.0, 180.0)
-    """
-    w = (angle_deg + 180.0) % 360.0 - 180.0
-    return 180.0 if w == -180.0 else float(w)
-
-
-@dataclass(frozen=True)
-class WhirlThresholds:
-    """Where the whirl-mode words change (``docs/orbits.md``)."""
-
-    #: top/bottom forward phases further apart than this [deg] are ``bi-conical`` (opposite phase)
-    opposite_phase_deg: float = 90.0
-    #: sizes within this fraction of the larger are ``cylindrical`` [-] (``bench.operating`` uses the default)
-    cylindrical_tolerance: float = 0.05
-
-    def __post_init__(self) -> None:
-        if not 0.0 < self.opposite_phase_deg <= 180.0:
-            raise ParameterError(f"opposite_phase_deg must be in (0, 180], got {self.opposite_phase_deg!r}")
-        if not 0.0 <= self.cylindrical_tolerance < 1.0:
-            raise ParameterError(
-                f"cylindrical_tolerance must be in [0, 1), got {self.cylindrical_tolerance!r}"
-            )
-
-    def to_dict(self) -> dict[str, float]:
-        """JSON-safe dict."""
-        return {
-            "opposite_phase_deg": self.opposite_phase_deg,
-            "cylindrical_tolerance": self.cylindrical_tolerance,
-        }
-
-
-def whirl_mode(bottom: complex, top: complex, thresholds: WhirlThresholds | None = None) -> WhirlMode:
-    """The basket's whirl mode from the forward 1X components of the bottom and top planes.
-
-    Parameters
-    ----------
-    bottom, top : complex
-        Forward 1X whirl components of the bottom and top planes [m].
-    thresholds : WhirlThresholds, optional
-        Where the words change; None for the defaults.
-
-    Returns
-    -------
-    str
-        ``"bi-conical"`` if the planes whirl in opposite phase (phase difference beyond
-        ``opposite_phase_deg``); else ``"cylindrical"`` if the sizes agree within
-        ``cylindrical_tolerance`` of the larger; else ``"inverse-cone"`` (top larger, the mistuned case)
-        or ``"upside-cone"`` (bottom larger, the 95 mm absorber).
-
-    References
-    ----------
-    Campos & Nicoletti (2014), section 8, DOI 10.1007/s40430-014-0161-1.
-
-    Examples
-    --------
-    >>> whirl_mode(1.0, 2.0), whirl_mode(2.0, 1.0), whirl_mode(1.0, 1.02), whirl_mode(1.0, -1.0)
-    ('inverse-cone', 'upside-cone', 'cylindrical', 'bi-conical')
-    """
-    th = WhirlThresholds() if thresholds is None else thresholds
-    if bottom == 0 or top == 0:
-        return "inverse-cone" if abs(top) > abs(bottom) else "upside-cone"
-    if abs(wrap_deg(float(np.degrees(np.angle(top / bottom))))) > th.opposite_phase_deg:
-        return "bi-conical"
-    small, large = sorted((abs(bottom), abs(top)))
-    if large - small <= th.cylindrical_tolerance * large:
-        return "cylindrical"
-    return "inverse-cone" if abs(top) > abs(bottom) else "upside-cone"
-
-
-def node_height(bottom: complex, top: complex, z_bottom: float, z_top: float) -> float | None:
-    """Height of least forward whirl on the rigid line through both planes [m], None if parallel.
-
-    The forward 1X whirl at height ``z`` of a rigid basket is ``R_b + (R_t - R_b) s`` with
-    ``s = (z - z_b) / L``; its magnitude is least at ``s = Re(R_b / (R_b - R_t))``: the node (pivot) of a
-    conical whirl, ``z_b + L R_b / (R_b - R_t)`` when the ratio is real.
-
-    Parameters
-    ----------
-    bottom, top : complex
-        Forward 1X whirl components ``R_b``, ``R_t`` of the two planes [m].
-    z_bottom, z_top : float
-        Heights ``z_b``, ``z_t`` of the planes [m], ``L = z_t - z_b``.
-
-    Examples
-    --------
-    >>> node_height(1.0, 2.0, 0.0, 0.46)  # top twice the bottom, in phase: node 0.46 m below the bottom
-    -0.46
-    """
-    diff = bottom - top
-    if abs(diff) <= 1e-12 * max(abs(bottom), abs(top)):
-        return None
-    return float(z_bottom + (z_top - z_bottom) * (bottom / diff).real)
 
 
 @dataclass(frozen=True)
