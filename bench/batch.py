@@ -9,17 +9,14 @@ in this process (the default) or on Dask workers (``n_workers`` or ``scheduler``
 extra), then pairs the runs by machine state and scores each pair with
 :func:`bench.compare.compare_runs` (the two files of a pair are read again for that).
 
-Pairing: with a pairs file (TOML, ``[[pair]]`` tables with ``baseline`` and ``candidate`` paths
-relative to the folder), exactly those pairs; otherwise from the records' case metadata: runs of the
-same unbalance, the baseline being the run whose case has its absorber ``locked`` (the paper's
-mistuned machine) and every run with a ``free`` absorber a candidate. Runs without case metadata are
-paired only by a pairs file.
+Pairing (:mod:`bench.pairing`): a pairs file (``[[pair]]`` tables), else the ``[runs."PATTERN"]``
+tables of the channel map (a state, baseline or candidate, and a group per file), else the records'
+case metadata (per unbalance, the locked-absorber run against each free-absorber run).
 """
 
 from __future__ import annotations
 
 import os
-import tomllib
 from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -27,6 +24,15 @@ from typing import Any
 
 from bench.cluster import dask_client
 from bench.errors import BenchError, InputFormatError
+from bench.pairing import (
+    Pair,
+    RunState,
+    case_pairs,
+    load_pairs,
+    load_run_states,
+    match_states,
+    state_pairs,
+)
 
 __all__ = ["BatchResult", "PairRow", "RunRow", "find_runs", "load_pairs", "process_run", "run_batch"]
 
@@ -142,6 +148,8 @@ class BatchResult:
     backend: str = "in-process"
     #: runs taken from the journal of an interrupted batch, not processed again
     resumed: int = 0
+    #: problems of the pairing (a ``[runs]`` table of the channel map that matches no file)
+    warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
         """``{"runs": [...], "pairs": [...]}`` (the ``bench batch --json`` contract)."""
@@ -319,73 +327,19 @@ def _append_journal(journal: Path, key: str, row: RunRow) -> None:
         f.write(json.dumps({"key": key, "row": asdict(row)}, allow_nan=True) + "\n")
 
 
-def load_pairs(path: str | os.PathLike[str]) -> list[tuple[str, str]]:
-    """``(baseline, candidate)`` file names of a pairs file: ``[[pair]]`` tables of two paths.
-
-    Parameters
-    ----------
-    path : path-like
-        The TOML file; paths in it are relative to the batch folder.
-
-    Returns
-    -------
-    list of (str, str)
-
-    Raises
-    ------
-    InputFormatError
-        If the file is missing, not TOML, or a pair lacks ``baseline`` or ``candidate``.
-    """
-    path = Path(path)
-    try:
-        doc = tomllib.loads(path.read_text(encoding="utf-8"))
-    except OSError as err:
-        raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{path}: not TOML: {err}") from err
-    pairs = doc.get("pair")
-    if not isinstance(pairs, list) or not pairs:
-        raise InputFormatError(f'{path}: no [[pair]] tables (baseline = "...", candidate = "...")')
-    out = []
-    for k, pair in enumerate(pairs, start=1):
-        if not (isinstance(pair, dict) and isinstance(pair.get("baseline"), str)):
-            raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
-        if not isinstance(pair.get("candidate"), str):
-            raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
-        out.append((pair["baseline"], pair["candidate"]))
-    return out
-
-
-def _auto_pairs(runs: Sequence[RunRow]) -> list[tuple[str, str, str]]:
-    """Pairs from the case metadata: per unbalance, the locked-absorber run against each free one."""
-    groups: dict[float, list[RunRow]] = {}
-    for run in runs:
-        if run.status == "ok" and run.absorber is not None and run.unbalance_kg is not None:
-            groups.setdefault(round(run.unbalance_kg, 9), []).append(run)
-    out = []
-    for unbalance, members in sorted(groups.items()):
-        baselines = [r for r in members if r.absorber == "locked"]
-        if not baselines:
-            continue
-        for cand in members:
-            if cand.absorber != "locked":
-                out.append((baselines[0].file, cand.file, f"unbalance {unbalance:g} kg"))
-    return out
-
-
-def _score(
-    root: Path, pair: tuple[str, str, str], runs: Mapping[str, RunRow], channels: Path | None
-) -> PairRow:
+def _score(root: Path, pair: Pair, runs: Mapping[str, RunRow], channels: Path | None) -> PairRow:
     from bench.compare import compare_runs
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
 
-    base, cand, state = pair
+    base, cand, state, notes = pair
+    if not base:
+        return PairRow(base, cand, state, "failed", f"{state} has no baseline run", warnings=notes)
     for name in (base, cand):
         run = runs.get(name)
         if run is None or run.status != "ok":
             why = "not in the folder" if run is None else f"failed: {run.reason}"
-            return PairRow(base, cand, state, "failed", f"{name}: {why}")
+            return PairRow(base, cand, state, "failed", f"{name}: {why}", warnings=notes)
     try:
         sides = []
         for name in (base, cand):
@@ -393,9 +347,23 @@ def _score(
             sides.append((record_orbits(record), record, name))
         comparison = compare_runs(sides[0], sides[1])
     except (BenchError, ValueError, OSError) as err:
-        return PairRow(base, cand, state, "failed", _one_line(err))
+        return PairRow(base, cand, state, "failed", _one_line(err), warnings=notes)
     planes = {p: s.to_dict() for p, s in comparison.planes.items()}
-    return PairRow(base, cand, state, "ok", None, planes, tuple(comparison.warnings))
+    return PairRow(base, cand, state, "ok", None, planes, (*notes, *comparison.warnings))
+
+
+def _pairs(
+    rows: Sequence[RunRow], named: list[tuple[str, str]] | None, states: list[RunState], where: str
+) -> tuple[list[Pair], list[str]]:
+    """The pairs to score (pairs file, else the map's ``[runs]`` states, else the case metadata), and
+    warnings about the map's states."""
+    if named is not None:
+        return [(b, c, "pairs file", ()) for b, c in named], []
+    if not states:
+        return case_pairs(rows), []
+    files = [r.file for r in rows]
+    matched, warnings = match_states(files, states, where=where)
+    return state_pairs(files, matched), warnings
 
 
 def run_batch(
@@ -418,7 +386,8 @@ def run_batch(
     channels : path-like, optional
         Channel map (TOML) for the exports.
     pairs : path-like, optional
-        Pairs file (:func:`load_pairs`); without it, pairs come from the case metadata.
+        Pairs file (:func:`bench.pairing.load_pairs`); without it, pairs come from the ``[runs]``
+        tables of the channel map, else from the case metadata.
     exclude : sequence of pathlib.Path
         Files to leave out (the output, for instance).
     n_workers : int
@@ -447,6 +416,7 @@ def run_batch(
     channel_map = None if channels is None else Path(channels)
     skip = [*exclude, *(p for p in (channel_map, None if pairs is None else Path(pairs)) if p is not None)]
     named = load_pairs(pairs) if pairs is not None else None
+    states = load_run_states(channel_map) if channel_map is not None and named is None else []
     files = find_runs(root, exclude=skip)
     done = _read_journal(Path(journal)) if journal is not None else {}
     keys = {p: _key(p) for p in files}
@@ -481,9 +451,11 @@ def run_batch(
     fresh = dict(zip(todo_files, new, strict=True))
     rows = [kept[p] if p in kept else fresh[p] for p in files]
     by_name = {r.file: r for r in rows}
-    todo = [(b, c, "pairs file") for b, c in named] if named is not None else _auto_pairs(rows)
+    todo, warnings = _pairs(rows, named, states, str(channel_map))
     scored = tuple(_score(root, pair, by_name, channel_map) for pair in todo)
-    return BatchResult(runs=tuple(rows), pairs=scored, backend=backend, resumed=len(kept))
+    return BatchResult(
+        runs=tuple(rows), pairs=scored, backend=backend, resumed=len(kept), warnings=tuple(warnings)
+    )
 
 
 def _process_many(paths: Sequence[Path], root: Path, channels: Path | None) -> list[RunRow]:

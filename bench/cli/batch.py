@@ -25,8 +25,8 @@ SUFFIXES = (".csv", ".parquet")
     type=click.Path(dir_okay=False),
     default=None,
     metavar="PAIRS.toml",
-    help='[[pair]] tables naming baseline = "..." and candidate = "..." files [default: from the case '
-    "metadata].",
+    help='[[pair]] tables naming baseline = "..." and candidate = "..." files [default: the [runs] '
+    "tables of the channel map, else the case metadata].",
 )
 @click.option(
     "-o",
@@ -64,9 +64,10 @@ def batch_command(
     """Every record or export in DIR (recursive, by content) through the orbit pipeline; pairs scored.
 
     One row per run (file, format, speed, 1X semi-axes of each plane with standard errors, Smax, whirl
-    mode, warnings); a file that fails is listed with its reason and the batch goes on. Pairs (a
-    locked-absorber run against each free-absorber run of the same unbalance, or --pairs) are scored
-    like bench compare.
+    mode, warnings); a file that fails is listed with its reason and the batch goes on. Pairs (--pairs;
+    else the channel map's [runs."FILE"] tables, state = baseline|candidate and a group; else a
+    locked-absorber run against each free-absorber run of the same unbalance) are scored like bench
+    compare.
     """
     from bench.batch import run_batch
 
@@ -109,7 +110,7 @@ def batch_command(
     _write(result.pairs_frame(), pairs_target, overwrite)
     journal.unlink(missing_ok=True)
     failed = [r for r in result.runs if r.status == "failed"]
-    warnings = [f"{r.file}: {r.reason}" for r in failed]
+    warnings = [f"{r.file}: {r.reason}" for r in failed] + list(result.warnings)
     if as_json:
         echo_json({**result.to_dict(), "warnings": warnings})
         return

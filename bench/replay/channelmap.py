@@ -180,11 +180,11 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
     text = read_side_text(path, "channel map")  # not a regular file, too large, not UTF-8: one line
     doc = parse_side_toml(text, where=str(path), what="channel map")
     lines = text.splitlines()
-    unknown = sorted(set(doc) - {"channels", "geometry"})
+    unknown = sorted(set(doc) - {"channels", "geometry", "runs"})  # [runs]: bench.pairing (bench batch)
     if unknown:
         raise InputFormatError(
             f"{path}: line {_table_line(lines, unknown[0])}: unknown table {unknown[0]!r}; "
-            "allowed: channels, geometry"
+            "allowed: channels, geometry, runs"
         )
     tables = doc.get("channels", {})
     if not isinstance(tables, dict) or not tables:
