@@ -237,7 +237,7 @@ def open_input(
     from bench.export.notes import restore
 
     # bench's .mat and UFF 58 are read by bench.export
-    own = read_bench_file(path, channels=channels) if fmt is None else None
+    own = read_bench_file(path, channels=channels, rate=rate) if fmt is None else None
     if own is not None:
         return own
     from bench.replay import import_file

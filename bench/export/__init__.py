@@ -13,6 +13,7 @@ writes, which :mod:`bench.replay` does not know.
 from __future__ import annotations
 
 import os
+from pathlib import Path
 
 from bench.export.notes import restore
 from bench.export.writers import EXPORT_FORMATS, ExportFormat, export_record
@@ -22,7 +23,7 @@ __all__ = ["EXPORT_FORMATS", "ExportFormat", "export_record", "read_bench_file",
 
 
 def read_bench_file(
-    path: str | os.PathLike[str], *, channels: str | os.PathLike[str] | None = None
+    path: str | os.PathLike[str], *, channels: str | os.PathLike[str] | None = None, rate: float | None = None
 ) -> Record | None:
     """The record in a file of a format :mod:`bench.replay` does not read (MATLAB ``.mat``, UFF), else None.
 
@@ -33,32 +34,37 @@ def read_bench_file(
     path : path-like
         The file.
     channels : path-like, optional
-        A channel map given for it: not applied to these formats (their files name their channels);
-        a warning in ``metadata["import"]["warnings"]`` says so.
+        A channel map (``docs/channel-map.md``), applied as to a text export: its keys name channels
+        by name, ``#N``, a UFF channel's node and direction (``"3:+Y"``) or a ``.mat`` variable.
+    rate : float, optional
+        Sample rate [Hz] for a ``.mat`` file of another tool without a time base.
 
     Returns
     -------
     Record or None
-        The record (:func:`bench.export.mat.read_mat`, :func:`bench.export.uff.read_uff`), or None
+        The record (:func:`bench.export.mat.read_any_mat`, :func:`bench.export.uff.read_uff`), or None
         when the file is of another format.
 
     Raises
     ------
     InputFormatError
-        If the file is of such a format but bench did not write it, or it is damaged.
+        If the file is of such a format but damaged, or the map does not fit it.
     """
-    from bench.export.mat import is_mat, read_mat
+    from bench.export.mapping import map_record, uff_alias
+    from bench.export.mat import is_mat, read_any_mat
     from bench.export.uff import is_uff, read_uff
 
-    if is_mat(path):
-        record = read_mat(path)
-    elif is_uff(path):
-        record = read_uff(path)
-    else:
+    if not (is_mat(path) or is_uff(path)):
         return None
-    if channels is not None:
-        meta = record.metadata["import"]
-        meta["warnings"].append(
-            f"channel map {channels} not applied: {meta['format']} files name their channels"
-        )
-    return record
+    from bench.replay import load_channel_map
+
+    cmap = None if channels is None else load_channel_map(channels)
+    if is_mat(path):
+        return read_any_mat(path, channel_map=cmap, rate=rate)
+    record = read_uff(path)
+    if cmap is None:
+        return record
+    aliases = [
+        uff_alias(ch.extra.get("uff_node", 0), ch.extra.get("uff_direction", 0)) for ch in record.channels
+    ]
+    return map_record(record, cmap, source=Path(path), aliases=aliases)

@@ -34,7 +34,7 @@ import os
 import re
 from collections.abc import Mapping
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
 
@@ -45,7 +45,10 @@ from bench.fields import from_attrs, stored_fields
 from bench.outputs import write_atomic
 from bench.records import ChannelInfo, Record, Truth, typed_from_facts
 
-__all__ = ["MAT_SIGNATURE", "is_mat", "read_mat", "write_mat"]
+if TYPE_CHECKING:
+    from bench.replay.channelmap import ChannelMap
+
+__all__ = ["MAT_SIGNATURE", "is_mat", "read_any_mat", "read_mat", "write_mat"]
 
 #: the first bytes of a MAT version 5 file (its 116-byte text header)
 MAT_SIGNATURE = b"MATLAB 5.0 MAT-file"
@@ -228,9 +231,56 @@ def read_mat(path: str | os.PathLike[str]) -> Record:
         If the file is not a readable MAT file, or not one that bench wrote (no ``bench_notes``), or its
         notes disagree with its data.
     """
-    from scipy.io import loadmat
+    path = Path(path)
+    raw, mat = _load(path)
+    if "bench_notes" not in mat or "data" not in mat:
+        raise InputFormatError(
+            f"{path}: a MATLAB file that bench export did not write (no bench_notes); bench reads only its "
+            "own .mat files: save the data as CSV or TDMS"
+        )
+    return _bench_record(path, raw, mat)
+
+
+def read_any_mat(
+    path: str | os.PathLike[str], *, channel_map: ChannelMap | None = None, rate: float | None = None
+) -> Record:
+    """Read a ``.mat`` file: bench's own (:func:`read_mat`) or another tool's, one channel a variable.
+
+    Parameters
+    ----------
+    path : path-like
+        The ``.mat`` file (MAT version 5).
+    channel_map : ChannelMap, optional
+        Applied to the channels (:func:`bench.export.mapping.map_record` for bench's files; as for a
+        text export for the others, :func:`bench.export.matvars.read_foreign_mat`).
+    rate : float, optional
+        Sample rate [Hz] for a file of another tool without a time base (bench's files state theirs).
+
+    Returns
+    -------
+    Record
+
+    Raises
+    ------
+    InputFormatError
+        If the file is not a readable MAT file, is bench's but damaged, or another tool's without
+        numeric vectors or a time base, or the map does not fit it.
+    """
+    from bench.export.mapping import map_record
+    from bench.export.matvars import read_foreign_mat
 
     path = Path(path)
+    raw, mat = _load(path)
+    if "bench_notes" not in mat or "data" not in mat:
+        return read_foreign_mat(path, mat, channel_map=channel_map, rate=rate)
+    record = _bench_record(path, raw, mat)
+    return record if channel_map is None else map_record(record, channel_map, source=path)
+
+
+def _load(path: Path) -> tuple[bytes, dict[str, Any]]:
+    """The file's bytes and its variables (:func:`scipy.io.loadmat`)."""
+    from scipy.io import loadmat
+
     try:
         raw = path.read_bytes()
     except OSError as err:
@@ -239,11 +289,16 @@ def read_mat(path: str | os.PathLike[str]) -> Record:
         mat = loadmat(path, squeeze_me=False, appendmat=False)
     except Exception as err:  # scipy raises MatReadError, ValueError, IndexError... on damaged files
         raise InputFormatError(f"{path}: byte 0: not a readable MAT file: {err}") from err
-    if "bench_notes" not in mat or "data" not in mat:
-        raise InputFormatError(
-            f"{path}: a MATLAB file that bench export did not write (no bench_notes); bench reads only its "
-            "own .mat files: save the data as CSV or TDMS"
-        )
+    return raw, mat
+
+
+def _known(facts: Mapping[str, Any]) -> dict[str, Any]:
+    """A channel's saved facts without the unknown ones (``null`` in the notes: not written)."""
+    return {k: v for k, v in facts.items() if v is not None}
+
+
+def _bench_record(path: Path, raw: bytes, mat: dict[str, Any]) -> Record:
+    """The record in a ``.mat`` file bench wrote."""
     try:
         facts = json.loads(str(np.asarray(mat["bench_notes"]).ravel()[0]))
         data = np.asarray(mat["data"], dtype=float)
@@ -252,7 +307,7 @@ def read_mat(path: str | os.PathLike[str]) -> Record:
         channels = tuple(
             ChannelInfo(
                 name=str(c["name"]),
-                **{"unit": "", **from_attrs(ChannelInfo, c, where=f"channel {c['name']!r}")},
+                **{"unit": "", **from_attrs(ChannelInfo, _known(c), where=f"channel {c['name']!r}")},
                 extra={k: v for k, v in c.items() if k not in known and not isinstance(v, dict | list)},
             )
             for c in saved

@@ -232,11 +232,22 @@ def _axis(direction: int) -> tuple[float, float, float] | None:
     return (axis[0], axis[1], axis[2])
 
 
-def _channel(ds: Mapping[str, Any], facts: Mapping[str, str]) -> ChannelInfo:
+def _names(sets: list[dict[str, Any]]) -> list[str]:
+    """Channel names: ``id1``, else the node and direction (``3:+Y``); a repeated ``id1`` gets them added."""
+    from bench.export.mapping import uff_alias
+
+    ids = [str(s.get("id1", "")).strip() for s in sets]
+    ids = ["" if i.upper() == "NONE" else i for i in ids]
+    where = [uff_alias(int(s.get("rsp_node", 0)), int(s.get("rsp_dir", 0))) for s in sets]
+    names = [i if i and ids.count(i) == 1 else f"{i} {w}".strip() for i, w in zip(ids, where, strict=True)]
+    return [n if names.count(n) == 1 else f"{n} #{k}" for k, n in enumerate(names)]
+
+
+def _channel(ds: Mapping[str, Any], facts: Mapping[str, str], name: str) -> ChannelInfo:
     unit = str(ds.get("ordinate_axis_units_lab", "")).strip()
     pos = _floats(facts["pos"]) if "pos" in facts else None
     return ChannelInfo(
-        name=str(ds.get("id1", "")).strip(),
+        name=name,
         unit="" if unit == "NONE" else unit,
         position=None if pos is None else (pos[0], pos[1], pos[2]),
         axis=_axis(int(ds.get("rsp_dir", 0))),
@@ -425,7 +436,7 @@ def read_uff(path: str | os.PathLike[str]) -> Record:
         rate = snap_rate(estimate, HEADER_REL_TOL) or estimate
     start = float(first["t0_s"]) if "t0_s" in first else float(sets[0].get("abscissa_min", 0.0))
     try:
-        channels = tuple(_channel(s, _facts(s)) for s in sets)
+        channels = tuple(_channel(s, _facts(s), n) for s, n in zip(sets, _names(sets), strict=True))
         typed = _typed(first)
     except (ValueError, TypeError) as err:
         raise InputFormatError(f"{path}: bench's tokens in id3-id5 are malformed: {err}") from err

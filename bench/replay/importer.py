@@ -340,7 +340,7 @@ def _to_record(
 
 def _cut_short(export: Export) -> list[str]:
     """A warning when a text export does not end with a line break."""
-    if export.format == "tdms" or _ends_with_line_break(export.path):
+    if export.format in ("tdms", "mat") or _ends_with_line_break(export.path):  # mat: bench.export.matvars
         return []
     return [
         "the file does not end with a line break: it may have been cut short, and the last row "

@@ -114,7 +114,9 @@ def test_mat_layout_is_what_the_docs_say(tmp_path: Path, washer: Record) -> None
     assert_array_equal(back.codes, washer.codes)
 
 
-def test_mat_import_through_the_cli_and_foreign_mat_refused(bench, tmp_path: Path, washer: Record) -> None:
+def test_mat_import_through_the_cli_and_foreign_mat_without_time_base(
+    bench, tmp_path: Path, washer: Record
+) -> None:
     from scipy.io import savemat
 
     src = write_record(washer, tmp_path / "w.h5")
@@ -124,9 +126,9 @@ def test_mat_import_through_the_cli_and_foreign_mat_refused(bench, tmp_path: Pat
     assert got["format"] == "mat"
     assert_array_equal(bits(read_record(tmp_path / "back.h5").data), bits(washer.data))
     savemat(tmp_path / "other.mat", {"x": np.ones(3)})
-    bench.assert_error(
-        bench("import", str(tmp_path / "other.mat")), "other.mat", "bench export did not write"
-    )
+    bench.assert_error(bench("import", str(tmp_path / "other.mat")), "other.mat", "no time base", "--rate")
+    with pytest.raises(InputFormatError, match="bench export did not write"):
+        read_mat(tmp_path / "other.mat")
     (tmp_path / "bad.mat").write_bytes(b"MATLAB 5.0 MAT-file" + b"\0" * 20)
     with pytest.raises(InputFormatError, match="not a readable MAT"):
         read_mat(tmp_path / "bad.mat")

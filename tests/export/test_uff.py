@@ -102,12 +102,3 @@ def test_broken_uff_files_are_one_line_errors(tmp_path: Path) -> None:
     (tmp_path / "none.uff").write_bytes(b"    -1\n   151\nmodel\n    -1\n")
     with pytest.raises(InputFormatError, match="without a dataset 58"):
         read_uff(tmp_path / "none.uff")
-
-
-def test_a_channel_map_is_not_applied_and_said_so(tmp_path: Path) -> None:
-    from bench.inputs import open_input
-
-    path = export_record(record(), tmp_path / "x.uff", fmt="uff")
-    (tmp_path / "m.toml").write_text('[channels."top-y"]\nsensor = "top-y"\n')
-    back = open_input(path, channels=tmp_path / "m.toml")
-    assert back.warnings == [f"channel map {tmp_path / 'm.toml'} not applied: uff files name their channels"]
