@@ -16,7 +16,7 @@ from dataclasses import dataclass, replace
 from typing import Any
 
 from bench import __version__
-from bench.errors import BenchError
+from bench.errors import BenchError, InputFormatError
 from bench.outputs import jsonable
 from bench.records import ChannelInfo, Record, legacy_fields, typed_facts, typed_from_facts
 
@@ -188,4 +188,31 @@ def restore(record: Record) -> Record:
     metadata = {**record.metadata, **got.metadata, "import": imported}
     # a field the import already set (plane geometry from a channel map) is kept
     fields = {k: v for k, v in got.fields.items() if getattr(record, k, None) is None}
+    codes = _tdms_codes(record, meta)
+    if codes is not None:
+        group = meta["segment_header"]["bench_codes_group"]
+        fields["codes"] = codes
+        imported["notes"].append(f"raw ADC codes from group {group!r}")
+        # the codes group is the second segment the import saw: not another recording to choose
+        imported["warnings"] = [
+            w
+            for w in meta.get("warnings", [])
+            if not (w.startswith("the file has 2 segments") and repr(group) in w)
+        ]
     return replace(record, channels=tuple(got.channels), metadata=metadata, **fields)
+
+
+def _tdms_codes(record: Record, meta: Mapping[str, Any]) -> Any:
+    """The raw codes of a TDMS file bench wrote with a codes group (:mod:`bench.export.tdms`), else None."""
+    group = meta.get("segment_header", {}).get("bench_codes_group")
+    if meta.get("format") != "tdms" or not group or record.codes is not None:
+        return None
+    from bench.export.tdms import read_codes
+
+    names = [str(ch.extra.get("column", ch.name)) for ch in record.channels]  # the file's names
+    codes = read_codes(meta["path"], group, names)
+    if codes.shape[0] != record.n_samples:
+        raise InputFormatError(
+            f"{meta['path']}: group {group!r}: {codes.shape[0]} codes for {record.n_samples} samples"
+        )
+    return codes

@@ -158,6 +158,44 @@ def test_tdms_has_ni_waveform_properties(tmp_path: Path) -> None:
     assert (back.start_time, back.start_datetime) == (-0.5, rec.start_datetime)
 
 
+def test_tdms_raw_codes_scaled_for_ni_tools_and_exact_for_bench(tmp_path: Path, washer: Record) -> None:
+    from nptdms import TdmsFile
+
+    path = export_record(washer, tmp_path / "w.tdms", fmt="tdms")
+    tdms = TdmsFile.read(path)
+    assert tdms["bench"].properties["bench_codes_group"] == "bench codes"
+    for k, name in enumerate(SENSORS):
+        ch = tdms["bench codes"][name]
+        raw = ch.read_data(scaled=False)
+        assert raw.dtype == washer.codes.dtype  # int16: the 14-bit converter's codes as stored
+        assert_array_equal(raw, washer.codes[:, k])
+        # what a reader applying NI's scaling shows: volts, codes * code_scale_v + code_offset_v
+        info = washer.channels[k]
+        assert_array_equal(ch[:], washer.codes[:, k] * info.code_scale + info.code_offset)
+        assert ch.properties["NI_Scaling_Status"] == "unscaled"
+        assert ch.properties["unit_string"] == "V"
+        assert "wf_start_time" not in ch.properties
+    back = open_input(path)
+    assert_array_equal(bits(back.data), bits(washer.data))
+    assert back.codes.dtype == washer.codes.dtype
+    assert_array_equal(back.codes, washer.codes)
+    assert back.warnings == []  # the codes group is not taken for a second recording
+    # a map renaming the file's channels: the codes are found by the file's names
+    (tmp_path / "m.toml").write_text(
+        '[channels."top-x"]\nsensor = "top-y"\n[channels."top-y"]\nsensor = "top-x"\n'
+    )
+    swapped = open_input(path, channels=tmp_path / "m.toml")
+    assert_array_equal(swapped.codes, washer.codes)
+    plain = Record(
+        data=washer.data, channels=washer.channels, sample_rate=washer.sample_rate, source="import"
+    )
+    bare = TdmsFile.read(export_record(plain, tmp_path / "p.tdms", fmt="tdms"))
+    assert [g.name for g in bare.groups()] == ["bench"]
+    (tmp_path / "cut.tdms").write_bytes(path.read_bytes()[: -washer.n_samples])  # codes cut short
+    with pytest.raises(InputFormatError, match=r"raw codes|codes for"):
+        open_input(tmp_path / "cut.tdms")
+
+
 @pytest.mark.parametrize("fmt", ["mat", "tdms", "uff"])
 def test_binary_formats_via_the_cli_refuse_overwrite(bench, tmp_path: Path, washer: Record, fmt: str) -> None:
     src = write_record(washer, tmp_path / "w.h5")
