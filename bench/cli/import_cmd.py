@@ -71,7 +71,9 @@ def import_command(
     check_output(target, overwrite=overwrite)
     size = source.stat().st_size if source.is_file() else 0
     # bench's .mat and UFF 58 are read by bench.export
-    own = read_bench_file(source, channels=channel_map) if fmt is None and source.is_file() else None
+    own = (
+        read_bench_file(source, channels=channel_map, rate=rate) if fmt is None and source.is_file() else None
+    )
     if own is not None:
         record = own
     elif size >= PROGRESS_BYTES and not as_json and verbosity() >= 0 and sys.stderr.isatty():

@@ -2,8 +2,10 @@
 
 :mod:`~bench.export.writers` writes a plain CSV or a LabVIEW Measurement File and dispatches the
 binary formats: :mod:`~bench.export.mat` (MATLAB, with its reader :func:`~bench.export.mat.read_mat`),
-:mod:`~bench.export.uff` (UFF dataset 58 via pyuff, with :func:`~bench.export.uff.read_uff`) and
-:mod:`~bench.export.tdms` (NI TDMS, read back by :mod:`bench.replay.tdms`);
+:mod:`~bench.export.uff` (UFF dataset 58 by its published layout, with :func:`~bench.export.uff.read_uff`)
+and :mod:`~bench.export.tdms` (NI TDMS, read back by :mod:`bench.replay.tdms`, raw codes by
+:func:`~bench.export.tdms.read_codes`); :mod:`~bench.export.mapping` applies a channel map to UFF and
+``.mat`` inputs and :mod:`~bench.export.matvars` imports another tool's ``.mat``;
 :mod:`~bench.export.notes` owns the JSON that an exported LVM (and TDMS, and ``.mat``) carries in
 ``Notes`` (written, and applied again on import by :func:`~bench.export.notes.restore`). The reading
 direction of lab exports is :mod:`bench.replay`; :func:`read_bench_file` reads the formats only bench

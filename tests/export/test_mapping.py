@@ -188,3 +188,17 @@ def test_foreign_mat_by_variable(tmp_path: Path) -> None:
     cmap.write_text('[channels."az"]\nsensor = "top-x"\n')
     with pytest.raises(InputFormatError, match=r"no column 'az' in .*lab.mat \(columns: 'ax', 'ay'\)"):
         open_input(tmp_path / "lab.mat", channels=cmap)
+
+
+def test_bench_import_of_a_foreign_mat_with_rate_and_map(bench, tmp_path: Path) -> None:
+    from scipy.io import savemat
+
+    acc = accelerations()
+    savemat(tmp_path / "lab.mat", {"ax": acc["top-x"], "ay": acc["top-y"]})
+    cmap = tmp_path / "map.toml"
+    cmap.write_text('[channels."ax"]\nsensor = "top-x"\nunit = "m/s^2"\n')
+    args = ["import", str(tmp_path / "lab.mat"), "--channels", str(cmap), "-o", str(tmp_path / "o.h5")]
+    bench.assert_error(bench(*args), "lab.mat", "no time base", "--rate")
+    doc = bench.json(*args, "--rate", "1kHz")
+    assert doc["sample_rate_hz"] == RATE
+    assert [c["name"] for c in doc["channels"]] == ["top-x", "ay"]
