@@ -91,6 +91,14 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
     skipped = [name for name, col in candidates if col.shape[0] != n]
     if skipped:
         notes.append(f"variables of another length left out: {', '.join(skipped)}")
+    used = {
+        time_var,
+        *(name.split("(", 1)[0] for name, _ in candidates),
+        *(g[0] for g in (rate, interval) if g),
+    }
+    other = [k for k in variables if k not in used]
+    if other:
+        notes.append(f"variables that are not real numeric vectors left out: {', '.join(other)}")
     channels = tuple(
         Channel(name=name, values=np.asarray(col, dtype=float), delta_x=step, index=k)
         for k, (name, col) in enumerate(c for c in candidates if c[1].shape[0] == n)

@@ -166,6 +166,7 @@ def test_foreign_mat_by_variable(tmp_path: Path) -> None:
     assert rec.channel_names == ("top-x", "top-y")
     assert rec.sample_rate == RATE
     assert rec.metadata["import"]["format"] == "mat"
+    assert "variables that are not real numeric vectors left out: note" in rec.metadata["import"]["notes"]
     assert_array_equal(rec.data[:, 0], acc["top-x"] / G_N)
     assert semi_axes(rec)["top"] == pytest.approx(AXES["top"], rel=1e-6)
     # one matrix, channels by rows, and a sample rate; columns named data(:,k)
