@@ -46,8 +46,10 @@ def dask_client(*, n_workers: int, scheduler: str | None) -> Iterator[tuple[Any,
     if scheduler is None:
         # the workers' statistical profiler interrupts these Python-heavy tasks every 10 ms: off
         with dask.config.set({"distributed.worker.profile.enabled": False}):
+            # dashboard on a free port: None means the default 8787, and a second cluster on the
+            # machine (another user's) makes that a "port in use" warning, an error under pytest
             cluster = LocalCluster(
-                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=None
+                n_workers=n_workers, threads_per_worker=1, processes=True, dashboard_address=":0"
             )
         client = Client(cluster)
         backend = f"dask LocalCluster, {n_workers} worker(s)"
