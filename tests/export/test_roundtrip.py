@@ -114,7 +114,9 @@ def test_mat_layout_is_what_the_docs_say(tmp_path: Path, washer: Record) -> None
     assert_array_equal(back.codes, washer.codes)
 
 
-def test_mat_import_through_the_cli_and_foreign_mat_refused(bench, tmp_path: Path, washer: Record) -> None:
+def test_mat_import_through_the_cli_and_foreign_mat_without_time_base(
+    bench, tmp_path: Path, washer: Record
+) -> None:
     from scipy.io import savemat
 
     src = write_record(washer, tmp_path / "w.h5")
@@ -124,9 +126,9 @@ def test_mat_import_through_the_cli_and_foreign_mat_refused(bench, tmp_path: Pat
     assert got["format"] == "mat"
     assert_array_equal(bits(read_record(tmp_path / "back.h5").data), bits(washer.data))
     savemat(tmp_path / "other.mat", {"x": np.ones(3)})
-    bench.assert_error(
-        bench("import", str(tmp_path / "other.mat")), "other.mat", "bench export did not write"
-    )
+    bench.assert_error(bench("import", str(tmp_path / "other.mat")), "other.mat", "no time base", "--rate")
+    with pytest.raises(InputFormatError, match="bench export did not write"):
+        read_mat(tmp_path / "other.mat")
     (tmp_path / "bad.mat").write_bytes(b"MATLAB 5.0 MAT-file" + b"\0" * 20)
     with pytest.raises(InputFormatError, match="not a readable MAT"):
         read_mat(tmp_path / "bad.mat")
@@ -154,6 +156,44 @@ def test_tdms_has_ni_waveform_properties(tmp_path: Path) -> None:
     assert_array_equal(bits(back.data), bits(rec.data))
     assert back.sample_rate == rec.sample_rate
     assert (back.start_time, back.start_datetime) == (-0.5, rec.start_datetime)
+
+
+def test_tdms_raw_codes_scaled_for_ni_tools_and_exact_for_bench(tmp_path: Path, washer: Record) -> None:
+    from nptdms import TdmsFile
+
+    path = export_record(washer, tmp_path / "w.tdms", fmt="tdms")
+    tdms = TdmsFile.read(path)
+    assert tdms["bench"].properties["bench_codes_group"] == "bench codes"
+    for k, name in enumerate(SENSORS):
+        ch = tdms["bench codes"][name]
+        raw = ch.read_data(scaled=False)
+        assert raw.dtype == washer.codes.dtype  # int16: the 14-bit converter's codes as stored
+        assert_array_equal(raw, washer.codes[:, k])
+        # what a reader applying NI's scaling shows: volts, codes * code_scale_v + code_offset_v
+        info = washer.channels[k]
+        assert_array_equal(ch[:], washer.codes[:, k] * info.code_scale + info.code_offset)
+        assert ch.properties["NI_Scaling_Status"] == "unscaled"
+        assert ch.properties["unit_string"] == "V"
+        assert "wf_start_time" not in ch.properties
+    back = open_input(path)
+    assert_array_equal(bits(back.data), bits(washer.data))
+    assert back.codes.dtype == washer.codes.dtype
+    assert_array_equal(back.codes, washer.codes)
+    assert back.warnings == []  # the codes group is not taken for a second recording
+    # a map renaming the file's channels: the codes are found by the file's names
+    (tmp_path / "m.toml").write_text(
+        '[channels."top-x"]\nsensor = "top-y"\n[channels."top-y"]\nsensor = "top-x"\n'
+    )
+    swapped = open_input(path, channels=tmp_path / "m.toml")
+    assert_array_equal(swapped.codes, washer.codes)
+    plain = Record(
+        data=washer.data, channels=washer.channels, sample_rate=washer.sample_rate, source="import"
+    )
+    bare = TdmsFile.read(export_record(plain, tmp_path / "p.tdms", fmt="tdms"))
+    assert [g.name for g in bare.groups()] == ["bench"]
+    (tmp_path / "cut.tdms").write_bytes(path.read_bytes()[: -washer.n_samples])  # codes cut short
+    with pytest.raises(InputFormatError, match=r"raw codes|codes for"):
+        open_input(tmp_path / "cut.tdms")
 
 
 @pytest.mark.parametrize("fmt", ["mat", "tdms", "uff"])
