@@ -40,7 +40,7 @@ Fyfe, K. R. & Munck, E. D. S. (1997), "Analysis of computed order tracking", MSS
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass, field
+from dataclasses import dataclass
 from typing import Any, Literal
 
 import numpy as np
@@ -55,6 +55,15 @@ from bench.signal.pipeline import (
     calibrated_acceleration,
     chain_correction,
     select_planes,
+)
+from bench.signal.revfit import fit_windows
+from bench.signal.speed_track import (
+    DEFAULT_BAND,
+    MIN_DURATION_S,
+    RIDGE_WINDOW_S,
+    SpeedTrack,
+    speed_ridge,
+    track_speed,
 )
 from bench.units import G_N
 
@@ -80,45 +89,6 @@ ENBW = {"hann": 1.5, "rectangular": 1.0}
 DEFAULT_REVOLUTIONS = 8
 #: harmonics tracked: 1X and 2X [-]
 DEFAULT_HARMONICS = 2
-#: length of a frame of the coarse short-time spectrum [s]
-RIDGE_WINDOW_S = 2.0
-#: hop between frames of the short-time spectrum [s]
-RIDGE_HOP_S = 0.25
-#: a frame's line is clear when its power exceeds this many times the band's median power [-]
-RIDGE_CLEAR = 30.0
-#: the ridge follows the line within this fraction of the speed from frame to frame (plus 2 bins) [-]
-RIDGE_JUMP = 0.2
-#: where the 1X line is looked for [Hz]
-DEFAULT_BAND = (1.0, 100.0)
-#: shortest record tracked [s]
-MIN_DURATION_S = 2.0
-#: a window's speed counts as settled when the last pass moved it by less than this fraction [-]
-CONVERGED = 1e-3
-#: passes of the phase refinement of the speed [-]
-REFINE_PASSES = 3
-
-
-@dataclass(frozen=True)
-class SpeedTrack:
-    """The speed over a record, without a tachometer."""
-
-    #: window centres [s] (record time), shape (n,)
-    time: NDArray
-    #: speed at the window centres [Hz], shape (n,)
-    speed_hz: NDArray
-    #: its standard error from the phase fit (noise only) [Hz], shape (n,)
-    speed_stderr_hz: NDArray
-    #: speed at every sample [Hz], shape (n_samples,); NaN outside the tracked span
-    sample_speed_hz: NDArray = field(repr=False)
-    #: shaft angle at every sample [rad] (origin arbitrary: no keyphasor), shape (n_samples,); NaN outside
-    angle: NDArray = field(repr=False)
-
-    def __post_init__(self) -> None:
-        n = self.time.shape
-        if self.speed_hz.shape != n or self.speed_stderr_hz.shape != n:
-            raise ValueError("speed_hz and speed_stderr_hz must have the shape of time")
-        if self.angle.shape != self.sample_speed_hz.shape:
-            raise ValueError("angle must have the shape of sample_speed_hz")
 
 
 @dataclass(frozen=True)
@@ -238,288 +208,6 @@ class Track:
         }
 
 
-def _check_acc(acc: NDArray, sample_rate: float) -> None:
-    if acc.ndim != 2 or acc.shape[1] < 1:
-        raise ParameterError("acceleration must have shape (n_samples, n_channels)")
-    if not (np.isfinite(sample_rate) and sample_rate > 0):
-        raise ParameterError(f"sample rate must be > 0 Hz, got {sample_rate!r}")
-    if not np.all(np.isfinite(acc)):
-        raise InputFormatError(
-            "acceleration has empty or non-finite samples; cut the record to a clean stretch"
-        )
-    duration = acc.shape[0] / sample_rate
-    if duration < MIN_DURATION_S:
-        raise InputFormatError(
-            f"the record is too short to track: {duration:.3g} s; bench track needs at least "
-            f"{MIN_DURATION_S:g} s (and {DEFAULT_REVOLUTIONS} revolutions)"
-        )
-
-
-def speed_ridge(
-    acc: NDArray, sample_rate: float, *, band: tuple[float, float] = DEFAULT_BAND
-) -> tuple[NDArray, NDArray]:
-    """Coarse 1X speed from the ridge of a short-time spectrum of all channels.
-
-    Parameters
-    ----------
-    acc : numpy.ndarray, shape (n_samples, n_channels)
-        Calibrated acceleration [m/s^2].
-    sample_rate : float
-        [Hz].
-    band : (float, float), optional
-        Where the 1X line is looked for [Hz].
-
-    Returns
-    -------
-    (numpy.ndarray, numpy.ndarray)
-        Frame centres [s from the first sample] and the speed there [Hz], NaN where no line is clear
-        (power below :data:`RIDGE_CLEAR` times the band's median).
-    """
-    _check_acc(acc, sample_rate)
-    n = acc.shape[0]
-    nper = min(round(RIDGE_WINDOW_S * sample_rate), n)
-    hop = max(1, round(RIDGE_HOP_S * sample_rate))
-    starts = np.arange(0, n - nper + 1, hop)
-    nfft = 8 * nper
-    freqs = np.fft.rfftfreq(nfft, 1.0 / sample_rate)
-    inside = np.flatnonzero((freqs >= band[0]) & (freqs <= min(band[1], 0.45 * sample_rate)))
-    if inside.size < 3:
-        raise ParameterError(f"the band {band} Hz holds no frequency at {sample_rate:g} Hz")
-    window = np.hanning(nper)
-    centres = (starts + (nper - 1) / 2.0) / sample_rate
-    spectra = np.empty((starts.size, inside.size))
-    for i, s in enumerate(starts):
-        seg = acc[s : s + nper]
-        seg = seg - seg.mean(axis=0)
-        power = np.sum(np.abs(np.fft.rfft(seg * window[:, None], nfft, axis=0)) ** 2, axis=1)
-        spectra[i] = power[inside]
-    floor = np.median(spectra, axis=1)
-    fb = freqs[inside]
-    speed = np.full(starts.size, np.nan)
-    first = int(np.argmax(spectra.max(axis=1) / floor))  # the clearest frame starts the ridge
-    k = int(np.argmax(spectra[first]))
-    for div in (3, 2):  # there, the lowest of f/3, f/2 with a clear line is the 1X (an nX weighs n^2)
-        near = np.abs(fb - fb[k] / div) <= 2.0 / RIDGE_WINDOW_S
-        if near.any():
-            j = int(np.flatnonzero(near)[np.argmax(spectra[first][near])])
-            if (
-                spectra[first][j] >= 0.01 * spectra[first][k]
-                and spectra[first][j] >= RIDGE_CLEAR * floor[first]
-            ):
-                k = j
-                break
-    if spectra[first][k] < RIDGE_CLEAR * floor[first]:
-        return centres, speed
-    speed[first] = _parabola(spectra[first], k, fb)
-    for order in (range(first + 1, starts.size), range(first - 1, -1, -1)):
-        previous = speed[first]
-        for i in order:  # follow the line: within RIDGE_JUMP of the last clear frame
-            near = np.abs(fb - previous) <= RIDGE_JUMP * previous + 2.0 / RIDGE_WINDOW_S
-            if not near.any():
-                continue
-            j = int(np.flatnonzero(near)[np.argmax(spectra[i][near])])
-            if spectra[i][j] >= RIDGE_CLEAR * floor[i]:
-                speed[i] = previous = _parabola(spectra[i], j, fb)
-    return centres, speed
-
-
-def _parabola(power: NDArray, k: int, freqs: NDArray) -> float:
-    """Frequency of the peak at bin ``k`` refined by a parabola on the log power [Hz]."""
-    if 0 < k < power.size - 1:
-        a, b, c = np.log(power[k - 1 : k + 2] + 1e-300)
-        den = a - 2 * b + c
-        delta = float(np.clip(0.5 * (a - c) / den, -0.5, 0.5)) if den < 0 else 0.0
-    else:
-        delta = 0.0
-    return float(freqs[k] + delta * (freqs[1] - freqs[0]))
-
-
-def _weight(n: int, window: Window) -> NDArray:
-    """Least-squares weights over a window of ``n`` samples: ``"hann"`` or ``"rectangular"`` [-]."""
-    if window == "rectangular":
-        return np.ones(n)
-    return np.sin(np.pi * (np.arange(n) + 0.5) / n) ** 2
-
-
-#: windows fitted at once (memory: windows x samples x columns)
-BATCH = 256
-
-
-def _gather(wins: list[tuple[int, int, float]], window: Window) -> tuple[NDArray, NDArray, NDArray]:
-    """Sample indices (K, L) of a batch of windows, their weights (0 past a window's end), centres (K,)."""
-    lo = np.array([a for a, _, _ in wins])
-    length = np.array([b - a for a, b, _ in wins])
-    span = int(length.max())
-    pos = np.arange(span)[None, :]
-    inside = pos < length[:, None]
-    idx = lo[:, None] + np.where(inside, pos, 0)
-    if window == "rectangular":
-        weight = inside.astype(float)
-    else:
-        weight = np.where(inside, np.sin(np.pi * (pos + 0.5) / length[:, None]) ** 2, 0.0)
-    return idx, weight, np.array([c for _, _, c in wins])
-
-
-def _solve(design: NDArray, weight: NDArray, y: NDArray) -> tuple[NDArray, NDArray, NDArray]:
-    """Weighted least squares of a batch: coefficients (K, p, c), variance (K, c), covariance (K, p, p).
-
-    The covariance is the sandwich ``G^-1 (X^T W^2 X) G^-1 / mean(w)`` with ``G = X^T W X``, times the
-    weighted residual variance: the white-noise covariance of a weighted fit.
-    """
-    wd = design * weight[:, :, None]
-    wdt = wd.transpose(0, 2, 1)
-    inv = np.linalg.inv(wdt @ design)
-    coef = inv @ (wdt @ y)
-    resid = y - design @ coef
-    n_eff = np.sum(weight > 0, axis=1)
-    dof = np.maximum(n_eff - design.shape[2], 1)
-    mean_w = np.sum(weight, axis=1) / n_eff
-    var = np.sum(weight[:, :, None] * resid**2, axis=1) / dof[:, None] / mean_w[:, None]
-    cov = inv @ ((wdt * weight[:, None, :]) @ design) @ inv
-    return coef, var, cov
-
-
-def _angle(t: NDArray, f: NDArray) -> NDArray:
-    """Cumulative trapezoid of ``2 pi f`` over ``t`` [rad], starting at 0."""
-    out = np.zeros_like(f)
-    out[1:] = np.cumsum(np.pi * (f[1:] + f[:-1]) * np.diff(t))
-    return out
-
-
-def _windows(theta: NDArray, revolutions: int, step: int) -> list[tuple[int, int, float]]:
-    """(first sample, end sample, centre angle) of each window of whole revolutions inside ``theta``."""
-    rev = theta / (2.0 * np.pi)
-    first, last = np.nanmin(rev), np.nanmax(rev)
-    k0 = int(np.ceil(first))
-    out = []
-    k = k0
-    valid = np.where(np.isfinite(rev), rev, -np.inf)
-    while k + revolutions <= last:
-        lo = int(np.searchsorted(valid, k, side="left"))
-        hi = int(np.searchsorted(valid, k + revolutions, side="left"))
-        if hi - lo >= 8:
-            out.append((lo, hi, 2.0 * np.pi * (k + revolutions / 2.0)))
-        k += step
-    return out
-
-
-def track_speed(
-    acc: NDArray,
-    sample_rate: float,
-    *,
-    revolutions: int = DEFAULT_REVOLUTIONS,
-    band: tuple[float, float] = DEFAULT_BAND,
-    passes: int = REFINE_PASSES,
-) -> SpeedTrack:
-    """The speed over the record: the short-time-spectrum ridge refined by a local phase fit.
-
-    Parameters
-    ----------
-    acc : numpy.ndarray, shape (n_samples, n_channels)
-        Calibrated acceleration [m/s^2].
-    sample_rate : float
-        [Hz].
-    revolutions : int, optional
-        Revolutions per window of the phase fit [-].
-    band : (float, float), optional
-        Where the 1X line is looked for [Hz].
-    passes : int, optional
-        Refinement passes [-].
-
-    Returns
-    -------
-    SpeedTrack
-        Times in seconds from the first sample.
-
-    Raises
-    ------
-    InputFormatError
-        If no frame has a clear line, or the record holds fewer than ``revolutions`` revolutions.
-
-    Notes
-    -----
-    Without a tachometer the phase slope measured is that of the response, so the rate of change of the
-    response's phase, ``(d phase / d f) (d f / d t) / 2 pi``, adds to the speed: negligible away from
-    resonances on slow ramps (0.1 Hz/s and 36 deg/Hz make 0.01 Hz), not at a fast resonance passage.
-    """
-    _check_acc(acc, sample_rate)
-    if int(revolutions) != revolutions or revolutions < 2:
-        raise ParameterError(f"revolutions must be an integer >= 2, got {revolutions!r}")
-    n = acc.shape[0]
-    t = np.arange(n) / sample_rate
-    centres, ridge = speed_ridge(acc, sample_rate, band=band)
-    clear = np.isfinite(ridge)
-    if not clear.any():
-        raise InputFormatError(
-            f"no clear 1X line in {band[0]:g}-{band[1]:g} Hz in any {RIDGE_WINDOW_S:g} s frame: "
-            "nothing to track (is the machine turning?)"
-        )
-    idx = np.flatnonzero(clear)
-    c_t, c_f = centres[idx], ridge[idx]
-    if c_f.size >= 5:  # a 5-frame median against a frame caught by another line
-        padded = np.pad(c_f, 2, mode="edge")
-        c_f = np.median(np.lib.stride_tricks.sliding_window_view(padded, 5), axis=1)
-    half = RIDGE_WINDOW_S / 2.0
-    lo = int(np.searchsorted(t, max(c_t[0] - half, 0.0)))
-    hi = int(np.searchsorted(t, c_t[-1] + half, side="right"))
-    span = slice(lo, hi)
-    ts = t[span]
-    f = np.interp(ts, c_t, c_f)
-    est_t, est_f, est_se, shift = (np.array([]) for _ in range(4))
-    schedule = [min(2, revolutions), min(4, revolutions)] + [revolutions] * max(1, passes)
-    for i_pass, revs in enumerate(schedule):
-        theta = _angle(ts, f)
-        wins = _windows(theta, revs, 1)
-        if not wins:
-            raise InputFormatError(
-                f"the record is too short to track: fewer than {revolutions} revolutions in its "
-                f"{n / sample_rate:.3g} s at about {np.nanmedian(c_f):.3g} Hz"
-            )
-        parts = []
-        for k0 in range(0, len(wins), BATCH):
-            idx, weight, centre = _gather(wins[k0 : k0 + BATCH], "hann")
-            tc = np.interp(centre, theta, ts)  # the angle increases: the time of each window's centre
-            tau = ts[idx] - tc[:, None]
-            th = theta[idx] - centre[:, None]
-            cos, sin = np.cos(th), np.sin(th)
-            design = np.stack(
-                [np.ones_like(tau), tau, cos, -sin, tau * cos, -tau * sin, np.cos(2 * th), -np.sin(2 * th)],
-                axis=2,
-            )
-            coef, var, cov = _solve(design, weight, acc[lo + idx])
-            cc = coef[:, 2] + 1j * coef[:, 3]
-            dd = coef[:, 4] + 1j * coef[:, 5]
-            mag2 = np.abs(cc) ** 2
-            var_d = var * 0.5 * (cov[:, 4, 4] + cov[:, 5, 5])[:, None]
-            w = np.where(mag2 > 0, mag2 / np.maximum(var_d, 1e-300), 0.0)
-            dw = np.imag(dd * np.conj(cc)) / np.where(mag2 > 0, mag2, 1.0)  # Im(D / C) [rad/s]
-            total = np.sum(w, axis=1)
-            # the phase slope is the speed error of the angle used, on average over the window: the
-            # estimate is the weighted mean speed used plus that error, at the weighted mean time
-            sw = np.sum(weight, axis=1)
-            t_w = np.sum(weight * ts[idx], axis=1) / sw
-            f_used = np.sum(weight * f[idx], axis=1) / sw
-            safe = np.where(total > 0, total, 1.0)
-            f_new = f_used + np.where(total > 0, np.sum(w * dw, axis=1) / safe, 0.0) / (2.0 * np.pi)
-            se = np.where(total > 0, 1.0 / np.sqrt(safe) / (2.0 * np.pi), np.inf)
-            parts.append((t_w, f_new, se, f_new - np.interp(t_w, ts, f)))
-        est_t, est_f, est_se, shift = (np.concatenate([q[j] for q in parts]) for j in range(4))
-        f = np.interp(ts, est_t, est_f)
-        if i_pass == len(schedule) - 1:
-            break
-    converged = np.abs(shift) <= CONVERGED * est_f  # windows at the ends the passes did not settle
-    if not converged.any():
-        raise InputFormatError("the speed could not be tracked: the phase fit did not settle in any window")
-    est_t, est_f, est_se = est_t[converged], est_f[converged], est_se[converged]
-    theta = _angle(ts, f)
-    sample_speed = np.full(n, np.nan)
-    angle = np.full(n, np.nan)
-    sample_speed[span], angle[span] = f, theta
-    return SpeedTrack(
-        time=est_t, speed_hz=est_f, speed_stderr_hz=est_se, sample_speed_hz=sample_speed, angle=angle
-    )
-
-
 def _tilt(amps: NDArray, var: NDArray, f: NDArray, spacing: float) -> None:
     """Remove the gravity tilt per harmonic in place (as ``pipeline.harmonic_displacement``).
 
@@ -583,57 +271,55 @@ def order_track(
         raise ParameterError(f"step must be an integer >= 1, got {step!r}")
     if int(harmonics) != harmonics or harmonics < 1:
         raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
-    n, n_ch = acc.shape
-    t = np.arange(n) / sample_rate
     ok = np.isfinite(speed.angle)
     idx = np.flatnonzero(ok)
     theta, f_s = speed.angle[idx], speed.sample_speed_hz[idx]
-    ts = t[idx]
+    ts = idx / sample_rate
     dfdt = np.gradient(f_s, ts) if ts.size > 1 else np.zeros_like(ts)
-    wins = _windows(theta, revolutions, step)
-    if not wins:
-        raise InputFormatError(f"the record is too short to track: fewer than {revolutions} revolutions")
     hs = np.arange(1, harmonics + 1)
+    w, wdot = 2.0 * np.pi * f_s, 2.0 * np.pi * dfdt
+
+    def basis(lo: int, hi: int) -> NDArray:
+        cols = [np.ones(hi - lo)]
+        for h in hs:  # d^2/dt^2 of e^{j h theta}
+            g = (1j * h * wdot[lo:hi] - (h * w[lo:hi]) ** 2) * np.exp(1j * h * theta[lo:hi])
+            cols += [g.real, -g.imag]
+        return np.stack(cols, axis=1)
+
+    fits = fit_windows(
+        ts, theta, basis, 1 + 2 * harmonics, 3, acc[idx], revolutions=revolutions, step=step, window=window
+    )
+    keep = (fits.time >= speed.time[0]) & (fits.time <= speed.time[-1])
+    if not keep.any():  # only where the speed settled
+        raise InputFormatError(f"the record is too short to track: fewer than {revolutions} revolutions")
+    tc = fits.time[keep]
+    fc = np.interp(tc, ts, f_s)
+    coef, var, diag = fits.coef[keep], fits.var[keep], np.diagonal(fits.cov[keep], axis1=1, axis2=2)
+    last = 1 + 2 * harmonics
+    d = (
+        coef[:, 1:last:2] + 1j * coef[:, 2:last:2]
+    )  # (K, harmonics, n_ch), phase relative to the angle's origin
+    v = var[:, None, :] * (0.5 * (diag[:, 1:last:2] + diag[:, 2:last:2]))[:, :, None]
+    fh = hs[None, :] * fc[:, None]  # (K, harmonics) [Hz]
+    per = _chain_factor(fh, acc.shape[1], correction)
+    d = d * per
+    v = v * np.abs(per) ** 2
+    if tilt_spacing is not None and acc.shape[1] == 4:
+        _tilt(d, v, fh, tilt_spacing)
+    return tc, fc, d, np.sqrt(v)
+
+
+def _chain_factor(fh: NDArray, n_ch: int, correction: ChainCorrection | None) -> NDArray:
+    """What divides out the chain's response and each channel's delay at ``h f``: (K, harmonics, n_ch)."""
     response = None if correction is None else correction.response
     delays = None if correction is None else correction.delays
-    at = np.interp([c for _, _, c in wins], theta, ts)
-    keep = [win for win, t_c in zip(wins, at, strict=True) if speed.time[0] <= t_c <= speed.time[-1]]
-    if not keep:  # only where the speed settled
-        raise InputFormatError(f"the record is too short to track: fewer than {revolutions} revolutions")
-    wins = keep
-    parts = []
-    for k0 in range(0, len(wins), BATCH):
-        sel, weight, centre = _gather(wins[k0 : k0 + BATCH], window)
-        tc = np.interp(centre, theta, ts)
-        fc = np.interp(tc, ts, f_s)
-        th = theta[sel] - centre[:, None]
-        w = 2.0 * np.pi * f_s[sel]
-        wdot = 2.0 * np.pi * dfdt[sel]
-        cols = [np.ones_like(th), ts[sel] - tc[:, None]]
-        for h in hs:
-            g = (1j * h * wdot - (h * w) ** 2) * np.exp(1j * h * th)  # d^2/dt^2 of e^{j h theta}
-            cols += [g.real, -g.imag]
-        coef, var, cov = _solve(np.stack(cols, axis=2), weight, acc[idx[sel]])
-        diag = np.diagonal(cov, axis1=1, axis2=2)
-        d = coef[:, 2::2] + 1j * coef[:, 3::2]  # (K, harmonics, n_ch), phase relative to the centre angle
-        d = d * np.exp(-1j * hs[None, :] * centre[:, None])[:, :, None]  # relative to the angle's origin
-        v = var[:, None, :] * (0.5 * (diag[:, 2::2] + diag[:, 3::2]))[:, :, None]
-        fh = hs[None, :] * fc[:, None]  # (K, harmonics) [Hz]
-        factor = (
-            np.ones(fh.shape, dtype=complex) if response is None else response(fh.ravel()).reshape(fh.shape)
-        )
-        per = np.repeat(factor[:, :, None], n_ch, axis=2)
-        if delays is not None:
-            for c, delay in enumerate(delays):
-                if delay:
-                    per[:, :, c] *= np.exp(-2j * np.pi * fh * delay)  # calibrate.delay_correction
-        d = d * per
-        v = v * np.abs(per) ** 2
-        if tilt_spacing is not None and n_ch == 4:
-            _tilt(d, v, fh, tilt_spacing)
-        parts.append((tc, fc, d, np.sqrt(v)))
-    times, speeds, amps, errs = (np.concatenate([q[j] for q in parts]) for j in range(4))
-    return times, speeds, amps, errs
+    factor = np.ones(fh.shape, dtype=complex) if response is None else response(fh.ravel()).reshape(fh.shape)
+    per = np.repeat(factor[:, :, None], n_ch, axis=2)
+    if delays is not None:
+        for c, delay in enumerate(delays):
+            if delay:
+                per[:, :, c] *= np.exp(-2j * np.pi * fh * delay)  # calibrate.delay_correction
+    return per
 
 
 def track_record(
