@@ -38,10 +38,16 @@ CSV_COLUMNS = (
 @click.option("--format", "fmt", default=None, metavar="FMT", help="Export format, instead of detecting it.")
 @click.option(
     "--revolutions",
-    type=click.IntRange(min=2),
+    type=click.IntRange(min=1),
     default=8,
     show_default=True,
-    help="Revolutions per tracking window (Hann-weighted: bandwidth 1.5/N orders).",
+    help="Revolutions per tracking window (Hann: bandwidth 1.5/N orders); >= 2 without a tachometer.",
+)
+@click.option(
+    "--tachometer/--no-tachometer",
+    "tachometer",
+    default=None,
+    help="Speed and angle from the 'tachometer' channel (default: when the record has one).",
 )
 @click.option(
     "--case",
@@ -67,6 +73,7 @@ def track_command(
     channel_map: str | None,
     fmt: str | None,
     revolutions: int,
+    tachometer: bool | None,
     case: str | None,
     csv_path: str | None,
     as_json: bool,
@@ -76,9 +83,11 @@ def track_command(
     """Order tracking of a run-up or coast-down: speed, 1X orbit of each plane versus speed.
 
     INPUT is a bench record (``bench record --profile``) or a lab export that ``bench import`` reads. The
-    speed comes from the data (no tachometer): the ridge of a short-time spectrum refined by a local phase
-    fit. Per window of whole revolutions, the 1X and 2X of each channel are fitted by least squares in the
-    angle domain; each plane gets its forward/backward 1X, semi-axes, phase and whirl mode versus speed.
+    speed comes from a tachometer channel's pulse edges when the record has one (channel map:
+    sensor = "tachometer"; the phase is then absolute), else from the data: the ridge of a short-time
+    spectrum refined by a local phase fit. Per window of whole revolutions, the 1X and 2X of each channel
+    are fitted by least squares in the angle domain; each plane gets its forward/backward 1X, semi-axes,
+    phase and whirl mode versus speed.
     """
     from bench.inputs import open_input
     from bench.signal.track import track_record
@@ -87,7 +96,7 @@ def track_command(
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
-    track = track_record(record, revolutions=revolutions, source=str(input_path))
+    track = track_record(record, revolutions=revolutions, tachometer=tachometer, source=str(input_path))
     warnings = list(track.settings.get("warnings", []))
     emit_warnings(warnings)
     if plot_path is not None:
@@ -176,6 +185,7 @@ def _print(track: Any, record: Any, input_path: str) -> None:
         f"speed {track.speed_hz.min():.3f}-{track.speed_hz.max():.3f} Hz; windows of {st['revolutions']} "
         f"revolutions ({st['window']}), bandwidth {st['bandwidth_orders']:.3g} orders"
     )
+    echo(f"speed from  {st['speed']}; phase relative to the {st['phase_reference']}")
     rows = []
     for plane in track.planes:
         pk = track.peak(plane)

@@ -3,7 +3,7 @@
 A TOML file::
 
     [channels."Dev1/ai0"]        # column name as written in the file, or "#0", "#1", ... by position
-    sensor = "bottom-x"          # bottom-x | bottom-y | top-x | top-y (point A = bottom, B = top)
+    sensor = "bottom-x"          # bottom-x | bottom-y | top-x | top-y (point A = bottom, B = top), tachometer
     sensitivity = "100 mV/g"     # required for volt columns; omit for columns in g or m/s^2
     sign = -1                    # optional, for a sensor mounted the other way
     unit = "V"                   # optional: the column's unit when the file does not state it
@@ -29,10 +29,12 @@ from bench.inputs import parse_side_toml, read_side_text
 from bench.records import SENSOR_NAMES
 from bench.units import COLUMN_ACCELERATION_UNITS, COLUMN_UNITS, parse_quantity
 
-__all__ = ["MAP_UNITS", "ChannelMap", "ChannelSpec", "load_channel_map"]
+__all__ = ["MAP_UNITS", "TACHOMETER", "ChannelMap", "ChannelSpec", "load_channel_map"]
 
 #: units a map may give a column (``unit = ...``): :data:`bench.units.COLUMN_UNITS`
 MAP_UNITS: Final = COLUMN_UNITS
+#: the once-per-revolution pulse channel (``bench track``: speed and angle from its edges)
+TACHOMETER: Final = "tachometer"
 _CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range")
 _GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
 
@@ -200,9 +202,9 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
         if bad:
             raise InputFormatError(f"{where}: unknown key {bad[0]!r}; allowed: {', '.join(_CHANNEL_KEYS)}")
         sensor = table.get("sensor")
-        if sensor is not None and sensor not in SENSOR_NAMES:
+        if sensor is not None and sensor not in (*SENSOR_NAMES, TACHOMETER):
             raise InputFormatError(
-                f"{where}: sensor {sensor!r} unknown; expected one of {', '.join(SENSOR_NAMES)}"
+                f"{where}: sensor {sensor!r} unknown; expected one of {', '.join(SENSOR_NAMES)}, {TACHOMETER}"
             )
         if sensor is not None:
             if sensor in seen:

@@ -14,7 +14,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench.records import SENSOR_NAMES, ChannelInfo
-from bench.replay.channelmap import ChannelMap, ChannelSpec
+from bench.replay.channelmap import TACHOMETER, ChannelMap, ChannelSpec
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.text import canonical_unit
 from bench.units import COLUMN_ACCELERATION_UNITS
@@ -88,7 +88,7 @@ def _unit(export: Export, cmap: ChannelMap | None, spec: ChannelSpec | None, ch:
         if unit in ("V", *_ACCEL_UNITS) and unit != spec.unit:
             raise cmap.error(spec, f"unit = {spec.unit!r}, but {here} is labelled {ch.unit_label!r}")
         unit = spec.unit
-    if spec.sensor is None:
+    if spec.sensor is None or spec.sensor == TACHOMETER:  # a pulse train: any unit, no sensitivity
         return unit
     if not unit:
         if spec.sensitivity is None:
@@ -121,7 +121,7 @@ def _channel_info(
     if spec is not None:
         extra.update({"sensor": spec.sensor, "sign": spec.sign, "sensitivity_text": spec.sensitivity_text})
     axis: tuple[float, float, float] | None = None
-    if spec is not None and spec.sensor:
+    if spec is not None and spec.sensor in SENSOR_NAMES:
         # the sensing axis in tank axes; a sensor mounted the other way points along -x or -y
         s = float(spec.sign)
         axis = (s, 0.0, 0.0) if spec.sensor.endswith("-x") else (0.0, s, 0.0)

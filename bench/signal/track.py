@@ -62,9 +62,11 @@ from bench.signal.speed_track import (
     MIN_DURATION_S,
     RIDGE_WINDOW_S,
     SpeedTrack,
+    check_acceleration,
     speed_ridge,
     track_speed,
 )
+from bench.signal.tachometer import TACHOMETER, tachometer_speed
 from bench.units import G_N
 
 __all__ = [
@@ -322,6 +324,53 @@ def _chain_factor(fh: NDArray, n_ch: int, correction: ChainCorrection | None) ->
     return per
 
 
+def _speed(
+    record: Record,
+    acc: NDArray,
+    revolutions: int,
+    band: tuple[float, float],
+    tachometer: bool | None,
+    source: str,
+) -> SpeedTrack:
+    """The speed and angle: from the ``tachometer`` channel when there is one (and not refused)."""
+    has = TACHOMETER in record.channel_names
+    if tachometer and not has:
+        raise InputFormatError(
+            f'{source}: no tachometer channel (name one with sensor = "tachometer" in the channel map)'
+        )
+    try:
+        if has and tachometer is not False:
+            check_acceleration(acc, record.sample_rate, revolutions)
+            c = record.channel_names.index(TACHOMETER)
+            return tachometer_speed(
+                record.data[:, c], record.sample_rate, delay=record.channels[c].delay, source=source
+            )
+        if revolutions < 2:
+            raise ParameterError(f"revolutions must be >= 2 without a tachometer, got {revolutions!r}")
+        return track_speed(acc, record.sample_rate, revolutions=revolutions, band=band)
+    except InputFormatError as err:
+        message = str(err)
+        raise InputFormatError(message if message.startswith(source) else f"{source}: {message}") from err
+
+
+def _plane_tracks(amps: NDArray, planes: tuple[str, ...], absolute: bool) -> dict[str, PlaneTrack]:
+    """Each plane's 1X: phase from the keyphasor (``absolute``) or relative to the bottom-x 1X."""
+    reference = amps[:, 0, 0]
+    out: dict[str, PlaneTrack] = {}
+    for i, plane in enumerate(planes):
+        cx, cy = amps[:, 0, 2 * i], amps[:, 0, 2 * i + 1]
+        rf = (cx + 1j * cy) / 2.0
+        if absolute:
+            phase = np.degrees(np.angle(rf))
+        elif "bottom" in planes:
+            safe = np.where(reference != 0, reference, 1.0)
+            phase = np.where(reference != 0, np.degrees(np.angle(rf / safe)), np.nan)
+        else:
+            phase = np.full(cx.shape, np.nan)
+        out[plane] = PlaneTrack(plane=plane, cx=cx, cy=cy, phase_deg=phase)
+    return out
+
+
 def track_record(
     record: Record,
     *,
@@ -333,6 +382,7 @@ def track_record(
     correct_tilt: bool = True,
     window: Window = "hann",
     thresholds: WhirlThresholds | None = None,
+    tachometer: bool | None = None,
     source: str = "record",
 ) -> Track:
     """Order-track a record whose speed changes: speed, 1X/2X per channel, each plane's 1X orbit.
@@ -340,15 +390,17 @@ def track_record(
     Parameters
     ----------
     record : Record
-        Accelerations of the planes (``bottom-x``, ``bottom-y``, ``top-x``, ``top-y``).
+        Accelerations of the planes (``bottom-x``, ``bottom-y``, ``top-x``, ``top-y``), and optionally a
+        ``tachometer`` channel of once-per-revolution pulses.
     revolutions : int, optional
-        Revolutions per window [-]; the bandwidth is ``1/revolutions`` orders.
+        Revolutions per window [-]; the bandwidth is ``1.5/revolutions`` orders (Hann). At least 2
+        without a tachometer, 1 with one.
     step : int, optional
         Revolutions between tracked instants [-].
     harmonics : int, optional
         Orders tracked [-].
     band : (float, float), optional
-        Where the 1X line is looked for [Hz].
+        Where the 1X line is looked for [Hz] (no tachometer).
     correct_chain : bool, optional
         Divide out the record's analog chain and the channels' delays.
     correct_tilt : bool, optional
@@ -357,25 +409,29 @@ def track_record(
         Least-squares weights over each window (Hann: side lobes at -31 dB, bandwidth 1.5x).
     thresholds : WhirlThresholds, optional
         Where the whirl-mode words change.
+    tachometer : bool or None, optional
+        Speed and angle from the ``tachometer`` channel: None uses it when there is one, True requires
+        it, False ignores it.
     source : str, optional
         Name of the input for messages.
 
     Returns
     -------
     Track
-        Times in record time [s].
+        Times in record time [s]. With a tachometer ``phase_deg`` is absolute: the angle of the forward
+        1X at the keyphasor's edge.
 
     Raises
     ------
     InputFormatError
-        For a record with no plane, gaps, no clear 1X, or too short to track.
+        For a record with no plane, gaps, no clear 1X, too short to track, or a tachometer channel with
+        too few pulses.
     """
+    if int(revolutions) != revolutions or revolutions < 1:
+        raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
     selection: PlaneSelection = select_planes(record, source)
     acc = calibrated_acceleration(record, selection, source)
-    try:
-        speed = track_speed(acc, record.sample_rate, revolutions=revolutions, band=band)
-    except InputFormatError as err:
-        raise InputFormatError(f"{source}: {err}") from err
+    speed = _speed(record, acc, revolutions, band, tachometer, source)
     correction = chain_correction(record, selection, enabled=correct_chain)
     spacing = selection.spacing if (correct_tilt and len(selection.planes) == 2) else None
     times, speeds, amps, errs = order_track(
@@ -389,33 +445,23 @@ def track_record(
         tilt_spacing=spacing,
         window=window,
     )
-    t0 = record.start_time
-    se_speed = np.interp(times, speed.time, speed.speed_stderr_hz)
     tracked = SpeedTrack(
-        time=times + t0,
+        time=times + record.start_time,
         speed_hz=speeds,
-        speed_stderr_hz=se_speed,
+        speed_stderr_hz=np.interp(times, speed.time, speed.speed_stderr_hz),
         sample_speed_hz=speed.sample_speed_hz,
         angle=speed.angle,
+        source=speed.source,
     )
-    reference = amps[:, 0, 0]
-    planes: dict[str, PlaneTrack] = {}
-    for i, plane in enumerate(selection.planes):
-        cx, cy = amps[:, 0, 2 * i], amps[:, 0, 2 * i + 1]
-        rf = (cx + 1j * cy) / 2.0
-        if "bottom" in selection.planes:
-            safe = np.where(reference != 0, reference, 1.0)
-            phase = np.where(reference != 0, np.degrees(np.angle(rf / safe)), np.nan)
-        else:
-            phase = np.full(cx.shape, np.nan)
-        planes[plane] = PlaneTrack(plane=plane, cx=cx, cy=cy, phase_deg=phase)
+    planes = _plane_tracks(amps, tuple(selection.planes), absolute=speed.source == "tachometer")
     modes: list[str] = []
-    enbw = ENBW[window]
     if len(planes) == 2:
         modes = [
             whirl_mode(complex(b), complex(t), thresholds)
             for b, t in zip(planes["bottom"].forward, planes["top"].forward, strict=True)
         ]
+    enbw = ENBW[window]
+    by_tacho = speed.source == "tachometer"
     settings: dict[str, Any] = {
         "method": "angle-domain least squares per window of whole revolutions",
         "revolutions": int(revolutions),
@@ -424,8 +470,11 @@ def track_record(
         "window": window,
         "bandwidth_orders": enbw / revolutions,
         "bandwidth_hz_at_median_speed": enbw * float(np.median(speeds)) / revolutions,
-        "speed": "short-time spectrum ridge refined by a local phase fit (no tachometer)",
-        "ridge_window_s": RIDGE_WINDOW_S,
+        "speed": "tachometer pulse edges (cubic spline of the angle)"
+        if by_tacho
+        else "short-time spectrum ridge refined by a local phase fit (no tachometer)",
+        "phase_reference": "keyphasor (tachometer rising edge)" if by_tacho else "bottom-x 1X",
+        "ridge_window_s": None if by_tacho else RIDGE_WINDOW_S,
         "band_hz": list(band),
         "chain_corrected": correction.chain is not None,
         "tilt_corrected": spacing is not None,

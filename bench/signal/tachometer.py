@@ -1,0 +1,143 @@
+"""Speed and shaft angle from a tachometer (keyphasor) channel: once-per-revolution pulses.
+
+A channel named ``tachometer`` (``sensor = "tachometer"`` in the channel map, ``docs/channel-map.md``)
+carries TTL-like pulses, one per revolution. :func:`pulse_edges` finds the rising edges: the threshold
+is the mid-level between the low and high levels (the 1st and 99th percentiles), with a hysteresis of
+:data:`HYSTERESIS` of the swing either side (an edge counts once the signal has been below the lower and
+then above the upper threshold), and the instant of each edge is interpolated linearly between the two
+samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then puts the angle
+``2 pi k`` at edge ``k`` (the keyphasor's edge is the angle's origin: phases become absolute) and
+interpolates it between the edges with a cubic spline; the speed is its derivative. The edge times are
+first smoothed against the revolution count (``scipy.interpolate.make_smoothing_spline``, its
+smoothing chosen by generalized cross-validation), which takes out part of the jitter of edges that
+are steps between two samples.
+
+Uncertainty: the edge jitter ``sigma_t`` is estimated from the third differences of the edge times
+(``var(d^3 t) = 20 sigma_t^2`` for white jitter; a smooth speed change adds little), and each
+revolution's speed ``1 / T`` has the standard error ``f^2 sqrt(2) sigma_t``.
+
+References
+----------
+Bently, D. E. & Hatch, C. T. (2002), *Fundamentals of Rotating Machinery Diagnostics*, ch. 5 (the
+Keyphasor). ``docs/orbits.md`` ("Order tracking", "With a tachometer").
+"""
+
+from __future__ import annotations
+
+import numpy as np
+from numpy.typing import NDArray
+
+from bench.errors import InputFormatError
+from bench.signal.speed_track import SpeedTrack
+
+__all__ = ["HYSTERESIS", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_speed"]
+
+#: the channel name (channel map: ``sensor = "tachometer"``)
+TACHOMETER = "tachometer"
+#: hysteresis either side of the mid-level, as a fraction of the swing between the levels [-]
+HYSTERESIS = 0.2
+#: fewest pulses a tachometer channel must hold [-]
+MIN_PULSES = 4
+
+
+def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYSTERESIS) -> NDArray:
+    """Instants of the rising edges of a pulse train [s from the first sample], sub-sample.
+
+    Parameters
+    ----------
+    signal : numpy.ndarray, shape (n,)
+        The tachometer's samples [any unit].
+    sample_rate : float
+        [Hz].
+    hysteresis : float, optional
+        Half-width of the dead band about the mid-level, as a fraction of the swing [-].
+
+    Returns
+    -------
+    numpy.ndarray
+        Edge times, increasing; empty when the signal has no swing or no complete edge.
+    """
+    x = np.asarray(signal, dtype=float)
+    if x.size < 3 or not np.all(np.isfinite(x)):
+        return np.zeros(0)
+    low, high = np.percentile(x, [1.0, 99.0])
+    swing = high - low
+    if not swing > 1e-9 * max(abs(high), abs(low), 1e-300):
+        return np.zeros(0)
+    mid = 0.5 * (low + high)
+    upper, lower = mid + hysteresis * swing, mid - hysteresis * swing
+    state = np.where(x >= upper, 1, np.where(x <= lower, -1, 0))
+    set_at = np.flatnonzero(state)
+    if set_at.size < 2:
+        return np.zeros(0)
+    held = state[set_at]
+    rises = set_at[1:][(held[1:] == 1) & (held[:-1] == -1)]  # first sample above upper after a low
+    below = np.maximum.accumulate(np.where(x < mid, np.arange(x.size), -1))
+    j = below[rises]  # the last sample below the mid-level before it
+    j = j[(j >= 0) & (j + 1 < x.size)]
+    frac = (mid - x[j]) / (x[j + 1] - x[j])
+    return (j + frac) / sample_rate
+
+
+def tachometer_speed(
+    signal: NDArray, sample_rate: float, *, delay: float = 0.0, source: str = "tachometer"
+) -> SpeedTrack:
+    """Speed and absolute shaft angle at every sample from a once-per-revolution pulse train.
+
+    Parameters
+    ----------
+    signal : numpy.ndarray, shape (n,)
+        The tachometer's samples [any unit].
+    sample_rate : float
+        [Hz].
+    delay : float, optional
+        The channel's delay after the nominal scan instant [s] (multiplexer), taken off the edges.
+    source : str, optional
+        Name of the channel or input for messages.
+
+    Returns
+    -------
+    SpeedTrack
+        ``time``: the middle of each revolution [s from the first sample], ``speed_hz`` the spline's speed
+        there, ``speed_stderr_hz`` from the edge jitter; the angle is ``2 pi k`` at edge ``k``, NaN
+        outside the first and last edges.
+
+    Raises
+    ------
+    InputFormatError
+        If the channel holds fewer than :data:`MIN_PULSES` pulses.
+    """
+    from scipy.interpolate import CubicSpline, make_smoothing_spline
+
+    edges = pulse_edges(signal, sample_rate) - delay
+    if edges.size < MIN_PULSES:
+        raise InputFormatError(
+            f"{source}: the tachometer channel has {edges.size} pulse{'s' if edges.size != 1 else ''}; "
+            f"bench track needs at least {MIN_PULSES} once-per-revolution pulses (or drop the channel "
+            "to track without it)"
+        )
+    if np.any(np.diff(edges) <= 0):
+        raise InputFormatError(f"{source}: the tachometer's pulses are not in order")
+    k = np.arange(edges.size, dtype=float)
+    d3 = np.diff(edges, 3)
+    jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0
+    if edges.size >= 5:  # edge times against the revolution count, smoothed (GCV) against jitter
+        edges = make_smoothing_spline(k, edges)(k)
+    spline = CubicSpline(edges, 2.0 * np.pi * k)
+    n = np.asarray(signal).shape[0]
+    t = np.arange(n) / sample_rate
+    inside = (t >= edges[0]) & (t <= edges[-1])
+    angle = np.full(n, np.nan)
+    speed = np.full(n, np.nan)
+    angle[inside] = spline(t[inside])
+    speed[inside] = spline(t[inside], 1) / (2.0 * np.pi)
+    mids = 0.5 * (edges[1:] + edges[:-1])
+    per_rev = 1.0 / np.diff(edges)
+    return SpeedTrack(
+        time=mids,
+        speed_hz=spline(mids, 1) / (2.0 * np.pi),
+        speed_stderr_hz=per_rev**2 * np.sqrt(2.0) * jitter,
+        sample_speed_hz=speed,
+        angle=angle,
+        source="tachometer",
+    )

@@ -1,0 +1,133 @@
+"""``bench track`` with a tachometer (keyphasor) channel: edges, speed, absolute phase, bad pulses."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from bench.errors import InputFormatError
+from bench.records import ChannelInfo, Record
+from bench.signal.tachometer import pulse_edges, tachometer_speed
+from bench.signal.track import track_record
+from tests.signal.test_track import FS, chirp_record
+
+
+def keyphasor(
+    theta: np.ndarray, sample_rate: float = FS, rise: float = 3.0, swing: float = 5.0
+) -> np.ndarray:
+    """A TTL-like pulse per revolution, high for its first 0.1 revolution, its rising edge crossing the
+    mid-level exactly at ``theta = 2 pi k``; the edges ramp over ``rise`` samples (a filtered step)."""
+    ph = (np.mod(theta + np.pi, 2 * np.pi) - np.pi) / (2 * np.pi)  # -1/2 .. 1/2 revolution, 0 at the edge
+    f = np.maximum(np.gradient(theta, 1.0 / sample_rate) / (2 * np.pi), 1e-6)
+    r = f * rise / sample_rate  # the ramp in revolutions
+    up = np.clip(0.5 + ph / r, 0.0, 1.0)
+    down = np.clip(0.5 + (0.1 - ph) / r, 0.0, 1.0)
+    return swing * np.minimum(up, down)
+
+
+def with_tachometer(record: Record, pulses: np.ndarray) -> Record:
+    """``record`` with a ``tachometer`` channel of ``pulses`` [V] appended."""
+    return Record(
+        data=np.column_stack([record.data, pulses]),
+        channels=(*record.channels, ChannelInfo(name="tachometer", unit="V")),
+        sample_rate=record.sample_rate,
+        source=record.source,
+        chain=record.chain,
+        geometry=record.geometry,
+        unbalance=record.unbalance,
+        start_time=record.start_time,
+    )
+
+
+def chirp_theta(t: np.ndarray) -> np.ndarray:
+    """The shaft angle of ``chirp_record()`` (5 Hz + 0.5 Hz/s) [rad]."""
+    return 2 * np.pi * (5.0 * t + 0.25 * t**2)
+
+
+def test_edges_are_found_between_samples() -> None:
+    t = np.arange(20_000) / FS
+    theta = 2 * np.pi * (3.3 * t + 0.1 * t**2)
+    rng = np.random.default_rng(4)
+    pulses = keyphasor(theta) + 0.05 * rng.standard_normal(t.size)  # 1 % noise: hysteresis holds
+    edges = pulse_edges(pulses, FS)
+    k = np.arange(1, edges.size + 1)  # the edge at t = 0 has no low before it
+    truth = (-3.3 + np.sqrt(3.3**2 + 0.4 * k)) / 0.2  # theta(t) = 2 pi k
+    assert edges.size == int(theta[-1] / (2 * np.pi))
+    # the noise moves a 3-sample ramp by 0.03 sample rms: within 0.15 sample, and exact without noise
+    np.testing.assert_allclose(edges, truth, atol=0.15 / FS)
+    np.testing.assert_allclose(pulse_edges(keyphasor(theta), FS), truth, atol=1e-6 / FS)
+
+
+def test_chirp_with_a_tachometer_gives_speed_amplitude_and_absolute_phase() -> None:
+    record, laws = chirp_record()
+    track = track_record(with_tachometer(record, keyphasor(chirp_theta(record.time))))
+    assert track.settings["phase_reference"].startswith("keyphasor")
+    t = track.time
+    inner = (t > 2.0) & (t < 18.0)
+    np.testing.assert_allclose(track.speed_hz[inner], 5.0 + 0.5 * t[inner], rtol=1e-6)
+    for plane, (rf0, rb0, slope) in laws.items():
+        p = track.planes[plane]
+        major = (abs(rf0) + abs(rb0)) * (1 + slope * t)
+        np.testing.assert_allclose(p.semi_major[inner], major[inner], rtol=2e-4)
+        # absolute: the forward 1X's angle at the keyphasor edge is the law's
+        np.testing.assert_allclose(p.phase_deg[inner], np.degrees(np.angle(rf0)), atol=0.1)
+    assert track.speed.speed_stderr_hz.max() < 1e-3
+
+
+def test_hard_step_pulses_still_track_within_half_a_percent() -> None:
+    """Edges that are steps between two samples: half a sample of quantization, smoothed."""
+    record, laws = chirp_record()
+    steps = 5.0 * (np.mod(chirp_theta(record.time), 2 * np.pi) < 0.2 * np.pi)
+    track = track_record(with_tachometer(record, steps))
+    inner = (track.time > 2.0) & (track.time < 18.0)
+    for plane, (rf0, rb0, slope) in laws.items():
+        major = (abs(rf0) + abs(rb0)) * (1 + slope * track.time)
+        np.testing.assert_allclose(track.planes[plane].semi_major[inner], major[inner], rtol=5e-3)
+    err = track.speed_hz[inner] / (5.0 + 0.5 * track.time[inner]) - 1.0
+    assert np.max(np.abs(err)) < 5e-3
+    assert np.median(track.speed.speed_stderr_hz) > 1e-4  # the jitter is seen
+
+
+def test_short_windows_with_a_tachometer() -> None:
+    """One revolution per window is allowed with a keyphasor (refused without)."""
+    record, laws = chirp_record()
+    track = track_record(with_tachometer(record, keyphasor(chirp_theta(record.time))), revolutions=1)
+    inner = (track.time > 2.0) & (track.time < 18.0)
+    rf0, rb0, slope = laws["top"]
+    major = (abs(rf0) + abs(rb0)) * (1 + slope * track.time)
+    np.testing.assert_allclose(track.planes["top"].semi_major[inner], major[inner], rtol=2e-3)
+    with pytest.raises(Exception, match="revolutions must be >= 2 without a tachometer"):
+        track_record(record, revolutions=1)
+
+
+@pytest.mark.parametrize(
+    ("pulses", "count"),
+    [(np.zeros(8000), "0 pulses"), (np.where(np.arange(8000) % 3000 < 100, 5.0, 0.0), "2 pulses")],
+)
+def test_a_tachometer_without_pulses_is_refused(pulses: np.ndarray, count: str) -> None:
+    record, _ = chirp_record(duration=8.0)
+    with pytest.raises(InputFormatError, match=count):
+        track_record(with_tachometer(record, pulses))
+    with pytest.raises(InputFormatError, match="at least 4"):
+        tachometer_speed(pulses, FS)
+    assert track_record(with_tachometer(record, pulses), tachometer=False).time.size > 0
+
+
+def test_the_cli_refuses_a_silent_tachometer(bench, tmp_path: Path) -> None:
+    from bench.records import write_record
+
+    record, _ = chirp_record(duration=8.0)
+    path = tmp_path / "silent.h5"
+    write_record(with_tachometer(record, np.full(record.n_samples, 0.2)), path)
+    bench.assert_error(bench("track", str(path)), "tachometer channel has 0 pulses")
+
+
+def test_the_channel_map_names_a_tachometer(tmp_path: Path) -> None:
+    from bench.replay.channelmap import load_channel_map
+
+    path = tmp_path / "map.toml"
+    path.write_text('[channels."Dev1/ai4"]\nsensor = "tachometer"\nunit = "V"\n', encoding="utf-8")
+    (spec,) = load_channel_map(path).channels
+    assert spec.sensor == "tachometer"
