@@ -57,6 +57,12 @@ CSV_COLUMNS = (
     help="Overlay this case's steady-state response on the Bode plot (unbalance from the record).",
 )
 @click.option(
+    "--snapshots",
+    default=None,
+    metavar="SPEEDS",
+    help="Orbit snapshots at these speeds on the --plot figure, comma-separated (5Hz,13Hz).",
+)
+@click.option(
     "--csv",
     "csv_path",
     type=click.Path(dir_okay=False),
@@ -75,6 +81,7 @@ def track_command(
     revolutions: int,
     tachometer: bool | None,
     case: str | None,
+    snapshots: str | None,
     csv_path: str | None,
     as_json: bool,
     plot_path: str | None,
@@ -93,6 +100,7 @@ def track_command(
     from bench.signal.track import track_record
 
     check_plot_path(plot_path, overwrite=overwrite)
+    speeds = _snapshot_speeds(snapshots, plot_path)
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
@@ -100,7 +108,7 @@ def track_command(
     warnings = list(track.settings.get("warnings", []))
     emit_warnings(warnings)
     if plot_path is not None:
-        _plot(track, record, case, input_path, plot_path, overwrite=overwrite)
+        _plot(track, record, case, input_path, plot_path, speeds, overwrite=overwrite)
     if csv_path is not None:
         _write_csv(track, csv_path, overwrite=overwrite)
     if as_json:
@@ -120,18 +128,40 @@ def track_command(
             echo(f"wrote {path} ({label})")
 
 
+def _snapshot_speeds(text: str | None, plot_path: str | None) -> list[float]:
+    """The ``--snapshots`` speeds [Hz] (refused without ``--plot``)."""
+    from bench.errors import ParameterError
+    from bench.units import parse_quantity
+
+    if text is None:
+        return []
+    if plot_path is None:
+        raise ParameterError("--snapshots draws on the --plot figure: give --plot FILE too")
+    speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    if not speeds or any(not f > 0 for f in speeds):
+        raise ParameterError(f"--snapshots: expected speeds > 0 such as 5Hz,13Hz, got {text!r}")
+    return speeds
+
+
 def _plot(
-    track: Any, record: Any, case: str | None, input_path: str, plot_path: str, *, overwrite: bool
+    track: Any,
+    record: Any,
+    case: str | None,
+    input_path: str,
+    plot_path: str,
+    speeds: list[float],
+    *,
+    overwrite: bool,
 ) -> None:
     import numpy as np
 
+    from bench.errors import ParameterError
     from bench.plots.track import plot_track
     from bench.signal.pipeline import calibrated_acceleration, select_planes
 
     model = None
     if case is not None:
         from bench.cases import load_case, with_unbalance
-        from bench.errors import ParameterError
         from bench.model.response import unbalance_response
 
         if record.unbalance is None:
@@ -143,7 +173,17 @@ def _plot(
         model = {"bottom": (f, scale * r.amplitude("A")), "top": (f, scale * r.amplitude("B"))}
     selection = select_planes(record, str(input_path))
     acc = calibrated_acceleration(record, selection, str(input_path))
-    fig = plot_track(track, acc=acc, sample_rate=record.sample_rate, model=model, title=Path(input_path).name)
+    try:
+        fig = plot_track(
+            track,
+            acc=acc,
+            sample_rate=record.sample_rate,
+            model=model,
+            snapshots=speeds,
+            title=Path(input_path).name,
+        )
+    except ValueError as err:  # a snapshot speed outside the tracked range
+        raise ParameterError(f"--snapshots: {err}") from err
     save_figure(fig, plot_path, overwrite=overwrite)
 
 

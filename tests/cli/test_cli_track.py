@@ -69,3 +69,39 @@ def test_nan_record(bench, tmp_path: Path) -> None:
         Record(data=data, channels=record.channels, sample_rate=record.sample_rate, source="import"), path
     )
     bench.assert_error(bench("track", str(path)), "bottom-x", "non-finite")
+
+
+def test_snapshots_and_full_spectrum_cascade(bench, chirp_file: Path, tmp_path: Path) -> None:
+    out_png = tmp_path / "s.png"
+    result = bench("track", str(chirp_file), "--plot", str(out_png), "--snapshots", "6Hz,7.5Hz")
+    assert result.exit_code == 0, result.stderr
+    assert out_png.stat().st_size > 10_000
+    bench.assert_error(
+        bench("track", str(chirp_file), "--plot", str(tmp_path / "x.png"), "--snapshots", "30Hz"),
+        "30 Hz is outside the tracked",
+    )
+    bench.assert_error(bench("track", str(chirp_file), "--snapshots", "6Hz"), "--plot")
+    bench.assert_error(
+        bench("track", str(chirp_file), "--plot", str(tmp_path / "y.png"), "--snapshots", "fast"), "fast"
+    )
+
+
+def test_full_spectrum_cascade_puts_forward_whirl_at_plus_1x() -> None:
+    """A forward circular whirl: the full spectrum's +1X line is far above its -1X line."""
+    from bench.plots.track import plot_full_cascade, plot_snapshots, snapshot_instants
+    from bench.signal.track import track_record
+
+    record, _ = chirp_record(duration=8.0)
+    track = track_record(record)
+    fig = plot_full_cascade(record.data, record.sample_rate, track, "bottom")
+    mesh = fig.axes[0].collections[0]
+    edges = mesh.get_coordinates()  # (rows + 1, columns + 1, 2) cell corners
+    level = np.asarray(mesh.get_array()).reshape(edges.shape[0] - 1, edges.shape[1] - 1)
+    freqs = 0.5 * (edges[0, 1:, 0] + edges[0, :-1, 0])
+    row = level[level.shape[0] // 2]
+    f1 = float(track.speed_hz[len(track.speed_hz) // 2])
+    plus = row[np.abs(freqs - f1) < 1.0].max()
+    minus = row[np.abs(freqs + f1) < 1.0].max()
+    assert plus - minus > 10.0  # the laws' backward part is 0.2 of the forward (-14 dB)
+    assert snapshot_instants(track, [6.0])[0] == int(np.argmin(np.abs(track.speed_hz - 6.0)))
+    assert len(plot_snapshots(track, [6.0, 7.0]).axes) == 2

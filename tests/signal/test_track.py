@@ -149,18 +149,45 @@ def test_noise_only_is_refused() -> None:
 
 @pytest.fixture(scope="module")
 def slow_ramp() -> tuple[Record, object]:
-    """The tuned case at 500 g through the virtual bench: 0 -> 3 Hz in 3 s, then 0.1 Hz/s to 8 Hz."""
+    """The tuned case at 500 g through the virtual bench: 0 -> 3 Hz in 3 s, then 0.1 Hz/s to 20 Hz (173 s,
+    about 20 s to simulate)."""
     from bench.cases import load_case, with_unbalance
     from bench.daq.config import DaqConfig
     from bench.model.profile import parse_profile
     from bench.runup import simulate_runup
 
     params = with_unbalance(load_case("tuned"), 0.5)
-    profile = parse_profile("ramp:0Hz:3Hz:3s,ramp:3Hz:8Hz:50s")
+    profile = parse_profile("ramp:0Hz:3Hz:3s,ramp:3Hz:20Hz:170s")
     return simulate_runup(params, profile, config=DaqConfig(oversample=10), seed=3), params
 
 
+def true_semi_major(record: Record, times: np.ndarray, revolutions: int = 8) -> dict[str, np.ndarray]:
+    """The 1X semi-major of the model's plane displacements (the record's truth) at ``times`` [m]: a
+    least-squares fit on the displacements themselves with the true angle, windows as ``bench track``'s."""
+    from bench.signal.revfit import fit_windows
+
+    truth = record.truth
+    assert truth is not None
+    angle = truth.series["angle_rad"]
+
+    def basis(lo: int, hi: int) -> np.ndarray:
+        c, s = np.cos(angle[lo:hi]), np.sin(angle[lo:hi])
+        return np.stack([np.ones_like(c), c, -s, c * c - s * s, -2 * s * c], axis=1)
+
+    d = truth.plane_displacement
+    y = np.column_stack([d[:, 0, 0], d[:, 0, 1], d[:, 1, 0], d[:, 1, 1]])
+    fits = fit_windows(record.time, angle, basis, 5, 3, y, revolutions=revolutions)
+    out = {}
+    for i, plane in enumerate(("bottom", "top")):
+        cx = fits.coef[:, 1, 2 * i] + 1j * fits.coef[:, 2, 2 * i]
+        cy = fits.coef[:, 1, 2 * i + 1] + 1j * fits.coef[:, 2, 2 * i + 1]
+        major = np.abs(cx + 1j * cy) / 2 + np.abs(cx - 1j * cy) / 2
+        out[plane] = np.interp(times, fits.time, major)
+    return out
+
+
 def test_slow_ramp_matches_the_steady_state_response(slow_ramp: tuple[Record, object]) -> None:
+    """3-20 Hz at 0.1 Hz/s: the tracked 1X against the model's steady state and against the truth's 1X."""
     from bench.model.response import unbalance_response
 
     record, params = slow_ramp
@@ -170,14 +197,22 @@ def test_slow_ramp_matches_the_steady_state_response(slow_ramp: tuple[Record, ob
     true_speed = np.interp(track.time, record.time, truth.series["speed_hz"])
     after = track.time > 1.0
     np.testing.assert_allclose(track.speed_hz[after], true_speed[after], rtol=2e-3)  # speed within 0.2 %
-    inside = (track.speed_hz > 3.3) & (track.speed_hz < 7.8)  # away from the kink at 3 Hz and the end
-    assert inside.sum() > 30
-    response = unbalance_response(params, track.speed_hz[inside])  # type: ignore[arg-type]
+    f = track.speed_hz
+    assert f.max() > 19.8
+    response = unbalance_response(params, f)  # type: ignore[arg-type]
     scale = params.m_D * params.e_D  # type: ignore[attr-defined]
+    actual = true_semi_major(record, track.time)
+    quasi_static = (f > 3.3) & (f < 14.5)  # away from the kink at 3 Hz; below the steep rise to 20 Hz
+    whole = (f > 3.3) & (f < 19.8)
     for plane, point in (("bottom", "A"), ("top", "B")):
+        tracked = track.planes[plane].semi_major
         model = scale * response.amplitude(point)
-        np.testing.assert_allclose(track.planes[plane].semi_major[inside], model, rtol=0.02)
-    assert {track.whirl_mode[i] for i in np.flatnonzero(inside)} == {"inverse-cone"}
+        np.testing.assert_allclose(tracked[quasi_static], model[quasi_static], rtol=0.02)
+        np.testing.assert_allclose(tracked[whole], actual[plane][whole], rtol=0.02)
+        # above 14.5 Hz the motion itself lags the steady state (the steep rise to the next mode)
+        late = (f > 19.5) & (f < 19.8)
+        assert np.max(np.abs(actual[plane][late] / model[late] - 1)) > 0.02
+    assert {track.whirl_mode[i] for i in np.flatnonzero((f > 3.3) & (f < 8.0))} == {"inverse-cone"}
 
 
 def test_a_constant_speed_record_agrees_with_bench_orbits() -> None:
