@@ -1,29 +1,26 @@
-"""Order tracking of records whose speed changes: speed without a tachometer, then 1X/2X versus speed.
+"""Order tracking of records whose speed changes: the speed, then 1X/2X versus speed.
 
-What ``bench track`` calls (:func:`track_record`). Three stages, each a function:
+What ``bench track`` calls (:func:`track_record`). Stages, each a function:
 
-1. :func:`speed_ridge`: the coarse speed, the ridge of a short-time spectrum (Hann frames of
-   :data:`RIDGE_WINDOW_S`, all plane channels' power summed, x8 zero padding, a parabola on the log
-   power, the lowest of 1/3, 1/2 or 1 of the strongest line taken as 1X as in
-   :mod:`bench.signal.speed`), frames without a clear line left out.
-2. :func:`track_speed`: the speed refined by a local phase fit. With the angle integrated from the
-   current speed, each window of ``revolutions`` whole revolutions is fitted by least squares with a 1X
-   whose complex amplitude changes linearly in time, ``Re((C + D tau) e^{j theta})``: the phase slope
-   ``Im(D / C)`` is the speed error [rad/s], combined over channels by inverse variance.
-   Passes on windows of 2, 4, then N revolutions (three times).
-   Its standard error comes from the same fit.
-3. :func:`order_track`: per window of ``revolutions`` revolutions, stepped by ``step`` revolutions, a
+1. The speed and the shaft angle: from a ``tachometer`` channel's pulse edges when the record has one
+   (:func:`bench.signal.tachometer.tachometer_speed`: the angle's origin is the keyphasor, phases are
+   absolute), else from the data (:mod:`bench.signal.speed_track`: :func:`speed_ridge`, the ridge of a
+   short-time spectrum, refined by a local phase fit in :func:`track_speed`).
+2. :func:`order_track`: per window of ``revolutions`` revolutions, stepped by ``step`` revolutions, a
    least-squares fit on each channel's calibrated acceleration of a constant, a trend and the
    displacement harmonics ``Re(D_h (j h theta'' - h^2 theta'^2) e^{j h theta})`` (the second derivative
    of a displacement ``Re(D_h e^{j h theta})`` at the varying speed: this divides the acceleration
    harmonic by ``-(h omega(t))^2`` sample by sample, as :func:`~bench.signal.pipeline.harmonic_displacement`
-   does at constant speed, and keeps the tangential ``theta''`` term). The analog chain
-   (:func:`~bench.signal.calibrate.response_correction`) and each channel's delay are divided out at
-   ``h f`` of the window, the gravity tilt removed per harmonic. This is angle-domain order tracking:
-   the regressors are functions of the shaft angle at each sample (the exact samples, no interpolation
-   onto an angle grid), over a whole number of revolutions, so the orders and the mean are orthogonal.
+   does at constant speed, and keeps the tangential ``theta''`` term), the 1X with a linear trend of its
+   envelope. All windows at once from per-revolution sums (:func:`bench.signal.revfit.fit_windows`).
+   The analog chain (:func:`~bench.signal.calibrate.response_correction`) and each channel's delay are
+   divided out at ``h f`` of the window, the gravity tilt removed per harmonic. This is angle-domain
+   order tracking: the regressors are functions of the shaft angle at each sample (the exact samples, no
+   interpolation onto an angle grid), over a whole number of revolutions, so the orders and the mean are
+   orthogonal.
+3. Per plane (:class:`PlaneTrack`): forward/backward 1X, semi-axes, phase, whirl mode.
 
-Bandwidth: the windows are Hann-weighted by default: an order's envelope passes with an equivalent
+Bandwidth: the windows are Hann-weighted in the shaft angle by default: an order's envelope passes with an equivalent
 noise bandwidth of ``1.5/N`` orders, ``1.5 f/N`` [Hz] (0.19 order at N = 8: 2.4 Hz at 13 Hz, 0.56 Hz at
 3 Hz), side lobes at -31 dB. The rectangular window has ``1/N`` orders and side lobes at -13 dB.
 Constant in orders, as order analysis asks; :func:`vold_kalman` (second generation, bandwidth in Hz) is
@@ -231,7 +228,7 @@ def order_track(
     speed: SpeedTrack,
     *,
     revolutions: int = DEFAULT_REVOLUTIONS,
-    step: int = 1,
+    step: float = 1,
     harmonics: int = DEFAULT_HARMONICS,
     correction: ChainCorrection | None = None,
     tilt_spacing: float | None = None,
@@ -249,8 +246,8 @@ def order_track(
         The speed and angle, from :func:`track_speed`.
     revolutions : int, optional
         Revolutions per window [-] (equivalent noise bandwidth ``1/revolutions`` orders).
-    step : int, optional
-        Revolutions between windows [-].
+    step : int or float, optional
+        Revolutions between windows [-]: an integer, or ``1/m`` (windows every ``1/m`` revolution).
     harmonics : int, optional
         Orders ``h = 1 ... harmonics`` fitted [-].
     correction : ChainCorrection, optional
@@ -269,8 +266,9 @@ def order_track(
     """
     if window not in ENBW:
         raise ParameterError(f"window must be one of {', '.join(ENBW)}, got {window!r}")
-    if int(step) != step or step < 1:
-        raise ParameterError(f"step must be an integer >= 1, got {step!r}")
+    sub = round(1.0 / step) if 0 < step < 1 else 1
+    if not (step >= 1 and int(step) == step) and not (0 < step < 1 and abs(sub * step - 1.0) < 1e-9):
+        raise ParameterError(f"step must be an integer >= 1 or 1/m revolution, got {step!r}")
     if int(harmonics) != harmonics or harmonics < 1:
         raise ParameterError(f"harmonics must be an integer >= 1, got {harmonics!r}")
     ok = np.isfinite(speed.angle)
@@ -288,8 +286,17 @@ def order_track(
             cols += [g.real, -g.imag]
         return np.stack(cols, axis=1)
 
+    # a step of 1/m revolution: windows laid on m times the angle (the regressors keep the true angle)
     fits = fit_windows(
-        ts, theta, basis, 1 + 2 * harmonics, 3, acc[idx], revolutions=revolutions, step=step, window=window
+        ts,
+        sub * theta,
+        basis,
+        1 + 2 * harmonics,
+        3,
+        acc[idx],
+        revolutions=revolutions * sub,
+        step=1 if sub > 1 else int(step),
+        window=window,
     )
     keep = (fits.time >= speed.time[0]) & (fits.time <= speed.time[-1])
     if not keep.any():  # only where the speed settled
@@ -375,7 +382,7 @@ def track_record(
     record: Record,
     *,
     revolutions: int = DEFAULT_REVOLUTIONS,
-    step: int = 1,
+    step: float = 1,
     harmonics: int = DEFAULT_HARMONICS,
     band: tuple[float, float] = DEFAULT_BAND,
     correct_chain: bool = True,
@@ -395,8 +402,8 @@ def track_record(
     revolutions : int, optional
         Revolutions per window [-]; the bandwidth is ``1.5/revolutions`` orders (Hann). At least 2
         without a tachometer, 1 with one.
-    step : int, optional
-        Revolutions between tracked instants [-].
+    step : int or float, optional
+        Revolutions between tracked instants [-]: an integer, or ``1/m`` revolution.
     harmonics : int, optional
         Orders tracked [-].
     band : (float, float), optional
@@ -465,7 +472,7 @@ def track_record(
     settings: dict[str, Any] = {
         "method": "angle-domain least squares per window of whole revolutions",
         "revolutions": int(revolutions),
-        "step_revolutions": int(step),
+        "step_revolutions": float(step),
         "harmonics": int(harmonics),
         "window": window,
         "bandwidth_orders": enbw / revolutions,

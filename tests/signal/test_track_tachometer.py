@@ -131,3 +131,17 @@ def test_the_channel_map_names_a_tachometer(tmp_path: Path) -> None:
     path.write_text('[channels."Dev1/ai4"]\nsensor = "tachometer"\nunit = "V"\n', encoding="utf-8")
     (spec,) = load_channel_map(path).channels
     assert spec.sensor == "tachometer"
+
+
+def test_windows_stepped_by_a_fraction_of_a_revolution() -> None:
+    """step = 1/4: four instants per revolution, as accurate as one per revolution."""
+    record, laws = chirp_record()
+    tacho = with_tachometer(record, keyphasor(chirp_theta(record.time)))
+    whole, quarter = track_record(tacho, revolutions=2), track_record(tacho, revolutions=2, step=0.25)
+    assert 3.8 < quarter.time.size / whole.time.size < 4.2
+    inner = (quarter.time > 2.0) & (quarter.time < 18.0)
+    rf0, rb0, slope = laws["bottom"]
+    major = (abs(rf0) + abs(rb0)) * (1 + slope * quarter.time)
+    np.testing.assert_allclose(quarter.planes["bottom"].semi_major[inner], major[inner], rtol=2e-4)
+    with pytest.raises(Exception, match="step must be"):
+        track_record(tacho, step=0.3)
