@@ -20,11 +20,11 @@ What ``bench track`` calls (:func:`track_record`). Stages, each a function:
    orthogonal.
 3. Per plane (:class:`PlaneTrack`): forward/backward 1X, semi-axes, phase, whirl mode.
 
-Bandwidth: the windows are Hann-weighted in the shaft angle by default: an order's envelope passes with an equivalent
-noise bandwidth of ``1.5/N`` orders, ``1.5 f/N`` [Hz] (0.19 order at N = 8: 2.4 Hz at 13 Hz, 0.56 Hz at
-3 Hz), side lobes at -31 dB. The rectangular window has ``1/N`` orders and side lobes at -13 dB.
-Constant in orders, as order analysis asks; :func:`vold_kalman` (second generation, bandwidth in Hz) is
-the alternative it is compared with (``docs/orbits.md``).
+Bandwidth: the windows are Hann-weighted in the shaft angle by default: an order's envelope passes
+with an equivalent noise bandwidth of ``1.5/N`` orders, ``1.5 f/N`` [Hz] (0.19 order at N = 8: 2.4 Hz
+at 13 Hz, 0.56 Hz at 3 Hz), side lobes at -31 dB. The rectangular window has ``1/N`` orders and side
+lobes at -13 dB. Constant in orders, as order analysis asks; :func:`vold_kalman` (second generation,
+bandwidth in Hz) is the alternative it is compared with (``docs/orbits.md``).
 
 References
 ----------
