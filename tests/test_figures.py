@@ -93,13 +93,19 @@ def figures(runs) -> dict[str, Figure]:
 
 
 def _track_figure() -> Figure:
-    """``bench track --plot`` of a synthetic chirp (Bode, polar, cascade)."""
+    """``bench track --plot`` of a synthetic chirp (Bode, polar, cascades, orbit snapshots)."""
     from bench.plots.track import plot_track
     from bench.signal.track import track_record
     from tests.signal.test_track import chirp_record
 
     record, _ = chirp_record(duration=8.0)
-    return plot_track(track_record(record), acc=record.data, sample_rate=record.sample_rate, title="chirp.h5")
+    return plot_track(
+        track_record(record),
+        acc=record.data,
+        sample_rate=record.sample_rate,
+        snapshots=(6.0, 7.5),
+        title="chirp.h5",
+    )
 
 
 def test_every_reproduction_figure_is_rendered(figures) -> None:

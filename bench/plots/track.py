@@ -337,7 +337,7 @@ def plot_snapshots(track: Track, speeds: Sequence[float], *, axes: Sequence[Axes
         axis.set_title(f"{track.speed_hz[i]:.2f} Hz (t = {track.time[i]:.1f} s)", fontsize="medium")
         axis.set_xlabel("x [mm]")
     row[0].set_ylabel("y [mm]")
-    row[0].legend(loc="upper left", fontsize="x-small")
+    row[-1].legend(loc="upper left", bbox_to_anchor=(1.04, 1.0), borderaxespad=0.0, fontsize="small")
     return fig
 
 
