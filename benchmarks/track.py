@@ -6,7 +6,8 @@ Target (issue 14): :func:`bench.signal.track.track_record` (speed ridge, phase r
 of 1X and 2X of four channels, per-plane orbits) on one hour of four channels at 1 kHz within 4x
 :func:`bench.signal.pipeline.record_orbits` on the same record. The record is the one of
 ``benchmarks/orbits.py`` (a 13.02 Hz whirl with 2X, noise and the tilt's gravity term: 46,872
-revolutions). Both are timed best of 2; the speed error against the known 13.02 Hz is printed too.
+revolutions). Both are timed best of 2; the speed error against the known 13.02 Hz is printed too, and
+the time with a keyphasor channel added (speed and angle from its pulses instead of the phase fit).
 """
 
 from __future__ import annotations
@@ -22,6 +23,7 @@ import numpy as np
 sys.path.insert(0, str(Path(__file__).parent))
 import orbits as orbits_benchmark
 
+from bench.records import ChannelInfo, Record
 from bench.signal.pipeline import record_orbits
 from bench.signal.track import track_record
 
@@ -57,6 +59,24 @@ def main() -> None:
         f"(one per revolution), speed within {100 * err.max():.4f} % (median {100 * np.median(err):.5f} %)"
     )
     print(f"  track / orbits = {t_track / t_orbits:.2f}x   [target <= 4x]")
+    tacho = with_keyphasor(record)
+    t_tacho = best_of(lambda: track_record(tacho))
+    print(
+        f"  with a keyphasor channel        {t_tacho:.2f} s best of 2: {t_tacho / t_orbits:.2f}x the orbits"
+    )
+
+
+def with_keyphasor(record: Record) -> Record:
+    """The record with a ``tachometer`` channel: a 5 V pulse for the first 10 % of each 13.02 Hz turn."""
+    phase = np.mod(13.02 * record.time, 1.0)
+    pulses = np.where(phase < 0.1, 5.0, 0.0)
+    return Record(
+        data=np.column_stack([record.data, pulses]),
+        channels=(*record.channels, ChannelInfo(name="tachometer", unit="V")),
+        sample_rate=record.sample_rate,
+        source=record.source,
+        metadata=record.metadata,
+    )
 
 
 if __name__ == "__main__":

@@ -7,10 +7,10 @@ is the mid-level between the low and high levels (the 1st and 99th percentiles),
 then above the upper threshold), and the instant of each edge is interpolated linearly between the two
 samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then puts the angle
 ``2 pi k`` at edge ``k`` (the keyphasor's edge is the angle's origin: phases become absolute) and
-interpolates it between the edges with a cubic spline; the speed is its derivative. The edge times are
-first smoothed against the revolution count (``scipy.interpolate.make_smoothing_spline``, its
-smoothing chosen by generalized cross-validation), which takes out part of the jitter of edges that
-are steps between two samples.
+interpolates it between the edges with a cubic spline; the speed is its derivative. When the edge
+jitter exceeds :data:`JITTER_SMOOTHED` of a sample (edges that are steps between two samples: half a
+sample of quantization), the edge times are first smoothed against the revolution count by a local
+cubic over :data:`SMOOTHING_EDGES` edges (Savitzky-Golay), which keeps a smooth speed change.
 
 Uncertainty: the edge jitter ``sigma_t`` is estimated from the third differences of the edge times
 (``var(d^3 t) = 20 sigma_t^2`` for white jitter; a smooth speed change adds little), and each
@@ -36,6 +36,10 @@ __all__ = ["HYSTERESIS", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_
 TACHOMETER = "tachometer"
 #: hysteresis either side of the mid-level, as a fraction of the swing between the levels [-]
 HYSTERESIS = 0.2
+#: edge times are smoothed when their jitter exceeds this fraction of a sample [-]
+JITTER_SMOOTHED = 0.05
+#: edges in the local cubic (Savitzky-Golay) that smooths jittery edge times [-]
+SMOOTHING_EDGES = 9
 #: fewest pulses a tachometer channel must hold [-]
 MIN_PULSES = 4
 
@@ -107,7 +111,8 @@ def tachometer_speed(
     InputFormatError
         If the channel holds fewer than :data:`MIN_PULSES` pulses.
     """
-    from scipy.interpolate import CubicSpline, make_smoothing_spline
+    from scipy.interpolate import CubicSpline
+    from scipy.signal import savgol_filter
 
     edges = pulse_edges(signal, sample_rate) - delay
     if edges.size < MIN_PULSES:
@@ -121,8 +126,9 @@ def tachometer_speed(
     k = np.arange(edges.size, dtype=float)
     d3 = np.diff(edges, 3)
     jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0
-    if edges.size >= 5:  # edge times against the revolution count, smoothed (GCV) against jitter
-        edges = make_smoothing_spline(k, edges)(k)
+    if jitter > JITTER_SMOOTHED / sample_rate and edges.size >= SMOOTHING_EDGES:
+        # edge times against the revolution count, smoothed: a local cubic over SMOOTHING_EDGES edges
+        edges = savgol_filter(edges, SMOOTHING_EDGES, 3)
     spline = CubicSpline(edges, 2.0 * np.pi * k)
     n = np.asarray(signal).shape[0]
     t = np.arange(n) / sample_rate
