@@ -38,10 +38,16 @@ CSV_COLUMNS = (
 @click.option("--format", "fmt", default=None, metavar="FMT", help="Export format, instead of detecting it.")
 @click.option(
     "--revolutions",
-    type=click.IntRange(min=2),
+    type=click.IntRange(min=1),
     default=8,
     show_default=True,
-    help="Revolutions per tracking window (Hann-weighted: bandwidth 1.5/N orders).",
+    help="Revolutions per tracking window (Hann: bandwidth 1.5/N orders); >= 2 without a tachometer.",
+)
+@click.option(
+    "--tachometer/--no-tachometer",
+    "tachometer",
+    default=None,
+    help="Speed and angle from the 'tachometer' channel (default: when the record has one).",
 )
 @click.option(
     "--case",
@@ -49,6 +55,12 @@ CSV_COLUMNS = (
     default=None,
     metavar="NAME|FILE",
     help="Overlay this case's steady-state response on the Bode plot (unbalance from the record).",
+)
+@click.option(
+    "--snapshots",
+    default=None,
+    metavar="SPEEDS",
+    help="Orbit snapshots at these speeds on the --plot figure, comma-separated (5Hz,13Hz).",
 )
 @click.option(
     "--csv",
@@ -67,7 +79,9 @@ def track_command(
     channel_map: str | None,
     fmt: str | None,
     revolutions: int,
+    tachometer: bool | None,
     case: str | None,
+    snapshots: str | None,
     csv_path: str | None,
     as_json: bool,
     plot_path: str | None,
@@ -76,22 +90,25 @@ def track_command(
     """Order tracking of a run-up or coast-down: speed, 1X orbit of each plane versus speed.
 
     INPUT is a bench record (``bench record --profile``) or a lab export that ``bench import`` reads. The
-    speed comes from the data (no tachometer): the ridge of a short-time spectrum refined by a local phase
-    fit. Per window of whole revolutions, the 1X and 2X of each channel are fitted by least squares in the
-    angle domain; each plane gets its forward/backward 1X, semi-axes, phase and whirl mode versus speed.
+    speed comes from a tachometer channel's pulse edges when the record has one (channel map:
+    sensor = "tachometer"; the phase is then absolute), else from the data: the ridge of a short-time
+    spectrum refined by a local phase fit. Per window of whole revolutions, the 1X and 2X of each channel
+    are fitted by least squares in the angle domain; each plane gets its forward/backward 1X, semi-axes,
+    phase and whirl mode versus speed.
     """
     from bench.inputs import open_input
     from bench.signal.track import track_record
 
     check_plot_path(plot_path, overwrite=overwrite)
+    speeds = _snapshot_speeds(snapshots, plot_path)
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
-    track = track_record(record, revolutions=revolutions, source=str(input_path))
+    track = track_record(record, revolutions=revolutions, tachometer=tachometer, source=str(input_path))
     warnings = list(track.settings.get("warnings", []))
     emit_warnings(warnings)
     if plot_path is not None:
-        _plot(track, record, case, input_path, plot_path, overwrite=overwrite)
+        _plot(track, record, case, input_path, plot_path, speeds, overwrite=overwrite)
     if csv_path is not None:
         _write_csv(track, csv_path, overwrite=overwrite)
     if as_json:
@@ -111,18 +128,40 @@ def track_command(
             echo(f"wrote {path} ({label})")
 
 
+def _snapshot_speeds(text: str | None, plot_path: str | None) -> list[float]:
+    """The ``--snapshots`` speeds [Hz] (refused without ``--plot``)."""
+    from bench.errors import ParameterError
+    from bench.units import parse_quantity
+
+    if text is None:
+        return []
+    if plot_path is None:
+        raise ParameterError("--snapshots draws on the --plot figure: give --plot FILE too")
+    speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    if not speeds or any(not f > 0 for f in speeds):
+        raise ParameterError(f"--snapshots: expected speeds > 0 such as 5Hz,13Hz, got {text!r}")
+    return speeds
+
+
 def _plot(
-    track: Any, record: Any, case: str | None, input_path: str, plot_path: str, *, overwrite: bool
+    track: Any,
+    record: Any,
+    case: str | None,
+    input_path: str,
+    plot_path: str,
+    speeds: list[float],
+    *,
+    overwrite: bool,
 ) -> None:
     import numpy as np
 
+    from bench.errors import ParameterError
     from bench.plots.track import plot_track
     from bench.signal.pipeline import calibrated_acceleration, select_planes
 
     model = None
     if case is not None:
         from bench.cases import load_case, with_unbalance
-        from bench.errors import ParameterError
         from bench.model.response import unbalance_response
 
         if record.unbalance is None:
@@ -134,7 +173,17 @@ def _plot(
         model = {"bottom": (f, scale * r.amplitude("A")), "top": (f, scale * r.amplitude("B"))}
     selection = select_planes(record, str(input_path))
     acc = calibrated_acceleration(record, selection, str(input_path))
-    fig = plot_track(track, acc=acc, sample_rate=record.sample_rate, model=model, title=Path(input_path).name)
+    try:
+        fig = plot_track(
+            track,
+            acc=acc,
+            sample_rate=record.sample_rate,
+            model=model,
+            snapshots=speeds,
+            title=Path(input_path).name,
+        )
+    except ValueError as err:  # a snapshot speed outside the tracked range
+        raise ParameterError(f"--snapshots: {err}") from err
     save_figure(fig, plot_path, overwrite=overwrite)
 
 
@@ -176,6 +225,7 @@ def _print(track: Any, record: Any, input_path: str) -> None:
         f"speed {track.speed_hz.min():.3f}-{track.speed_hz.max():.3f} Hz; windows of {st['revolutions']} "
         f"revolutions ({st['window']}), bandwidth {st['bandwidth_orders']:.3g} orders"
     )
+    echo(f"speed from  {st['speed']}; phase relative to the {st['phase_reference']}")
     rows = []
     for plane in track.planes:
         pk = track.peak(plane)
