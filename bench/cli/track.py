@@ -234,3 +234,19 @@ def _print(track: Any, record: Any, input_path: str) -> None:
         ["plane", "peak 1X semi-major [mm]", "at speed [Hz]", "at time [s]"], rows, align="lrrr"
     ):
         result_line(line)
+    if track.passage:
+        rows = [
+            [
+                plane,
+                f"{pk.radius * 1e3:.4f}",
+                f"{pk.time:.2f}",
+                "not tracked" if pk.speed_hz is None else f"{pk.speed_hz:.3f}",
+            ]
+            for plane, pk in track.passage.items()
+        ]
+        for line in format_table(
+            ["plane", "largest excursion, direct orbit [mm]", "at time [s]", "at speed [Hz]"],
+            rows,
+            align="lrrr",
+        ):
+            result_line(line)

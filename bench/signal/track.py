@@ -37,7 +37,7 @@ Fyfe, K. R. & Munck, E. D. S. (1997), "Analysis of computed order tracking", MSS
 from __future__ import annotations
 
 from collections.abc import Mapping
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 from typing import Any, Literal
 
 import numpy as np
@@ -46,6 +46,7 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError, ParameterError
 from bench.records import Record
 from bench.signal.orbits import WhirlThresholds, ellipse, whirl_mode
+from bench.signal.passage import DirectOrbits, PassagePeak, direct_orbits
 from bench.signal.pipeline import (
     ChainCorrection,
     PlaneSelection,
@@ -147,6 +148,9 @@ class Track:
     whirl_mode: list[str]
     #: every choice made (window, bandwidth, corrections, warnings)
     settings: dict[str, Any]
+    #: plane name -> its largest excursion over the record, from the direct orbit
+    #: (:mod:`bench.signal.passage`: the whole motion, the suspension mode's free vibration included)
+    passage: Mapping[str, PassagePeak] = field(default_factory=dict)
 
     def __post_init__(self) -> None:
         n = self.speed.time.shape[0]
@@ -202,6 +206,7 @@ class Track:
             "speed_stderr_hz": self.speed.speed_stderr_hz.tolist(),
             "planes": planes,
             "peak": {name: self.peak(name) for name in self.planes},
+            "passage_peak": {name: peak.to_dict() for name, peak in self.passage.items()},
             "whirl_mode": list(self.whirl_mode),
             "settings": self.settings,
         }
@@ -461,6 +466,9 @@ def track_record(
         source=speed.source,
     )
     planes = _plane_tracks(amps, tuple(selection.planes), absolute=speed.source == "tachometer")
+    direct: DirectOrbits = direct_orbits(
+        acc, record.time, record.sample_rate, selection, correction=correction, tilt_spacing=spacing
+    )
     modes: list[str] = []
     if len(planes) == 2:
         modes = [
@@ -486,6 +494,9 @@ def track_record(
         "chain_corrected": correction.chain is not None,
         "tilt_corrected": spacing is not None,
         "channels": [record.channels[c].name for c in selection.columns],
+        "passage": "direct orbit: frequency-route double integration of the whole record, zero-phase "
+        f"Butterworth high-pass order {direct.order} at {direct.highpass_hz:g} Hz, edge transients cut "
+        "except where the machine is at rest",
         "warnings": [],
     }
     return Track(
@@ -496,7 +507,17 @@ def track_record(
         planes=planes,
         whirl_mode=modes,
         settings=settings,
+        passage=direct.peaks(_speed_where_tracked(speed, record.time, tracked.time)),
     )
+
+
+def _speed_where_tracked(speed: SpeedTrack, time: NDArray, tracked: NDArray) -> NDArray:
+    """The speed at every sample, NaN outside the tracked instants unless it comes from a tachometer (the
+    ridge's 2 s frames give a biased speed in the first seconds of a run-up from rest)."""
+    out = np.array(speed.sample_speed_hz, dtype=float)
+    if speed.source != "tachometer" and tracked.size:
+        out[(time < tracked[0]) | (time > tracked[-1])] = np.nan
+    return out
 
 
 def vold_kalman(signal: NDArray, angle: NDArray, sample_rate: float, bandwidth_hz: float) -> NDArray:
