@@ -2,13 +2,15 @@
 
 What ``bench record --profile`` calls. The machine starts at rest in its gravity equilibrium and follows
 the speed program (:mod:`bench.model.transient`); each channel senses the specific force along its axis
-at the internal rate (the record's rate times ``oversample``), on a grid shifted by its multiplexer
-delay; seeded sensor noise is added; the analog chain runs in the time domain from rest
-(:mod:`bench.daq.timechain`); every ``oversample``-th value is quantized and clipped by the 14-bit
-USB-6009. The record has ``spin_hz`` None (the speed changes), the profile in ``metadata["profile"]`` and
-the truth with its time series (speed, angle, rod stress; :class:`~bench.records.Truth`). The summary
-(:class:`RunupSummary`) gives the peak orbit of each plane during the passage, the clearance margin
-against the tub-to-cabinet gap, and the peak rod stress with the first instant above yield.
+at its own sample instants (the record's grid shifted by its multiplexer delay); the analog chain runs
+in the time domain from rest, discretized exactly for the interpolated input
+(:mod:`bench.daq.timechain`); seeded sensor noise through the same chain is added (the distribution
+of a steady record's noise, drawn at the record's rate: :func:`bench.daq.timechain.folded_noise`); the
+14-bit USB-6009 quantizes and clips. The record has ``spin_hz`` None (the speed changes), the profile
+in ``metadata["profile"]`` and the truth with its time series (speed, angle, rod stress;
+:class:`~bench.records.Truth`). The summary (:class:`RunupSummary`) gives the peak orbit of each plane
+during the passage, the clearance margin against the tub-to-cabinet gap, and the peak rod stress with
+the first instant above yield.
 """
 
 from __future__ import annotations
@@ -27,7 +29,7 @@ from bench.daq import usb6009
 from bench.daq.chain import ChannelChain
 from bench.daq.config import DaqConfig
 from bench.daq.sensors import displacement, paper_layout, sensed, specific_force
-from bench.daq.timechain import filter_signal, white_noise
+from bench.daq.timechain import filter_signal, folded_noise
 from bench.errors import ParameterError
 from bench.model.absorber import DEFAULT_YIELD, rod_bending_stress
 from bench.model.eom import Formulation
@@ -40,9 +42,6 @@ __all__ = ["DEFAULT_GAP", "RunupSummary", "simulate_runup", "summarize_runup"]
 
 #: tub-to-cabinet clearance of a vertical washer [m] (a typical value; configurable)
 DEFAULT_GAP = 0.025
-#: instants evaluated at once at the internal rate (memory)
-CHUNK = 1 << 18
-
 Progress = Callable[[float], None]
 
 
@@ -146,25 +145,12 @@ def summarize_runup(
 
 
 def _channel_volts(
-    tr: Transient, sensor: Any, t0: float, n: int, m: int, fs: float, chain: ChannelChain, noise: NDArray
+    tr: Transient, sensor: Any, t_c: NDArray, fs: float, chain: ChannelChain
 ) -> tuple[NDArray, NDArray, NDArray]:
-    """Volts at the channel's samples, and the truth (displacement, specific force) there."""
-    t_int = t0 + np.arange(n * m) / (m * fs)
-    u = np.empty(n * m)
-    disp = np.empty((n, 3))
-    acc = np.empty(n)
-    for a in range(0, n * m, CHUNK):
-        b = min(a + CHUNK, n * m)
-        motion = tr.evaluate(t_int[a:b])
-        u[a:b] = sensed(motion, sensor)
-        first = -(-a // m) * m  # the samples (every m-th instant) in this chunk
-        pick = slice(first - a, b - a, m)
-        idx = slice(first // m, first // m + len(range(first, b, m)))
-        sub = type(motion)(t=motion.t[pick], q=motion.q[pick], qd=motion.qd[pick], qdd=motion.qdd[pick])
-        disp[idx] = displacement(sub, sensor)
-        acc[idx] = specific_force(sub, sensor) @ np.asarray(sensor.axis)
-    volts = filter_signal(u + noise, m * fs, chain)[::m]
-    return volts, disp, acc
+    """Noise-free volts at the channel's samples ``t_c``, and the truth (displacement, specific force)."""
+    motion = tr.evaluate(t_c)
+    volts = filter_signal(sensed(motion, sensor), fs, chain)
+    return volts, displacement(motion, sensor), specific_force(motion, sensor) @ np.asarray(sensor.axis)
 
 
 def simulate_runup(
@@ -205,7 +191,7 @@ def simulate_runup(
     base = DaqConfig() if config is None else config
     if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ParameterError(f"seed must be an integer >= 0, got {seed!r}")
-    fs, m = base.sample_rate, base.oversample
+    fs = base.sample_rate
     n = math.floor(round(profile.duration * fs, 6)) + 1
     cfg = DaqConfig(**{**base.__dict__, "duration": n / fs, "start_time": profile.start})
     sensors = paper_layout(params, radius=cfg.sensor_radius, transverse=cfg.transverse)
@@ -229,9 +215,17 @@ def simulate_runup(
     truth_acc = np.empty((n, n_ch))
     for c, sensor in enumerate(sensors):
         chain = ChannelChain(sensitivity=cfg.sensitivity, gain=gains[c], phase=phases[c], analog=cfg.chain)
-        noise = white_noise(rng_noise[c], n * m, m * fs, density=cfg.noise_density, corner=cfg.noise_corner)
         volts[:, c], truth_disp[:, c], truth_acc[:, c] = _channel_volts(
-            tr, sensor, profile.start + float(delays[c]), n, m, fs, chain, noise
+            tr, sensor, t_nom + float(delays[c]), fs, chain
+        )
+        volts[:, c] += folded_noise(
+            rng_noise[c],
+            n,
+            fs,
+            chain,
+            density=cfg.noise_density,
+            corner=cfg.noise_corner,
+            oversample=cfg.oversample,
         )
         if progress is not None:
             progress(0.7 + 0.3 * (c + 1) / n_ch)

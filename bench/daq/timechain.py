@@ -3,13 +3,18 @@
 The chain of :class:`~bench.daq.chain.ChannelChain` (sensitivity and gain, IEPE high-pass
 ``s / (s + 1/tau)``, the anti-alias low-pass ``k prod(s - z) / prod(s - p)``) is one continuous
 linear system. Its partial fractions ``H(s) = D + sum_j r_j / (s - p_j)`` (distinct poles) give a
-diagonal state-space form, discretized exactly at the internal rate for an input that is linear between
-internal samples (first-order hold; docs/daq.md, Eq. D1): with ``lambda = e^{p h}``,
-``z_{n} = lambda z_{n-1} + (g1 - g2) u_{n-1} + g2 u_n``, ``g1 = (lambda - 1) / p``,
-``g2 = (lambda - 1 - p h) / (p^2 h)``. Each mode is one first-order recursion run by
-``scipy.signal.lfilter``; the output is ``Re(sum_j r_j z_j) + D u``. The chain starts at rest (the
-machine starts at rest), so nothing is assumed periodic. A channel's constant phase error (a calibration
-tolerance, not a causal filter) is applied through the analytic signal.
+diagonal state-space form ``z_j' = p_j z_j + u``, output ``Re(sum_j r_j z_j) + D u``. It is discretized
+exactly at the record's own rate for an input that is, between two samples, the quintic through the six
+nearest samples (docs/daq.md, Eq. D1): ``z_{n+1} = e^{p h} z_n + sum_i w_i u_{n-2+i}``, the weights
+``w = h I(p h) V^-1`` from the moments ``I_k(x) = int_0^1 e^{x (1 - s)} s^k ds`` of the exponential and
+the stencil's Vandermonde matrix ``V``. The sensed signal is smooth (its content is the spin's first
+harmonics, far below the 300 Hz anti-alias cut-off), so the quintic is exact to ~1e-9 at 1X and 13 Hz
+at 1 kHz; nothing is run at an oversampled rate. Each mode is a first-order recursion run by
+:func:`modal_recursion` (chunked, ``O(sqrt N)`` numpy calls). The chain starts at rest under the first
+sample (the machine starts at rest: the input is held at its first value before the start), so
+nothing is assumed periodic. A channel's constant phase error (a calibration tolerance, not a causal
+filter) is applied through the analytic signal. The noise is not a smooth signal; it is added at the
+samples by :func:`bench.daq.chain.noise` (generated at ``oversample x`` the rate, as for a steady record).
 
 At a constant speed the result equals the per-harmonic route (:func:`bench.daq.chain.periodic_output`)
 once the IEPE transient has died out (``tests/daq/test_timechain.py``: 0.1 % and 0.1 deg).
@@ -17,6 +22,7 @@ once the IEPE transient has died out (``tests/daq/test_timechain.py``: 0.1 % and
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import numpy as np
@@ -24,7 +30,12 @@ from numpy.typing import NDArray
 
 from bench.daq.chain import ChannelChain
 
-__all__ = ["ModalChain", "filter_signal", "modal_chain", "white_noise"]
+__all__ = ["ModalChain", "filter_signal", "modal_chain", "modal_recursion", "stencil_weights"]
+
+#: samples of the interpolating polynomial between two samples (even; a quintic)
+STENCIL = 6
+#: |p h| below which the moments I_k come from their power series (above: the stable recursion)
+_SERIES_BELOW = 2.0
 
 
 @dataclass(frozen=True)
@@ -77,15 +88,139 @@ def modal_chain(chain: ChannelChain) -> ModalChain:
     return ModalChain(poles=pp, residues=residues, direct=float(np.real(direct)))
 
 
-def filter_signal(u: NDArray, internal_rate: float, chain: ChannelChain) -> NDArray:
-    """Volts out of the chain for an input sampled at the internal rate, starting at rest.
+def _moments(x: NDArray, n: int) -> NDArray:
+    """``I_k(x) = int_0^1 e^{x (1 - s)} s^k ds`` for k = 0 ... n-1, shape (len(x), n).
+
+    Power series ``sum_j x^j k! / (j + k + 1)!`` for small ``|x|`` (the recursion cancels there),
+    else ``I_0 = (e^x - 1) / x``, ``I_k = (k I_{k-1} - 1) / x``.
+    """
+    x = np.asarray(x, dtype=complex)
+    out = np.empty((len(x), n), dtype=complex)
+    small = np.abs(x) < _SERIES_BELOW
+    xs = x[small][:, None]
+    k = np.arange(n)
+    term = np.broadcast_to(1.0 / (k + 1.0), (len(xs), n)).astype(complex)  # j = 0: k! / (k + 1)!
+    total = term.copy()
+    for j in range(40):  # term_{j+1} = term_j x / (j + k + 2); |x| < 2: 2^40 / 40! ~ 1e-36
+        term = term * xs / (j + k + 2)
+        total = total + term
+    out[small] = total
+    xl = x[~small]
+    if xl.size:
+        cur = np.expm1(xl) / xl
+        out[~small, 0] = cur
+        for kk in range(1, n):
+            cur = (kk * cur - 1.0) / xl
+            out[~small, kk] = cur
+    return out
+
+
+def stencil_weights(poles: NDArray, h: float) -> tuple[NDArray, NDArray]:
+    """Exact one-step discretization of ``z' = p z + u`` for the piecewise-quintic input (Eq. D1).
 
     Parameters
     ----------
-    u : numpy.ndarray, shape (n,)
-        What the sensor senses [m/s^2] at ``k / internal_rate``; linear between samples.
-    internal_rate : float
-        Internal rate [Hz] (the record's rate times the oversampling).
+    poles : numpy.ndarray, shape (m,)
+        Poles ``p`` [rad/s].
+    h : float
+        Sample interval [s].
+
+    Returns
+    -------
+    lam : numpy.ndarray, shape (m,)
+        ``e^{p h}``.
+    weights : numpy.ndarray, shape (m, STENCIL)
+        ``z_{n+1} = lam z_n + sum_i w_i u_{n - STENCIL/2 + 1 + i}``.
+    """
+    nodes = np.arange(STENCIL) - (STENCIL // 2 - 1)
+    vinv = np.linalg.inv(np.vander(nodes, STENCIL, increasing=True).astype(float))
+    poles = np.asarray(poles, dtype=complex)
+    return np.exp(poles * h), h * _moments(poles * h, STENCIL) @ vinv
+
+
+def modal_recursion(lam: NDArray, g: NDArray, z0: NDArray) -> NDArray:
+    """``z_n = lam z_{n-1} + g_n`` for n = 1 ... N-1 from ``z_0 = z0``, per mode, O(sqrt N) numpy calls.
+
+    The steps are cut into chunks: every chunk's response from a zero start is run for all chunks at
+    once, the chunk starts are propagated in order, and each chunk adds ``lam^k`` times its start.
+
+    Parameters
+    ----------
+    lam : numpy.ndarray, shape (m,)
+        Per-step factors.
+    g : numpy.ndarray, shape (N, m)
+        Inputs (``g_0`` unused).
+    z0 : numpy.ndarray, shape (m,)
+        Initial state.
+
+    Returns
+    -------
+    numpy.ndarray, shape (N, m)
+
+    Examples
+    --------
+    >>> z = modal_recursion(np.array([0.5]), np.ones((4, 1)), np.array([2.0]))
+    >>> z[:, 0].real.tolist()
+    [2.0, 2.0, 2.0, 2.0]
+    """
+    n_all, m = g.shape
+    n = n_all - 1
+    out = np.empty((n_all, m), dtype=complex)
+    out[0] = z0
+    if n == 0:
+        return out
+    length = max(1, math.isqrt(n))
+    n_chunks = -(-n // length)
+    gc = np.zeros((n_chunks * length, m), dtype=complex)
+    gc[:n] = g[1:]
+    gc = gc.reshape(n_chunks, length, m)
+    local = np.empty_like(gc)
+    y = np.zeros((n_chunks, m), dtype=complex)
+    for k in range(length):  # every chunk from a zero start
+        y = lam * y + gc[:, k]
+        local[:, k] = y
+    lam_len = lam**length
+    starts = np.empty((n_chunks, m), dtype=complex)
+    s = np.asarray(z0, dtype=complex)
+    for c in range(n_chunks):  # the chunk starts, in order
+        starts[c] = s
+        s = lam_len * s + local[c, -1]
+    powers = lam[None, :] ** np.arange(1, length + 1)[:, None]
+    full = local + powers[None] * starts[:, None, :]
+    out[1:] = full.reshape(-1, m)[:n]
+    return out
+
+
+def _padded(u: NDArray) -> NDArray:
+    """``u`` held at its first value before the start, continued by the quintic through its last six."""
+    half = STENCIL // 2 - 1
+    nodes = np.arange(STENCIL, dtype=float)
+    vinv = np.linalg.inv(np.vander(nodes, STENCIL, increasing=True))
+    ahead = np.vander(STENCIL + np.arange(half, dtype=float), STENCIL, increasing=True) @ vinv
+    return np.concatenate([np.full(half, u[0]), u, ahead @ u[-STENCIL:]])
+
+
+def _rotate_phase(u: NDArray, phase: float) -> NDArray:
+    """``Re(analytic(u) e^{j phase})``: every frequency's phase shifted by ``phase`` (DC and Nyquist scaled
+    by ``cos(phase)``, as the analytic signal gives)."""
+    spec = np.fft.rfft(u)
+    rot = np.full(spec.shape, np.exp(1j * phase))
+    rot[0] = math.cos(phase)
+    if len(u) % 2 == 0:
+        rot[-1] = math.cos(phase)
+    return np.fft.irfft(spec * rot, len(u))
+
+
+def filter_signal(u: NDArray, rate: float, chain: ChannelChain) -> NDArray:
+    """Volts out of the chain for a smooth input sampled at ``rate``, starting at rest.
+
+    Parameters
+    ----------
+    u : numpy.ndarray, shape (n,), n >= STENCIL
+        What the sensor senses [m/s^2] at ``k / rate``; between samples the quintic through the six
+        nearest; before the first sample it is held at ``u[0]``, the chain at rest under it.
+    rate : float
+        Sample rate [Hz].
     chain : ChannelChain
         Sensitivity, gain, phase error and analog chain of the channel.
 
@@ -96,51 +231,106 @@ def filter_signal(u: NDArray, internal_rate: float, chain: ChannelChain) -> NDAr
 
     References
     ----------
-    docs/daq.md, Eq. (D1) (first-order-hold discretization of each mode).
+    docs/daq.md, Eq. (D1) (exact discretization of each mode for the piecewise-polynomial input).
     """
-    from scipy.signal import hilbert, lfilter
-
     u = np.asarray(u, dtype=float)
+    if len(u) < STENCIL:
+        raise ValueError(f"filter_signal needs at least {STENCIL} samples, got {len(u)}")
     if chain.phase:
-        u = np.real(hilbert(u) * np.exp(1j * chain.phase))
+        u = _rotate_phase(u, chain.phase)
     m = modal_chain(chain)
-    h = 1.0 / internal_rate
     out = m.direct * u
-    for p, r in zip(m.poles, m.residues, strict=True):
-        ph = p * h
-        lam = np.exp(ph)
-        g1 = np.expm1(ph) / p  # Eq. (D1)
-        g2 = (np.expm1(ph) - ph) / (p * p * h)
-        zmode = lfilter([g2, g1 - g2], [1.0, -lam], u)
-        out = out + np.real(r * zmode)
-    return np.asarray(out)
+    if len(m.poles) == 0:
+        return np.asarray(out)
+    lam, w = stencil_weights(m.poles, 1.0 / rate)
+    ext = _padded(u)
+    n = len(u)
+    g = np.zeros((n, len(m.poles)), dtype=complex)
+    for i in range(STENCIL):  # g_{n+1}: the interval from sample n to n + 1
+        g[1:] += ext[i : i + n - 1, None] * w[:, i]
+    z = modal_recursion(lam, g, -u[0] / m.poles)  # at rest under u[0]: p z + u = 0
+    return np.asarray(out + np.real(z @ m.residues))
 
 
-def white_noise(
-    rng: np.random.Generator, n: int, internal_rate: float, *, density: float, corner: float = 0.0
+def _fast_length(n: int) -> int:
+    """The smallest ``2^a 3^b 5^c >= n`` (a fast FFT length)."""
+    best = 1 << max(0, (n - 1).bit_length())
+    p5 = 1
+    while p5 < best:
+        p35 = p5
+        while p35 < best:
+            p = p35
+            while p < n:
+                p *= 2
+            best = min(best, p)
+            p35 *= 3
+        p5 *= 5
+    return best
+
+
+def _power_response(chain: ChannelChain, f: NDArray) -> NDArray:
+    """``|H(f)|^2`` of the whole chain [V^2/(m/s^2)^2], in real arithmetic (fast on long grids)."""
+    w = 2.0 * np.pi * f
+    out = np.full(f.shape, (chain.sensitivity * chain.gain) ** 2)
+    tau = chain.analog.iepe_tau
+    if tau > 0:
+        out *= (w * tau) ** 2 / (1.0 + (w * tau) ** 2)
+    zeros, poles, k = chain.analog.zpk()
+    out *= k * k
+    for z in np.asarray(zeros, complex):
+        out *= (w - z.imag) ** 2 + z.real**2
+    for p in np.asarray(poles, complex):
+        out /= (w - p.imag) ** 2 + p.real**2
+    return out
+
+
+def folded_noise(
+    rng: np.random.Generator,
+    n_samples: int,
+    rate: float,
+    chain: ChannelChain,
+    *,
+    density: float,
+    corner: float = 0.0,
+    oversample: int = 20,
 ) -> NDArray:
-    """Sensor noise at the internal rate [m/s^2], one-sided density ``density sqrt(1 + corner / f)``.
+    """The noise of :func:`bench.daq.chain.noise` generated at the record's rate [V], shape (n_samples,).
+
+    :func:`~bench.daq.chain.noise` draws white noise at ``oversample x`` the rate, shapes it by the
+    chain in the frequency domain and keeps every ``oversample``-th value: a stationary Gaussian
+    sequence whose spectrum at output bin ``f`` is the sum over its ``oversample`` aliases ``f + k rate``
+    of ``density^2 / 2 (1 + corner / |f|) |H|^2``. This draws the same distribution directly: white
+    noise at the rate, shaped by the square root of that folded spectrum, on a fast FFT length and
+    cut to ``n_samples`` (for a long run-up the internal-rate FFT of ``noise`` costs seconds).
 
     Parameters
     ----------
     rng : numpy.random.Generator
-        Seeded generator of the channel.
-    n : int
+        Seeded generator (one per channel).
+    n_samples : int
         Samples.
-    internal_rate : float
-        Internal rate [Hz].
+    rate : float
+        Sample rate [Hz].
+    chain : ChannelChain
+        The channel's chain (its phase error does not change the noise's distribution).
     density : float
-        White density, acceleration-equivalent [m/s^2/sqrt(Hz)].
+        One-sided white density of the sensor, acceleration-equivalent [m/s^2/sqrt(Hz)].
     corner : float, optional
         1/f corner [Hz] (0: white only).
+    oversample : int, optional
+        Internal rate factor of :func:`bench.daq.chain.noise`: the aliases summed.
     """
     if density == 0:
-        return np.zeros(n)
-    white = rng.standard_normal(n) * density * np.sqrt(internal_rate / 2.0)
-    if corner <= 0:
-        return white
-    spec = np.fft.rfft(white)
-    f = np.fft.rfftfreq(n, 1.0 / internal_rate)
-    shape = np.zeros_like(f)
-    shape[1:] = np.sqrt(1.0 + corner / f[1:])
-    return np.fft.irfft(spec * shape, n)
+        return np.zeros(n_samples)
+    n = _fast_length(n_samples)
+    m = int(oversample)
+    big = n * m
+    j = np.arange(n // 2 + 1)[None, :] + n * np.arange(m)[:, None]  # the aliases of each output bin
+    f = np.minimum(j, big - j) * (rate / n)
+    psd = _power_response(chain, f)
+    if corner > 0:
+        with np.errstate(divide="ignore"):
+            psd *= np.where(f > 0, 1.0 + corner / np.where(f > 0, f, 1.0), 0.0)
+    amplitude = np.sqrt(0.5 * density**2 * rate * psd.sum(axis=0))
+    spec = np.fft.rfft(rng.standard_normal(n)) * amplitude
+    return np.fft.irfft(spec, n)[:n_samples]
