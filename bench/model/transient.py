@@ -43,6 +43,7 @@ __all__ = [
     "integrate_reference",
     "linear_recursion",
     "simulate_transient",
+    "step_matrices",
 ]
 
 #: nodes per window of the global trapezoidal solve (memory and progress granularity)
@@ -51,6 +52,8 @@ WINDOW_NODES = 4096
 NEWTON_TOL = 1e-11
 #: quasi-Newton iterations per window before SimulationError
 MAX_NEWTON = 40
+#: spins at which the quasi-Newton matrices of a window are formed (Chebyshev interpolation between)
+CHEBYSHEV_NODES = 6
 
 Progress = Callable[[float], None]
 
@@ -195,12 +198,60 @@ def _jacobian_model(params: Params, formulation: Formulation, x_eq: NDArray, max
     return coef.reshape(3, m, m)
 
 
+@dataclass(frozen=True)
+class _Recursion:
+    """The chunking of ``y_i = phi_i y_{i-1} + g_i`` with everything that depends on ``phi`` alone."""
+
+    #: transition matrices by chunk, shape (n_chunks, length, m, m)
+    phi: NDArray
+    #: products ``phi_k ... phi_0`` within each chunk, same shape
+    cumulative: NDArray
+    #: number of steps (before padding)
+    n: int
+
+
+def _plan(phi: NDArray) -> _Recursion:
+    """Chunk ``phi`` into about ``sqrt(N)`` chunks and form the products within each chunk."""
+    n, m, _ = phi.shape
+    length = max(1, math.isqrt(n))
+    n_chunks = -(-n // length)
+    pad = n_chunks * length - n
+    if pad:
+        phi = np.concatenate([phi, np.broadcast_to(np.eye(m), (pad, m, m))])
+    phi_c = phi.reshape(n_chunks, length, m, m)
+    cumulative = np.empty_like(phi_c)
+    cumulative[:, 0] = phi_c[:, 0]
+    for k in range(1, length):
+        cumulative[:, k] = phi_c[:, k] @ cumulative[:, k - 1]
+    return _Recursion(phi=phi_c, cumulative=cumulative, n=n)
+
+
+def _run(plan: _Recursion, g: NDArray) -> NDArray:
+    """Solve the planned recursion for the inputs ``g``, shape (N, m)."""
+    n_chunks, length, m, _ = plan.phi.shape
+    g_c = np.zeros((n_chunks * length, m))
+    g_c[: plan.n] = g
+    g_c = g_c.reshape(n_chunks, length, m)
+    local = np.empty_like(g_c)
+    y = np.zeros((n_chunks, m, 1))
+    for k in range(length):  # every chunk from a zero start, all chunks at once
+        y = plan.phi[:, k] @ y + g_c[:, k, :, None]
+        local[:, k] = y[..., 0]
+    ends = plan.cumulative[:, -1]
+    starts = np.zeros((n_chunks, m))
+    for c in range(1, n_chunks):  # the chunk starts, in order
+        starts[c] = ends[c - 1] @ starts[c - 1] + local[c - 1, -1]
+    out = local + (plan.cumulative @ starts[:, None, :, None])[..., 0]  # each chunk from its true start
+    return out.reshape(-1, m)[: plan.n]
+
+
 def linear_recursion(phi: NDArray, g: NDArray) -> NDArray:
     """``y_i = phi_i y_{i-1} + g_i``, ``y_{-1} = 0``, for i = 0 ... N-1, with O(sqrt N) numpy calls.
 
-    The sequence is cut into chunks; each chunk's response to its own inputs (and the product of its
+    The sequence is cut into chunks; each chunk's response to its own inputs (and the products of its
     matrices) is computed for all chunks at once, the chunk boundaries are then propagated one after
-    another, and a second pass over the chunks adds the boundary states.
+    another, and each chunk adds the response to its true start. The products depend on ``phi`` alone:
+    the integrator forms them once per window and reuses them at every quasi-Newton iteration.
 
     Parameters
     ----------
@@ -220,37 +271,106 @@ def linear_recursion(phi: NDArray, g: NDArray) -> NDArray:
     >>> linear_recursion(phi, g)[:, 0].tolist()
     [1.0, 1.5, 1.75, 1.875, 1.9375]
     """
-    n, m = g.shape
-    length = max(1, math.isqrt(n))
-    n_chunks = -(-n // length)
-    pad = n_chunks * length - n
-    if pad:
-        phi = np.concatenate([phi, np.broadcast_to(np.eye(m), (pad, m, m))])
-        g = np.concatenate([g, np.zeros((pad, m))])
-    phi_c = phi.reshape(n_chunks, length, m, m)
-    g_c = g.reshape(n_chunks, length, m)
-    y = np.zeros((n_chunks, m))
-    prod = np.broadcast_to(np.eye(m), (n_chunks, m, m)).copy()
-    for k in range(length):  # pass 1: every chunk from a zero start, and its matrix product
-        y = np.einsum("cij,cj->ci", phi_c[:, k], y) + g_c[:, k]
-        prod = phi_c[:, k] @ prod
-    starts = np.zeros((n_chunks, m))
-    for c in range(1, n_chunks):  # the boundary states, in order
-        starts[c] = prod[c - 1] @ starts[c - 1] + y[c - 1]
-    out = np.empty((n_chunks, length, m))
-    y = starts
-    for k in range(length):  # pass 2: from the true starts
-        y = np.einsum("cij,cj->ci", phi_c[:, k], y) + g_c[:, k]
-        out[:, k] = y
-    return out.reshape(-1, m)[:n]
+    return _run(_plan(phi), g)
+
+
+def step_matrices(coef: NDArray, h: float, rate: NDArray) -> tuple[NDArray, NDArray]:
+    """The quasi-Newton matrices of trapezoidal steps, ``(I - h/2 A)^-1`` and ``(I - h/2 A)^-1 (I + h/2 A)``.
+
+    ``A = A_0 + w A_1 + w^2 A_2`` at each step's spin ``w`` (its end; the step's change of spin moves
+    them by ``O(h^2 A_1 phi'')``, which only the iteration's rate feels). Both are smooth in ``w``: they
+    are formed at :data:`CHEBYSHEV_NODES` spins spanning ``rate`` and interpolated by Chebyshev
+    polynomials (within 1e-13 over 0-30 Hz at 2 ms), instead of one inversion per step.
+
+    Parameters
+    ----------
+    coef : numpy.ndarray, shape (3, m, m)
+        ``A_0, A_1, A_2`` (:func:`_jacobian_model`).
+    h : float
+        Step [s].
+    rate : numpy.ndarray, shape (n,)
+        Spin of each step [rad/s].
+
+    Returns
+    -------
+    left, phi : numpy.ndarray, shape (n, m, m)
+    """
+    m = coef.shape[-1]
+    eye = np.eye(m)
+
+    def exact(w: NDArray) -> tuple[NDArray, NDArray]:
+        jac = coef[0] + w[:, None, None] * coef[1] + (w * w)[:, None, None] * coef[2]
+        left = np.linalg.inv(eye - 0.5 * h * jac)
+        return left, left @ (eye + 0.5 * h * jac)
+
+    lo, hi = float(rate.min()), float(rate.max())
+    if hi - lo < 1e-9 * max(1.0, hi):
+        left, phi = exact(np.array([0.5 * (lo + hi)]))
+        return np.broadcast_to(left, (len(rate), m, m)), np.broadcast_to(phi, (len(rate), m, m))
+    k = CHEBYSHEV_NODES
+    nodes = np.cos(np.pi * (np.arange(k) + 0.5) / k)
+    mid, half = 0.5 * (lo + hi), 0.5 * (hi - lo)
+    left_k, phi_k = exact(mid + half * nodes)
+    fit = np.linalg.inv(np.polynomial.chebyshev.chebvander(nodes, k - 1))
+    basis = np.polynomial.chebyshev.chebvander((rate - mid) / half, k - 1) @ fit
+    # einsum, not a BLAS product: a tall thin matmul is 10x slower with OpenBLAS threads on a busy machine
+    return np.einsum("nk,kij->nij", basis, left_k), np.einsum("nk,kij->nij", basis, phi_k)
+
+
+def _window(
+    resid: Callable[[NDArray, NDArray, NDArray, NDArray], NDArray],
+    model: tuple[NDArray, NDArray, NDArray, NDArray],
+    b0_inv: NDArray,
+    tt: NDArray,
+    xw: NDArray,
+    aw: NDArray,
+) -> tuple[NDArray, NDArray, int]:
+    """Quasi-Newton on one window of the trapezoid from the guesses ``xw``, ``aw`` (``xw[0]`` is known).
+
+    ``model``: the step matrices (:func:`step_matrices`), the Jacobian model ``A_0, A_1, A_2`` and the
+    spin at the nodes 1... The accelerations follow each state correction through the model's lower
+    rows, ``a += (A_0 + w A_1 + w^2 A_2)_a dx``, so that the next residual sees only what the model
+    misses (without it every other iteration is spent catching up: 7 iterations a window, now 3-4).
+    """
+    n_dof = aw.shape[1]
+    h = float(tt[1] - tt[0])
+    left, phi, coef, rate = model
+    lower = coef[:, n_dof:, :]
+    powers = np.stack([np.ones_like(rate), rate, rate * rate])
+    plan = _plan(phi)
+    previous = math.inf
+    for it in range(MAX_NEWTON):
+        res = resid(tt, xw[:, :n_dof], xw[:, n_dof:], aw)
+        da = -res @ b0_inv.T
+        aw = aw + da
+        f = np.concatenate([xw[:, n_dof:], aw], axis=1)
+        r = xw[1:] - xw[:-1] - 0.5 * h * (f[:-1] + f[1:])
+        dx = _run(plan, -np.einsum("nij,nj->ni", left, r))
+        xw[1:] += dx
+        aw[1:] += np.einsum("kn,nki->ni", powers, np.einsum("kij,nj->nki", lower, dx))
+        scale = np.max(np.abs(xw), axis=0) + 1e-300
+        a_scale = np.max(np.abs(aw), axis=0) + 1e-300
+        step = max(float(np.max(np.abs(dx) / scale)), float(np.max(np.abs(da) / a_scale)))
+        rho = step / previous if it else 1.0  # linear convergence: about step rho / (1 - rho) is left
+        previous = step
+        if step < NEWTON_TOL or (rho < 0.5 and step * rho / (1 - rho) < NEWTON_TOL):
+            if not np.all(np.isfinite(xw)):
+                break
+            return xw, aw, it + 1
+    if not np.all(np.isfinite(xw)):
+        raise SimulationError(f"transient: the solution is not finite near t = {tt[0]:g} s")
+    raise SimulationError(
+        f"transient: the trapezoidal quasi-Newton did not converge in {MAX_NEWTON} iterations "
+        f"near t = {tt[0]:g} s"
+    )
 
 
 def _trapezoid(
     resid: Callable[[NDArray, NDArray, NDArray, NDArray], NDArray],
-    jac: Callable[[NDArray], NDArray],
+    matrices: Callable[[NDArray], tuple[NDArray, NDArray, NDArray, NDArray]],
     b0_inv: NDArray,
     t: NDArray,
-    x0: NDArray,
+    guess: tuple[NDArray, NDArray],
     progress: Progress | None,
     share: tuple[float, float],
 ) -> tuple[NDArray, NDArray, int]:
@@ -258,54 +378,42 @@ def _trapezoid(
 
     The accelerations are iterated with the states: ``a <- a - B_0^-1 residual(q, q', a)`` (one
     residual per node and iteration instead of the ``n + 1`` that ``B(q)^-1 p`` needs; ``B(q) - B_0`` is
-    tiny), then the trapezoid's states by the quasi-Newton step of the module docstring.
+    tiny), then the trapezoid's states by the quasi-Newton step of the module docstring. ``guess``
+    (states and accelerations on the grid, ``guess[0][0]`` the initial state) starts the iteration.
     """
-    m = len(x0)
-    n_dof = m // 2
-    h = float(t[1] - t[0])
-    eye = np.eye(m)
-    x = np.empty((len(t), m))
-    acc = np.empty((len(t), n_dof))
-    x[0] = x0
+    x = guess[0].copy()
+    acc = guess[1].copy()
     iterations = 0
     start = 0
     n = len(t) - 1
-    a_start = np.zeros(n_dof)
     while start < n:
         stop = min(start + WINDOW_NODES, n)
         tt = t[start : stop + 1]
-        xw = np.repeat(x[start : start + 1], len(tt), axis=0)
-        aw = np.repeat(a_start[None], len(tt), axis=0)
-        jw = jac(tt)
-        left = np.linalg.inv(eye - 0.5 * h * jw[1:])
-        phi = left @ (eye + 0.5 * h * jw[:-1])
-        for it in range(MAX_NEWTON):
-            res = resid(tt, xw[:, :n_dof], xw[:, n_dof:], aw)
-            da = -res @ b0_inv.T
-            aw = aw + da
-            f = np.concatenate([xw[:, n_dof:], aw], axis=1)
-            r = xw[1:] - xw[:-1] - 0.5 * h * (f[:-1] + f[1:])
-            dx = linear_recursion(phi, -np.einsum("nij,nj->ni", left, r))
-            xw[1:] += dx
-            scale = np.max(np.abs(xw), axis=0) + 1e-300
-            a_scale = np.max(np.abs(aw), axis=0) + 1e-300
-            if np.max(np.abs(dx) / scale) < NEWTON_TOL and np.max(np.abs(da) / a_scale) < NEWTON_TOL:
-                iterations = max(iterations, it + 1)
-                break
-        else:
-            raise SimulationError(
-                f"transient: the trapezoidal quasi-Newton did not converge in {MAX_NEWTON} iterations "
-                f"near t = {tt[0]:g} s"
-            )
-        if not np.all(np.isfinite(xw)):
-            raise SimulationError(f"transient: the solution is not finite near t = {tt[0]:g} s")
+        xw, aw, it = _window(
+            resid, matrices(tt), b0_inv, tt, x[start : stop + 1].copy(), acc[start : stop + 1].copy()
+        )
+        iterations = max(iterations, it)
         x[start + 1 : stop + 1] = xw[1:]
         acc[start : stop + 1] = aw
-        a_start = aw[-1]
+        if stop < n:  # the next window's guess continues from this one's end
+            shift = x[stop] - guess[0][stop]
+            x[stop + 1 : stop + 1 + WINDOW_NODES] += shift
         start = stop
         if progress is not None:
             progress(share[0] + share[1] * stop / n)
     return x, acc, iterations
+
+
+def _midpoints(x: NDArray, acc: NDArray, h: float) -> tuple[NDArray, NDArray]:
+    """States and accelerations on the grid of half the step: the nodes, and cubic Hermite between."""
+    n_dof = acc.shape[1]
+    rate = np.concatenate([x[:, n_dof:], acc], axis=1)
+    xf = np.empty((2 * len(x) - 1, x.shape[1]))
+    af = np.empty((2 * len(x) - 1, n_dof))
+    xf[::2], af[::2] = x, acc
+    xf[1::2] = 0.5 * (x[1:] + x[:-1]) + h / 8 * (rate[:-1] - rate[1:])
+    af[1::2] = 0.5 * (acc[1:] + acc[:-1])
+    return xf, af
 
 
 def simulate_transient(
@@ -372,20 +480,24 @@ def simulate_transient(
     b0, _ = mass_matrix_and_rhs(params, x_eq[: params.n_dof], x_eq[params.n_dof :], spin=(0.0, 0.0, 0.0))
     b0_inv = np.linalg.inv(b0)
 
-    def jac(tt: NDArray) -> NDArray:
-        w = 2 * math.pi * profile.speed(tt)[:, None, None]
-        return a0 + w * a1 + w * w * a2
+    coef = np.stack([a0, a1, a2])
+
+    def matrices(tt: NDArray) -> tuple[NDArray, NDArray, NDArray, NDArray]:
+        rate = 2 * math.pi * profile.speed(tt[1:])
+        return (*step_matrices(coef, float(tt[1] - tt[0]), rate), coef, rate)
 
     grid = profile.start + dt * np.arange(n_steps + 1)
+    rest = (np.repeat(x_eq[None], len(grid), axis=0), np.zeros((len(grid), params.n_dof)))
     if richardson:
         fine = profile.start + 0.5 * dt * np.arange(2 * n_steps + 1)
-        xc, ac, it_c = _trapezoid(resid, jac, b0_inv, grid, x_eq, progress, (0.0, 1.0 / 3.0))
-        xf, af, it_f = _trapezoid(resid, jac, b0_inv, fine, x_eq, progress, (1.0 / 3.0, 2.0 / 3.0))
+        xc, ac, it_c = _trapezoid(resid, matrices, b0_inv, grid, rest, progress, (0.0, 1.0 / 3.0))
+        guess = _midpoints(xc, ac, dt)  # the coarse solution starts the fine grid's iteration
+        xf, af, it_f = _trapezoid(resid, matrices, b0_inv, fine, guess, progress, (1.0 / 3.0, 2.0 / 3.0))
         x = xf[::2] + (xf[::2] - xc) / 3.0  # Richardson: trapezoid error ~ c h^2 + O(h^4)
         acc = af[::2] + (af[::2] - ac) / 3.0
         iterations = max(it_c, it_f)
     else:
-        x, acc, iterations = _trapezoid(resid, jac, b0_inv, grid, x_eq, progress, (0.0, 1.0))
+        x, acc, iterations = _trapezoid(resid, matrices, b0_inv, grid, rest, progress, (0.0, 1.0))
     n = params.n_dof
     for _ in range(2):  # the accelerations of the extrapolated states: residual(q, q', q'') = 0
         acc = (
