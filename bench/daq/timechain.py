@@ -171,23 +171,23 @@ def modal_recursion(lam: NDArray, g: NDArray, z0: NDArray) -> NDArray:
         return out
     length = max(1, math.isqrt(n))
     n_chunks = -(-n // length)
-    gc = np.zeros((n_chunks * length, m), dtype=complex)
-    gc[:n] = g[1:]
-    gc = gc.reshape(n_chunks, length, m)
-    local = np.empty_like(gc)
+    padded = np.zeros((n_chunks * length, m), dtype=complex)
+    padded[:n] = g[1:]
+    g_t = padded.reshape(n_chunks, length, m).transpose(1, 0, 2).copy()  # step in chunk first: contiguous
     y = np.zeros((n_chunks, m), dtype=complex)
-    for k in range(length):  # every chunk from a zero start
-        y = lam * y + gc[:, k]
-        local[:, k] = y
+    for k in range(length):  # every chunk from a zero start, all chunks at once (in place)
+        y *= lam
+        y += g_t[k]
+        g_t[k] = y
     lam_len = lam**length
     starts = np.empty((n_chunks, m), dtype=complex)
     s = np.asarray(z0, dtype=complex)
     for c in range(n_chunks):  # the chunk starts, in order
         starts[c] = s
-        s = lam_len * s + local[c, -1]
+        s = lam_len * s + g_t[-1, c]
     powers = lam[None, :] ** np.arange(1, length + 1)[:, None]
-    full = local + powers[None] * starts[:, None, :]
-    out[1:] = full.reshape(-1, m)[:n]
+    g_t += powers[:, None, :] * starts[None, :, :]  # each chunk from its true start
+    out[1:] = g_t.transpose(1, 0, 2).reshape(-1, m)[:n]
     return out
 
 
@@ -242,14 +242,17 @@ def filter_signal(u: NDArray, rate: float, chain: ChannelChain) -> NDArray:
     out = m.direct * u
     if len(m.poles) == 0:
         return np.asarray(out)
-    lam, w = stencil_weights(m.poles, 1.0 / rate)
+    # a conjugate pair's modes are conjugate: run the upper one, count it twice
+    keep = m.poles.imag >= -1e-12 * np.abs(m.poles)
+    poles, weight = m.poles[keep], np.where(np.abs(m.poles[keep].imag) > 1e-12 * np.abs(m.poles[keep]), 2, 1)
+    lam, w = stencil_weights(poles, 1.0 / rate)
     ext = _padded(u)
     n = len(u)
-    g = np.zeros((n, len(m.poles)), dtype=complex)
+    g = np.zeros((n, len(poles)), dtype=complex)
     for i in range(STENCIL):  # g_{n+1}: the interval from sample n to n + 1
         g[1:] += ext[i : i + n - 1, None] * w[:, i]
-    z = modal_recursion(lam, g, -u[0] / m.poles)  # at rest under u[0]: p z + u = 0
-    return np.asarray(out + np.real(z @ m.residues))
+    z = modal_recursion(lam, g, -u[0] / poles)  # at rest under u[0]: p z + u = 0
+    return np.asarray(out + np.real(z @ (weight * m.residues[keep])))
 
 
 def _fast_length(n: int) -> int:

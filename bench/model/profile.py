@@ -7,7 +7,8 @@ basket speed ``phi'(t) = 2 pi f(t)``, its angle ``phi(t)``, the exact integral o
 (``ramp:0Hz:13Hz:10s,hold:5s,ramp:13Hz:0Hz:20s``, :func:`parse_profile`) or a CSV/TOML file of
 ``(time, speed)`` (:func:`load_profile`). Validation refuses NaN, time steps that are not positive,
 speeds outside the model's validity (0 to :data:`MAX_SPEED_HZ`), jumps between segments and holds
-shorter than :data:`MIN_HOLD_REVOLUTIONS` revolutions, each with one line naming the segment or row.
+(text segments, or runs of equal speeds in a file) shorter than :data:`MIN_HOLD_REVOLUTIONS`
+revolutions, each with one line naming the segment or row.
 """
 
 from __future__ import annotations
@@ -320,7 +321,20 @@ def load_profile(path: str | os.PathLike[str]) -> SpeedProfile:
             raise InputFormatError(f"{p}: no (time, speed) rows")
         t, f = np.array(rows).T
     check_breakpoints(t, f, where=str(p))
+    _file_holds(t, f, str(p))
     return SpeedProfile(t, f, text=p.name)
+
+
+def _file_holds(time: NDArray, speed_hz: NDArray, where: str) -> None:
+    """The holds of a file's points (runs of equal speeds) must be as long as a text hold's."""
+    i = 0
+    while i < len(time) - 1:
+        j = i
+        while j + 1 < len(time) and speed_hz[j + 1] == speed_hz[i]:
+            j += 1
+        if j > i:
+            _hold_check(float(speed_hz[i]), float(time[j] - time[i]), f"{where}, points {i + 1}-{j + 1}")
+        i = max(j, i + 1)
 
 
 def profile_from_text_or_file(spec: str) -> SpeedProfile:

@@ -49,7 +49,7 @@ __all__ = [
 #: nodes per window of the global trapezoidal solve (memory and progress granularity)
 WINDOW_NODES = 4096
 #: quasi-Newton tolerance on the correction, relative to the window's largest state component [-]
-NEWTON_TOL = 1e-11
+NEWTON_TOL = 1e-9
 #: quasi-Newton iterations per window before SimulationError
 MAX_NEWTON = 40
 #: spins at which the quasi-Newton matrices of a window are formed (Chebyshev interpolation between)
@@ -113,9 +113,9 @@ class Transient:
         a0, a1 = self.qdd[k] * h * h, self.qdd[k + 1] * h * h
         # quintic Hermite basis on [0, 1]: values, first and second derivatives at both ends
         c = _quintic(q0, v0, a0, q1, v1, a1)
-        pos = sum(c[i] * s**i for i in range(6))
-        vel = sum(i * c[i] * s ** (i - 1) for i in range(1, 6)) / h
-        acc = sum(i * (i - 1) * c[i] * s ** (i - 2) for i in range(2, 6)) / (h * h)
+        pos = c[0] + s * (c[1] + s * (c[2] + s * (c[3] + s * (c[4] + s * c[5]))))  # Horner
+        vel = (c[1] + s * (2 * c[2] + s * (3 * c[3] + s * (4 * c[4] + s * 5 * c[5])))) / h
+        acc = (2 * c[2] + s * (6 * c[3] + s * (12 * c[4] + s * 20 * c[5]))) / (h * h)
         return SteadyMotion(t=tq, q=pos, qd=vel, qdd=acc)
 
     def to_dict(self) -> dict[str, Any]:
@@ -474,8 +474,12 @@ def simulate_transient(
     x_eq = np.concatenate([gravity_equilibrium(params, formulation=formulation), np.zeros(params.n_dof)])
     a0, a1, a2 = _jacobian_model(params, formulation, x_eq, 2 * math.pi * profile.max_speed_hz)
 
+    window: dict[str, Any] = {}  # the spin of the window being iterated (the same ``tt`` every time)
+
     def resid(tt: NDArray, q: NDArray, qd: NDArray, qdd: NDArray) -> NDArray:
-        return residual(params, q, qd, qdd, tt, formulation=formulation, spin=_spin(profile, tt))
+        if window.get("t") is not tt:
+            window.update(t=tt, spin=_spin(profile, tt))
+        return residual(params, q, qd, qdd, tt, formulation=formulation, spin=window["spin"])
 
     b0, _ = mass_matrix_and_rhs(params, x_eq[: params.n_dof], x_eq[params.n_dof :], spin=(0.0, 0.0, 0.0))
     b0_inv = np.linalg.inv(b0)
@@ -499,7 +503,9 @@ def simulate_transient(
     else:
         x, acc, iterations = _trapezoid(resid, matrices, b0_inv, grid, rest, progress, (0.0, 1.0))
     n = params.n_dof
-    for _ in range(2):  # the accelerations of the extrapolated states: residual(q, q', q'') = 0
+    # the accelerations of the extrapolated states, residual(q, q', q'') = 0: one fixed-point pass
+    # suffices (it contracts by |I - B_0^-1 B(q)| ~ 1e-5, and the Richardson accelerations are close)
+    if richardson:
         acc = (
             acc
             - residual(
