@@ -46,6 +46,38 @@ def test_105mm_yields_during_the_ramp(record_105: object) -> None:
     assert s.clearance_margin == pytest.approx(0.025 - max(v["radius"] for v in s.peak.values()))
 
 
+def _steady_stress(params: object, spin_hz: float) -> float:
+    """Peak rod stress of the periodic steady state at ``spin_hz`` (harmonic balance, Eq. 26')."""
+    from bench.model.absorber import rod_bending_stress
+    from bench.model.steady import periodic_steady_state
+
+    p = params.with_overrides(spin_hz=spin_hz)  # type: ignore[attr-defined]
+    ss = periodic_steady_state(p)
+    m = ss.evaluate(np.linspace(0, ss.period, 64, endpoint=False))
+    deflection = float(np.max(np.hypot(m.q[:, 4], m.q[:, 5])))
+    return float(rod_bending_stress(p.E_rod, p.rod_diameter, p.rod_length, deflection, p.k_clamp))
+
+
+def test_105mm_first_yield_agrees_with_the_steady_states(record_105: object) -> None:
+    """The ramp (1.3 Hz/s) first yields where the steady state reaches yield; the hold ends at its stress.
+
+    Independent route: the nonlinear periodic steady states (harmonic balance) at fixed spins. Between
+    12.2 and 12.4 Hz their stress crosses the 1.5 GPa yield; the run-up's first yield must be within
+    0.1 Hz of that crossing, and the stress at the end of the 2 s hold at 13 Hz within 2 % of the
+    steady 13 Hz stress (the absorber's transient dies out in about a second).
+    """
+    p = with_unbalance(load_case("tuned-105mm"), 0.5)
+    s = record_summary(record_105)  # type: ignore[arg-type]
+    lo, hi = _steady_stress(p, 12.2), _steady_stress(p, 12.4)
+    assert lo < s.yield_strength < hi
+    crossing = 12.2 + 0.2 * (s.yield_strength - lo) / (hi - lo)
+    assert s.first_yield_speed_hz is not None
+    assert abs(s.first_yield_speed_hz - crossing) < 0.1
+    stress = np.asarray(record_105.truth.series["rod_stress_pa"])  # type: ignore[attr-defined]
+    end = stress[-1000:].max()  # the last second of the hold: about 13 revolutions
+    assert end == pytest.approx(_steady_stress(p, 13.0), rel=0.02)
+
+
 def test_cli_profile(tmp_path: Path) -> None:
     out = tmp_path / "r.h5"
     args = ["record", "--case", "tuned", "--profile", "ramp:0Hz:5Hz:2s", "-o", str(out), "--json"]
@@ -71,3 +103,21 @@ def test_cli_bad_profile(tmp_path: Path, profile: str, match: str) -> None:
     assert res.exit_code == 2
     assert match in res.output
     assert res.output.count("\n") == 1
+
+
+def test_cli_says_when_the_105mm_rods_yield(tmp_path: Path) -> None:
+    args = [
+        "record",
+        "--case",
+        "tuned-105mm",
+        "--unbalance",
+        "500g",
+        "--profile",
+        "ramp:0Hz:13Hz:10s,hold:2s",
+    ]
+    res = CliRunner().invoke(cli, [*args, "-o", str(tmp_path / "r.h5")])
+    assert res.exit_code == 0, res.output
+    line = next(x for x in res.output.splitlines() if "yield first" in x)
+    time_s = float(line.split(" at ")[1].split(" s")[0])
+    assert 8.0 < time_s < 10.0  # during the ramp
+    assert "peak rod stress" in res.output
