@@ -22,12 +22,14 @@ once the IEPE transient has died out (``tests/daq/test_timechain.py``: 0.1 % and
 
 from __future__ import annotations
 
+import functools
 import math
 from dataclasses import dataclass
 
 import numpy as np
 from numpy.typing import NDArray
 
+from bench.analog import AnalogChain
 from bench.daq.chain import ChannelChain
 
 __all__ = ["ModalChain", "filter_signal", "modal_chain", "modal_recursion", "stencil_weights"]
@@ -271,19 +273,34 @@ def _fast_length(n: int) -> int:
     return best
 
 
-def _power_response(chain: ChannelChain, f: NDArray) -> NDArray:
-    """``|H(f)|^2`` of the whole chain [V^2/(m/s^2)^2], in real arithmetic (fast on long grids)."""
+def _power_response(analog: AnalogChain, f: NDArray) -> NDArray:
+    """``|H(f)|^2`` of the analog chain (AC coupling and low-pass) [-], in real arithmetic."""
     w = 2.0 * np.pi * f
-    out = np.full(f.shape, (chain.sensitivity * chain.gain) ** 2)
-    tau = chain.analog.iepe_tau
+    out = np.ones(f.shape)
+    tau = analog.iepe_tau
     if tau > 0:
         out *= (w * tau) ** 2 / (1.0 + (w * tau) ** 2)
-    zeros, poles, k = chain.analog.zpk()
+    zeros, poles, k = analog.zpk()
     out *= k * k
     for z in np.asarray(zeros, complex):
         out *= (w - z.imag) ** 2 + z.real**2
     for p in np.asarray(poles, complex):
         out /= (w - p.imag) ** 2 + p.real**2
+    return out
+
+
+@functools.lru_cache(maxsize=4)
+def _folded_spectrum(analog: AnalogChain, n: int, rate: float, m: int, corner: float) -> NDArray:
+    """Sum over the ``m`` aliases of each output bin of ``(1 + corner / |f|) |H(f)|^2``, shared by every
+    channel of a record (read-only)."""
+    big = n * m
+    j = np.arange(n // 2 + 1)[None, :] + n * np.arange(m)[:, None]  # the aliases of each output bin
+    f = np.minimum(j, big - j) * (rate / n)
+    psd = _power_response(analog, f)
+    if corner > 0:
+        psd *= np.where(f > 0, 1.0 + corner / np.where(f > 0, f, 1.0), 0.0)
+    out = psd.sum(axis=0)
+    out.flags.writeable = False
     return out
 
 
@@ -326,14 +343,7 @@ def folded_noise(
     if density == 0:
         return np.zeros(n_samples)
     n = _fast_length(n_samples)
-    m = int(oversample)
-    big = n * m
-    j = np.arange(n // 2 + 1)[None, :] + n * np.arange(m)[:, None]  # the aliases of each output bin
-    f = np.minimum(j, big - j) * (rate / n)
-    psd = _power_response(chain, f)
-    if corner > 0:
-        with np.errstate(divide="ignore"):
-            psd *= np.where(f > 0, 1.0 + corner / np.where(f > 0, f, 1.0), 0.0)
-    amplitude = np.sqrt(0.5 * density**2 * rate * psd.sum(axis=0))
+    folded = _folded_spectrum(chain.analog, n, float(rate), int(oversample), float(corner))
+    amplitude = chain.sensitivity * chain.gain * np.sqrt(0.5 * density**2 * rate * folded)
     spec = np.fft.rfft(rng.standard_normal(n)) * amplitude
     return np.fft.irfft(spec, n)[:n_samples]
