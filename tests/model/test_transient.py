@@ -11,10 +11,12 @@ from bench.errors import ParameterError
 from bench.model.eom import residual, unbalance_force_b2, unbalance_force_spin
 from bench.model.profile import parse_profile
 from bench.model.transient import (
+    _jacobian_model,
     gravity_equilibrium,
     integrate_reference,
     linear_recursion,
     simulate_transient,
+    step_matrices,
 )
 
 
@@ -80,3 +82,26 @@ def test_bad_step() -> None:
     p = load_case("tuned")
     with pytest.raises(ParameterError, match="step"):
         simulate_transient(p, parse_profile("ramp:0Hz:1Hz:1s"), dt=0.1)
+
+
+def test_step_matrices_interpolate_the_exact_inverses() -> None:
+    """Chebyshev in the spin, within 1e-11 of the per-step inversion over 0-30 Hz."""
+    p = with_unbalance(load_case("tuned"), 0.5)
+    coef = np.stack(_jacobian_model(p, "paper", np.zeros(12), 2 * np.pi * 30))
+    rate = 2 * np.pi * np.linspace(0.0, 30.0, 301)
+    h = 2e-3
+    left, phi = step_matrices(coef, h, rate)
+    jac = coef[0] + rate[:, None, None] * coef[1] + (rate**2)[:, None, None] * coef[2]
+    eye = np.eye(12)
+    want_left = np.linalg.inv(eye - 0.5 * h * jac)
+    assert_allclose(left, want_left, atol=1e-11)
+    assert_allclose(phi, want_left @ (eye + 0.5 * h * jac), atol=1e-11)
+    const_left, _ = step_matrices(coef, h, np.full(5, rate[100]))  # a hold: one spin
+    assert_allclose(const_left, np.broadcast_to(want_left[100], (5, 12, 12)), atol=1e-13)
+
+
+def test_quasi_newton_converges_in_a_few_iterations() -> None:
+    """The accelerations follow each state correction: at most 4 iterations a window (5-7 without)."""
+    p = with_unbalance(load_case("tuned"), 0.5)
+    tr = simulate_transient(p, parse_profile("ramp:0Hz:13Hz:10s"), t_end=9.0)
+    assert tr.info["newton_iterations"] <= 4
