@@ -88,3 +88,17 @@ def test_folded_noise_has_the_steady_noise_spectrum(kind: str, corner: float) ->
     drawn = np.concatenate([folded_noise(rngs[8 + s], 30_000, 1e3, chain, **kw) for s in range(8)])
     assert_allclose(band_power(drawn), band_power(steady), rtol=0.03)
     assert folded_noise(np.random.default_rng(0), 10, 1e3, chain, density=0.0).tolist() == [0.0] * 10
+
+
+@pytest.mark.parametrize("kind", ["butterworth", "elliptic"])
+def test_sinusoids_through_the_chain_at_the_record_rate(kind: str) -> None:
+    """Known truth: a sinusoid's steady output is ``|H| sin(w t + arg H)``. At 1 kHz the quintic input is
+    exact to 1e-8 at 13 Hz and 3e-5 at 65 Hz (5X); the machine's signal above 100 Hz is < 1e-7 of 1X."""
+    chain = ChannelChain(sensitivity=1.0, analog=AnalogChain(kind=kind, iepe_tau=0.0))  # type: ignore[arg-type]
+    fs = 1000.0
+    t = np.arange(2000) / fs
+    for f, tol in ((13.0, 1e-8), (65.0, 3e-5)):
+        out = filter_signal(np.sin(2 * np.pi * f * t), fs, chain)
+        gain = chain.response(f)
+        want = np.abs(gain) * np.sin(2 * np.pi * f * t + np.angle(gain))
+        assert np.max(np.abs(out - want)[t >= 1.0]) < tol * np.abs(gain)
