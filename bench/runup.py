@@ -28,7 +28,7 @@ from bench.cases import Params
 from bench.daq import usb6009
 from bench.daq.chain import ChannelChain
 from bench.daq.config import DaqConfig
-from bench.daq.sensors import displacement, paper_layout, sensed, specific_force
+from bench.daq.sensors import displacement, paper_layout, sensed_from_force, specific_force
 from bench.daq.timechain import filter_signal, folded_noise
 from bench.errors import ParameterError
 from bench.model.absorber import DEFAULT_YIELD, rod_bending_stress
@@ -149,8 +149,9 @@ def _channel_volts(
 ) -> tuple[NDArray, NDArray, NDArray]:
     """Noise-free volts at the channel's samples ``t_c``, and the truth (displacement, specific force)."""
     motion = tr.evaluate(t_c)
-    volts = filter_signal(sensed(motion, sensor), fs, chain)
-    return volts, displacement(motion, sensor), specific_force(motion, sensor) @ np.asarray(sensor.axis)
+    force = specific_force(motion, sensor)
+    volts = filter_signal(sensed_from_force(force, sensor), fs, chain)
+    return volts, displacement(motion, sensor), force @ np.asarray(sensor.axis)
 
 
 def simulate_runup(

@@ -127,8 +127,20 @@ def sensed(motion: SteadyMotion, sensor: Sensor) -> NDArray:
     sensor : Sensor
         The accelerometer: position [m], sensing and transverse axes, transverse sensitivity [-].
     """
-    f = specific_force(motion, sensor)
-    return f @ np.asarray(sensor.axis) + sensor.transverse * (f @ np.asarray(sensor.transverse_axis))
+    return sensed_from_force(specific_force(motion, sensor), sensor)
+
+
+def sensed_from_force(force: NDArray, sensor: Sensor) -> NDArray:
+    """:func:`sensed` from the specific force already computed (``f . axis + transverse * f . t``).
+
+    Parameters
+    ----------
+    force : numpy.ndarray, shape (n_times, 3)
+        Specific force at the sensor point, tank axes [m/s^2] (:func:`specific_force`).
+    sensor : Sensor
+        The accelerometer: sensing and transverse axes, transverse sensitivity [-].
+    """
+    return force @ np.asarray(sensor.axis) + sensor.transverse * (force @ np.asarray(sensor.transverse_axis))
 
 
 def displacement(motion: SteadyMotion, sensor: Sensor) -> NDArray:
