@@ -1,0 +1,68 @@
+"""A motor with a torque-speed curve (Eq. M1): its own curve, and the power balance with the structure."""
+
+from __future__ import annotations
+
+import math
+
+import numpy as np
+import pytest
+
+from bench.cases import load_case, with_unbalance
+from bench.errors import ParameterError
+from bench.model.kinematics import mv, rotation
+from bench.model.motor import Motor, _point, simulate_motor, unbalance_power
+from bench.units import G_N
+
+
+def test_a_free_rotor_follows_the_motor_curve() -> None:
+    """Without unbalance ``I w' = T_s (1 - w / w_0)``, so ``w = w_0 (1 - exp(-T_s t / (I w_0)))``."""
+    p = with_unbalance(load_case("tuned"), 1e-6)  # 1 mg: the least a case takes
+    motor = Motor(stall_torque=4.0, no_load_hz=13.0)
+    t = np.linspace(0.0, 1.0, 11)
+    run = simulate_motor(p, motor, t, rtol=1e-10)
+    w0 = 2 * math.pi * 13.0
+    inertia = p.I_P + p.m_D * p.e_D**2
+    want = w0 * (1 - np.exp(-4.0 * t / (inertia * w0)))
+    np.testing.assert_allclose(run.rate, want, rtol=1e-6, atol=1e-9)
+    np.testing.assert_allclose(run.accel, 4.0 * (1 - run.rate / w0) / inertia, rtol=1e-6)
+    assert np.max(np.abs(run.q[:, :4])) < 1e-6  # the structure stays (nearly) at rest
+
+
+def test_the_rotor_gives_the_structure_what_the_unbalance_force_takes() -> None:
+    """Power balance: ``int tau_D phi' = int f_D . v + [m_D v_rel . v] - int m_D v_rel . g`` (docs/model.md).
+
+    The rotor side (the torque of Eq. M1 times the spin) and the structure side (the power of the
+    unbalance force of Eq. 8' at its point) agree within 1e-3 of the work over a start through
+    0-1.2 Hz at 500 g; without the gravity and boundary terms they differ by 20 %.
+    """
+    p = with_unbalance(load_case("tuned"), 0.5)
+    t = np.linspace(0.0, 0.8, 1601)
+    run = simulate_motor(p, Motor(stall_torque=5.0, no_load_hz=13.0), t, rtol=1e-9)
+    rotor = run.unbalance_torque * run.rate
+    structure = unbalance_power(p, run.q, run.qd, run.angle, run.rate, run.accel)
+    velocity, _, _ = _point(p, run.q, run.qd, run.qdd)
+    t_hat = np.stack([-np.sin(run.angle), np.cos(run.angle), 0 * run.angle], axis=1)
+    v_rel = mv(rotation(run.q[:, 2], run.q[:, 3]), p.e_D * run.rate[:, None] * t_hat)
+    cross = p.m_D * np.sum(v_rel * velocity, axis=1)
+    gravity = p.m_D * G_N * v_rel[:, 2]  # -m_D v_rel . (0, 0, -g)
+
+    def work(power: np.ndarray) -> float:
+        return float(np.sum(0.5 * (power[1:] + power[:-1]) * np.diff(t)))
+
+    scale = work(np.abs(structure))
+    balance = work(rotor) - (work(structure) + cross[-1] - cross[0] + work(gravity))
+    assert abs(balance) < 1e-3 * scale
+    assert abs(work(rotor) - work(structure)) > 0.05 * scale  # the extra terms matter: the test can fail
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "match"),
+    [
+        ({"stall_torque": 0.0, "no_load_hz": 13.0}, "stall torque"),
+        ({"stall_torque": 1.0, "no_load_hz": float("nan")}, "no-load speed"),
+        ({"stall_torque": 1.0, "no_load_hz": 13.0, "friction": -1.0}, "friction"),
+    ],
+)
+def test_bad_motor(kwargs: dict[str, float], match: str) -> None:
+    with pytest.raises(ParameterError, match=match):
+        Motor(**kwargs)
