@@ -32,8 +32,8 @@ def test_the_rotor_gives_the_structure_what_the_unbalance_force_takes() -> None:
     """Power balance: ``int tau_D phi' = int f_D . v + [m_D v_rel . v] - int m_D v_rel . g`` (docs/model.md).
 
     The rotor side (the torque of Eq. M1 times the spin) and the structure side (the power of the
-    unbalance force of Eq. 8' at its point) agree within 1e-3 of the work over a start through
-    0-1.2 Hz at 500 g; without the gravity and boundary terms they differ by 20 %.
+    unbalance force of Eq. 8' at its point) agree within 1e-4 of the work (3.7e-6 measured) over a start
+    through 0-0.9 Hz at 500 g; without the gravity and exchange terms they differ by 45 %.
     """
     p = with_unbalance(load_case("tuned"), 0.5)
     t = np.linspace(0.0, 0.8, 1601)
@@ -51,8 +51,8 @@ def test_the_rotor_gives_the_structure_what_the_unbalance_force_takes() -> None:
 
     scale = work(np.abs(structure))
     balance = work(rotor) - (work(structure) + cross[-1] - cross[0] + work(gravity))
-    assert abs(balance) < 1e-3 * scale
-    assert abs(work(rotor) - work(structure)) > 0.05 * scale  # the extra terms matter: the test can fail
+    assert abs(balance) < 1e-4 * scale
+    assert abs(work(rotor) - work(structure)) > 0.2 * scale  # the extra terms matter: the test can fail
 
 
 @pytest.mark.parametrize(
