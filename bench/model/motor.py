@@ -49,7 +49,7 @@ from bench.model.eom import (
 from bench.model.kinematics import frame_rates, mtv, mv, point_motion, rotation
 from bench.model.transient import gravity_equilibrium
 
-__all__ = ["Motor", "MotorRun", "simulate_motor", "unbalance_power", "unbalance_torque"]
+__all__ = ["Motor", "MotorRun", "simulate_motor", "steady_drag", "unbalance_power", "unbalance_torque"]
 
 #: fixed-point passes for the structure's and the spin's accelerations per evaluation
 COUPLING_PASSES = 3
@@ -134,6 +134,30 @@ def unbalance_power(
     velocity, _, _ = _point(params, q, qd, np.zeros_like(q))
     f_b2 = unbalance_force_spin(params, angle, rate, accel)
     return np.sum(mv(rotation(q[..., 2], q[..., 3]), f_b2) * velocity, axis=-1)
+
+
+def steady_drag(params: Params, spin_hz: float, *, formulation: Formulation = "paper") -> float:
+    """Mean of ``tau_D`` over a turn of the periodic steady state at ``spin_hz`` [N m].
+
+    Where a motor's curve ``T(w)`` (net of its bearing loss) meets this drag curve with ``T`` falling
+    faster, a motor-driven machine settles (below a resonance: the Sommerfeld capture).
+
+    Parameters
+    ----------
+    params : Params
+        The case with its unbalance.
+    spin_hz : float
+        Constant spin [Hz].
+    formulation : {"paper", "consistent"}, optional
+        Equations of motion.
+    """
+    from bench.model.steady import periodic_steady_state
+
+    p = params.with_overrides(spin_hz=float(spin_hz))
+    ss = periodic_steady_state(p, formulation=formulation)
+    t = np.linspace(0.0, ss.period, 128, endpoint=False)
+    m = ss.evaluate(t)
+    return float(np.mean(unbalance_torque(p, m.q, m.qd, m.qdd, 2.0 * math.pi * spin_hz * t)))
 
 
 @dataclass(frozen=True)

@@ -10,7 +10,7 @@ import pytest
 from bench.cases import load_case, with_unbalance
 from bench.errors import ParameterError
 from bench.model.kinematics import mv, rotation
-from bench.model.motor import Motor, _point, simulate_motor, unbalance_power
+from bench.model.motor import Motor, _point, simulate_motor, steady_drag, unbalance_power
 from bench.units import G_N
 
 
@@ -53,6 +53,15 @@ def test_the_rotor_gives_the_structure_what_the_unbalance_force_takes() -> None:
     balance = work(rotor) - (work(structure) + cross[-1] - cross[0] + work(gravity))
     assert abs(balance) < 1e-4 * scale
     assert abs(work(rotor) - work(structure)) > 0.2 * scale  # the extra terms matter: the test can fail
+
+
+def test_steady_drag_peaks_at_the_suspension_resonance_and_scales_with_the_unbalance_squared() -> None:
+    """What the unbalance takes from the rotor in a steady state: largest at the 1.4 Hz suspension
+    resonance, and (linear machine) four times larger for twice the unbalance."""
+    p = with_unbalance(load_case("tuned"), 0.1)
+    drag = {f: steady_drag(p, f) for f in (0.8, 1.4, 3.0)}
+    assert drag[1.4] > 3 * max(drag[0.8], drag[3.0]) > 0
+    assert steady_drag(with_unbalance(p, 0.2), 3.0) == pytest.approx(4 * drag[3.0], rel=0.01)
 
 
 @pytest.mark.parametrize(
