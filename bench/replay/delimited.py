@@ -139,18 +139,18 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for i in first for c in probe.split(lines[i]))
     decimal = "," if comma else "."
     header: list[list[str]] = []
-    start = first[0] if first else len(lines)
+    start = first[0] if first else offset + len(head)
     while (
         len(header) < 2
-        and start < len(lines)
+        and lines.has(start)
         and not _is_numeric_row(cells := probe.split(lines[start]), decimal)
     ):
         header.append([c.strip() for c in cells])
         start += 1
-        while start < len(lines) and not lines[start].strip():
+        while lines.has(start) and not lines[start].strip():
             start += 1
     names = header[0] if header else None
-    if start >= len(lines):
+    if not lines.has(start):
         raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
     width = len(names) if names is not None else len(probe.split(lines[start]))
     units = header[1] if len(header) > 1 else None

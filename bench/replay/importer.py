@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -46,7 +46,11 @@ MAX_COMMENTS = 200
 
 
 def read_export(
-    path: str | os.PathLike[str], *, fmt: str | None = None, progress: Progress | None = None
+    path: str | os.PathLike[str],
+    *,
+    fmt: str | None = None,
+    progress: Progress | None = None,
+    seen: Callable[[bytes], None] | None = None,
 ) -> Export:
     """Read a lab export with the reader of its (detected or given) format.
 
@@ -60,6 +64,8 @@ def read_export(
         Force a format (:data:`bench.replay.detect.FORMATS`) instead of detecting it.
     progress : callable or None, optional
         ``progress(done_bytes, total_bytes)`` [bytes]; not called for TDMS.
+    seen : callable or None, optional
+        ``seen(content)``, called with a text file's bytes once read; not called for TDMS.
 
     Returns
     -------
@@ -85,7 +91,7 @@ def read_export(
     name = fmt or detect_format(path)
     if name == "tdms":
         return read_tdms(path)
-    tf = read_text(path)
+    tf = read_text(path, seen)
     if progress is not None:
         progress(len(tf.lines.data), len(tf.lines.data))
     if not tf.lines:
@@ -138,17 +144,22 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    path = regular_file(path)  # before the hashing thread opens it (a FIFO would block it)
-    # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
-    # the GIL), so it costs no time where a second core is free
+    path = regular_file(path)  # a FIFO would block the reader
+    # the SHA-256 of a text file's bytes (read once) is computed in a thread while they are parsed
+    # (hashlib releases the GIL); a TDMS file is hashed from the disk afterwards
     try:
         with ThreadPoolExecutor(1) as pool:
-            digest = pool.submit(_sha256, path)
-            export = read_export(path, fmt=fmt, progress=progress)
+            digest: list[Future[str]] = []
+            export = read_export(
+                path,
+                fmt=fmt,
+                progress=progress,
+                seen=lambda raw: digest.append(pool.submit(lambda: hashlib.sha256(raw).hexdigest())),
+            )
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-            sha256 = digest.result()
+            sha256 = digest[0].result() if digest else _sha256(path)
         facts = _file_facts(export.path, sha256)
         return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
     except BenchError:

@@ -179,7 +179,7 @@ def _block_end(st: _State, i: int) -> int | None:
     """Index of the first line from ``i`` on that ends the rows (:func:`_is_stop`), found in the bytes;
     None for the end of the file, or when lone CRs make line counting by LF unsafe."""
     lines = st.tf.lines
-    if lines.lone_cr:
+    if lines.has_cr and lines.ends[2]:
         return None
     sep = re.escape(st.sep.encode())
     heads = (MAGIC, END, "***Start_Special***", "X_Value", *SEGMENT_TAGS)

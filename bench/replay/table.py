@@ -1,19 +1,26 @@
-"""The numeric block of a text export, parsed by pyarrow's CSV reader; line by line only when it fails.
+"""The numeric block of a text export, parsed by pandas' C parser; line by line only when it fails.
 
 A reader hands :func:`scan_rows` the line where its table starts (and, when it knows it, where it
 ends) and its own line-by-line reading of a block. The block's bytes go first to
-:func:`parse_numbers`: pyarrow's multi-threaded CSV reader, asked for float64 columns with no quoting
-and the empty cell as the only null. Its float conversion is correctly rounded (fast_float), so each
-sample is Python's :func:`float` of its cell bit for bit, and it refuses every cell :func:`float`
-refuses (``tests/replay/test_numbers.py``); it also refuses some that :func:`float` reads
-(underscores, non-ASCII digits, a point in a decimal-comma file, quoted cells) and rows of another
-width. Then, and only then, the reader's own code reads the block line by line: it reads those cells
-as :func:`float` does, skips what its layout allows, and names the offending line in every error.
+:func:`parse_numbers`: ``pandas.read_csv`` with its C engine, every column float64 (no type
+inference), no quoting, no header, no index, and only the empty cell and the plain NaN spellings as
+NaN. Since pandas 3.1 every float conversion of that parser is correctly rounded (fast_float), so
+each sample is Python's :func:`float` of its cell bit for bit. What pandas would read differently
+from :func:`float` never reaches it or is refused after it: a block with ``true``/``false`` (pandas
+reads them as 1/0), rows that pandas pads with NaN (fewer cells) or cuts (a first row too long), a
+row of empty cells only (a blank line: the reader decides what it means); and it refuses some cells
+that :func:`float` reads (``-nan``, underscores, non-ASCII digits, a point in a decimal-comma file,
+quoted cells) and rows of more cells (``tests/replay/test_numbers.py``). Then, and only then, the
+reader's own code reads the block line by line: it reads those cells as :func:`float` does, skips
+what its layout allows, and names the offending line in every error.
 """
 
 from __future__ import annotations
 
-from collections.abc import Callable
+import csv
+import warnings
+from collections.abc import Callable, Iterator
+from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
 
 import numpy as np
@@ -21,15 +28,30 @@ from numpy.typing import NDArray
 
 from bench.replay.text import Lines
 
-__all__ = ["Rows", "parse_numbers", "scan_rows"]
+__all__ = ["NAN_WORDS", "Rows", "parse_numbers", "scan_rows"]
+
+#: the cells pandas is told are NaN: the empty cell and spellings whose :func:`float` is the
+#: positive quiet NaN (``-nan``, whose sign bit is set, is left to the reader's own code)
+NAN_WORDS = ("", "nan", "NaN", "NAN", "+nan", "+NaN", "+NAN")
+#: blocks of more bytes are parsed in two halves at once (pandas' parser releases the GIL)
+SPLIT_BYTES = 8 << 20
+#: letters of ``true``/``false`` (any case), which pandas would read as 1.0/0.0: never in a number
+_BOOL_LETTERS = (b"u", b"U", b"l", b"L")
+#: what pandas is told is NaN: :data:`NAN_WORDS`, and ``true``/``false`` in every case, which it
+#: would otherwise read as 1/0 (a NaN then sends the block to the check for those words)
+_NA_WORDS = NAN_WORDS + tuple(
+    "".join(c.upper() if m >> k & 1 else c for k, c in enumerate(word))
+    for word in ("true", "false")
+    for m in range(1 << len(word))
+)
 
 
 def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str = ".") -> NDArray | None:
     """The values of a block of lines of plain numbers, shape (n_rows, width), or None.
 
     Each value is :func:`float` of its cell (a decimal comma read as a point), NaN for an empty
-    cell. None when pyarrow refuses the block: a row of another number of cells, a cell that is not
-    a number to it, or a row of empty cells only (a blank line: the reader decides what it means).
+    cell. None when the block is left to the reader: a row of another number of cells, a cell that
+    is not a number to pandas, a ``true``/``false``, or a row of empty cells only (a blank line).
     The result is column-major (each channel's samples are contiguous).
 
     Parameters
@@ -54,41 +76,109 @@ def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str
     >>> parse_numbers(b"1;2;3\\n", sep=";", width=2) is None
     True
     """
-    import pyarrow as pa  # type: ignore[import-untyped]
-    from pyarrow import csv
-
     if width < 1 or not len(raw):
         return None
-    names = [f"c{k}" for k in range(width)]
+    import pandas as pd
+
+    parts = _halves(memoryview(raw))
     try:
-        table = csv.read_csv(
-            pa.py_buffer(raw),
-            read_options=csv.ReadOptions(column_names=names, use_threads=True),
-            parse_options=csv.ParseOptions(
-                delimiter=sep, quote_char=False, escape_char=False, ignore_empty_lines=False
-            ),
-            convert_options=csv.ConvertOptions(
-                column_types=dict.fromkeys(names, pa.float64()),
-                null_values=[""],
-                strings_can_be_null=False,
-                decimal_point=decimal,
-                check_utf8=False,
-            ),
-        )
-    except pa.ArrowException:  # refused (or not supported): the reader reads the lines itself
+        with warnings.catch_warnings():
+            warnings.simplefilter("error", pd.errors.ParserWarning)  # a first row too long: cut, not refused
+            with ThreadPoolExecutor(1) as pool:
+                later = [pool.submit(_columns, part, sep, width, decimal) for part in parts[1:]]
+                pieces = [_columns(parts[0], sep, width, decimal), *(f.result() for f in later)]
+    except (ValueError, pd.errors.ParserWarning):  # refused: the reader reads the lines itself
         return None
-    out = np.empty((table.num_rows, width), order="F")
-    blank: NDArray | None = None
-    for k, column in enumerate(table.columns):
-        out[:, k] = column.to_numpy()
-        if column.null_count:
-            empty = column.is_null().to_numpy(zero_copy_only=False)
-            blank = empty if blank is None else blank & empty
-        else:
-            blank = np.zeros(table.num_rows, dtype=bool)
-    if blank is not None and blank.any():
+    out = np.empty((sum(p[0].size for p in pieces), width), order="F")
+    for k in range(width):
+        np.concatenate([p[k] for p in pieces], out=out[:, k])
+    if np.isnan(out.min(initial=0.0)) and (_booleans(raw) or _padded(raw, out, sep)):
         return None
     return out
+
+
+def _halves(raw: memoryview) -> list[memoryview]:
+    """A large block cut in two at a line end near its middle (parsed in two threads), else itself."""
+    mid = len(raw) // 2
+    if len(raw) < SPLIT_BYTES:
+        return [raw]
+    lf = np.flatnonzero(np.frombuffer(raw, dtype=np.uint8, count=min(1 << 20, mid), offset=mid) == 10)
+    cut = mid + int(lf[0]) + 1 if lf.size else len(raw)
+    return [raw[:cut], raw[cut:]] if cut < len(raw) else [raw]
+
+
+def _columns(raw: memoryview, sep: str, width: int, decimal: str) -> list[NDArray]:
+    """The float64 columns pandas' C parser reads from the lines ``raw`` (see :func:`parse_numbers`).
+
+    Raises
+    ------
+    ValueError
+        If pandas refuses the block, or it has another number of columns.
+    """
+    import pandas as pd
+
+    frame = pd.read_csv(
+        _Reader(raw),
+        sep=sep,
+        decimal=decimal,
+        header=None,
+        names=range(width),
+        index_col=False,
+        dtype=np.float64,
+        engine="c",
+        na_values=_NA_WORDS,
+        keep_default_na=False,
+        quoting=csv.QUOTE_NONE,
+        skip_blank_lines=False,
+    )
+    if frame.shape[1] != width:
+        raise ValueError("columns")
+    return [frame[k].to_numpy() for k in range(width)]
+
+
+class _Reader:
+    """A block of bytes as a file that pandas reads piece by piece (no copy of the whole block)."""
+
+    def __init__(self, raw: bytes | memoryview) -> None:
+        self._raw, self._at = memoryview(raw), 0
+
+    def read(self, size: int = -1) -> bytes:
+        """The next ``size`` bytes (all that is left when ``size`` < 0).
+
+        Parameters
+        ----------
+        size : int, optional
+            Bytes asked for.
+        """
+        a = self._at
+        self._at = len(self._raw) if size is None or size < 0 else min(len(self._raw), a + size)
+        return self._raw[a : self._at].tobytes()
+
+    def __iter__(self) -> Iterator[bytes]:
+        return iter(self.read, b"")
+
+
+def _booleans(raw: bytes | memoryview) -> bool:
+    """Whether the block may hold ``true``/``false`` (told NaN to pandas, which reads them as 1/0)."""
+    data = bytes(raw)  # a copy, only for a block with NaN (a memoryview is searched byte by byte)
+    return any(letter in data for letter in _BOOL_LETTERS)
+
+
+def _padded(raw: bytes | memoryview, out: NDArray, sep: str) -> bool:
+    """Whether a row is empty in every cell (a blank line), or had fewer cells than ``out`` has
+    columns (pandas pads it with NaN): found from the separators of the rows ending in NaN."""
+    empty = np.isnan(out)
+    if empty.all(axis=1).any():
+        return True
+    suspect = np.flatnonzero(empty[:, -1])
+    if out.shape[1] < 2 or not suspect.size:
+        return False
+    v = np.frombuffer(raw, dtype=np.uint8)
+    ends = np.flatnonzero((v == 10) | ((v == 13) & np.append(v[1:] != 10, True)))
+    bounds = np.concatenate([[0], ends + 1, [v.size]])  # line k is bounds[k]:bounds[k + 1]
+    seps = np.flatnonzero(v == ord(sep))
+    cells = np.searchsorted(seps, bounds[suspect + 1]) - np.searchsorted(seps, bounds[suspect])
+    return bool(np.any(cells < out.shape[1] - 1))
 
 
 @dataclass(frozen=True)
@@ -143,13 +233,14 @@ def scan_rows(
     -------
     Rows
     """
-    n = len(lines)
-    end = n if stop is None else min(stop, n)
-    if start >= end:
-        return Rows(np.zeros((0, width)), np.zeros(0, dtype=np.int64), end)
-    values = parse_numbers(lines.raw(start, None if end == n else end), sep=sep, width=width, decimal=decimal)
-    if values is not None and values.shape[0] == end - start:
+    if not lines.has(start) or (stop is not None and start >= stop):
+        return Rows(np.zeros((0, width)), np.zeros(0, dtype=np.int64), start)
+    values = parse_numbers(lines.raw(start, stop), sep=sep, width=width, decimal=decimal)
+    # the parser splits lines as Lines does and refuses blank and ragged ones: a row is a line
+    if values is not None and (stop is None or values.shape[0] == min(stop, len(lines)) - start):
+        end = start + values.shape[0]
         return Rows(values, np.arange(start + 1, end + 1, dtype=np.int64), end)
+    end = len(lines) if stop is None else min(stop, len(lines))
     got, numbers, stop_at = slow(start, lines[start:end])
     table = np.asfortranarray(got.reshape(-1, width))
     return Rows(table, numbers.astype(np.int64), end if stop_at is None else stop_at)

@@ -15,10 +15,11 @@ from __future__ import annotations
 
 import math
 import re
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from datetime import datetime, timedelta
 from decimal import ROUND_HALF_EVEN, Decimal
+from functools import cached_property
 from pathlib import Path
 from typing import overload
 
@@ -50,10 +51,10 @@ class Lines(Sequence[str]):
     """The lines of a text export held as bytes, decoded on access (no end-of-line characters).
 
     A line ends at LF, CRLF or a lone CR (classic Mac OS files, or one header line ended by a CR alone
-    in an LF file), as pyarrow's CSV parser sees it, so a block of lines handed to it as bytes
+    in an LF file), as the CSV parser sees it, so a block of lines handed to it as bytes
     (:meth:`raw`) parses into one row per line. Line starts are indexed when first asked for, a block
-    of bytes at a time, so reading a file's head and handing the rest to the parser indexes only the
-    head.
+    of bytes at a time, and the lines are counted only when :func:`len` is asked: reading a file's
+    head and handing the rest to the parser indexes only the head.
     """
 
     def __init__(self, data: bytes, encoding: str) -> None:
@@ -62,18 +63,32 @@ class Lines(Sequence[str]):
         #: codec of :attr:`data`
         self.encoding = encoding
         self._view = np.frombuffer(data, dtype=np.uint8)
-        #: line ends: LF (alone or after a CR), CR LF pairs, CR alone
-        self.lf = data.count(b"\n")
-        has_cr = b"\r" in data
-        self.crlf = data.count(b"\r\n") if has_cr else 0
-        self.lone_cr = data.count(b"\r") - self.crlf if has_cr else 0
-        ends = self.lf + self.lone_cr
-        self._count = ends + (1 if data and data[-1:] not in (b"\n", b"\r") else 0)
-        self._starts = np.zeros(1, dtype=np.int64)  # starts of lines 0 .. k-1 known
+        self._starts = np.zeros(1 if data else 0, dtype=np.int64)  # starts of lines 0 .. k-1 known
         self._scanned = 0  # bytes scanned for line ends
+
+    @cached_property
+    def has_cr(self) -> bool:
+        """Whether any line ends in CR (CRLF or alone)."""
+        return b"\r" in self.data
+
+    @cached_property
+    def ends(self) -> tuple[int, int, int]:
+        """How many lines end in LF alone, in CR LF, in CR alone."""
+        lf = self.data.count(b"\n")
+        if not self.has_cr:
+            return lf, 0, 0
+        crlf = self.data.count(b"\r\n")
+        return lf - crlf, crlf, self.data.count(b"\r") - crlf
+
+    @cached_property
+    def _count(self) -> int:
+        return sum(self.ends) + (1 if self.data[-1:] not in (b"", b"\n", b"\r") else 0)
 
     def __len__(self) -> int:
         return self._count
+
+    def __bool__(self) -> bool:
+        return bool(self.data)
 
     def _index(self, i: int) -> None:
         """Extend the index of line starts until line ``i`` (or the end) is known."""
@@ -90,15 +105,37 @@ class Lines(Sequence[str]):
             self._starts = np.concatenate([self._starts, new[new < size]])
             self._scanned = b
 
-    def offset(self, i: int) -> int:
-        """Byte offset where line ``i`` starts (the end of the text for ``i >= len(self)``)."""
-        if i >= self._count:
-            return len(self.data)
+    def has(self, i: int) -> bool:
+        """Whether line ``i`` exists (the file is indexed up to it, not counted).
+
+        Parameters
+        ----------
+        i : int
+            0-based line index.
+        """
         self._index(i)
-        return int(self._starts[i])
+        return 0 <= i < self._starts.size
+
+    def offset(self, i: int) -> int:
+        """Byte offset where line ``i`` starts (the end of the text past the last line).
+
+        Parameters
+        ----------
+        i : int
+            0-based line index.
+        """
+        return int(self._starts[i]) if self.has(i) else len(self.data)
 
     def raw(self, i: int, j: int | None = None) -> memoryview:
-        """The bytes of lines ``i`` to ``j - 1`` (to the end when ``j`` is None), with their ends."""
+        """The bytes of lines ``i`` to ``j - 1`` (to the end when ``j`` is None), with their ends.
+
+        Parameters
+        ----------
+        i : int
+            0-based index of the first line.
+        j : int or None, optional
+            0-based index of the line after the last one; None for the end of the text.
+        """
         end = len(self.data) if j is None else self.offset(j)
         return memoryview(self.data)[self.offset(i) : end]
 
@@ -115,10 +152,14 @@ class Lines(Sequence[str]):
     def __getitem__(self, index: slice) -> list[str]: ...
     def __getitem__(self, index: int | slice) -> str | list[str]:
         if isinstance(index, slice):
+            start, stop = index.start or 0, index.stop
+            if index.step in (None, 1) and start >= 0 and stop is not None and stop >= 0:
+                self._index(stop - 1)  # a head of the file: no need to count all its lines
+                return [self._line(k) for k in range(start, min(stop, self._starts.size))]
             return [self._line(k) for k in range(*index.indices(len(self)))]
         if index < 0:
-            index += self._count
-        if not 0 <= index < self._count:
+            index += len(self)
+        if not self.has(index):
             raise IndexError("line index out of range")
         return self._line(index)
 
@@ -176,13 +217,16 @@ def _encoding(raw: bytes) -> str:
     return "latin-1"
 
 
-def read_text(path: Path) -> TextFile:
+def read_text(path: Path, seen: Callable[[bytes], None] | None = None) -> TextFile:
     """Read a text export, keeping line numbers (the file is only read; lines are decoded on access).
 
     Parameters
     ----------
     path : pathlib.Path
         The export.
+    seen : callable or None, optional
+        ``seen(content)``, called with the file's bytes as soon as they are read (the import hashes
+        them meanwhile).
 
     Returns
     -------
@@ -197,6 +241,8 @@ def read_text(path: Path) -> TextFile:
         raw = path.read_bytes()
     except OSError as err:
         raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err
+    if seen is not None:
+        seen(raw)
     if b"\x00" in raw[:65536]:
         raise InputFormatError(f"{path}: line 1: binary content (NUL bytes), not a text export")
     bom = raw.startswith(BOM)
@@ -204,15 +250,18 @@ def read_text(path: Path) -> TextFile:
         raw = raw[len(BOM) :]
     encoding = _encoding(raw)
     lines = Lines(raw, encoding)
-    lf = lines.lf - lines.crlf
-    kinds = [k for k, n in (("LF", lf), ("CRLF", lines.crlf), ("CR", lines.lone_cr)) if n]
+    if lines.has_cr:
+        lf, crlf, lone_cr = lines.ends
+        kinds = [k for k, n in (("LF", lf), ("CRLF", crlf), ("CR", lone_cr)) if n]
+    else:  # the common case, decided without counting the lines
+        kinds, lf, crlf, lone_cr = (["LF"] if b"\n" in raw else []), 1, 0, 0
     newline = "none" if not kinds else (kinds[0] if len(kinds) == 1 else "mixed " + "/".join(kinds))
     out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
     if bom:
         out.notes.append("UTF-8 byte-order mark dropped")
     if encoding != "utf-8":
         out.notes.append(f"text decoded as {encoding} (not valid UTF-8)")
-    if lines.lone_cr and (lf or lines.crlf):
+    if lone_cr and (lf or crlf):
         first = raw.find(b"\r")
         while raw[first + 1 : first + 2] == b"\n":
             first = raw.find(b"\r", first + 1)

@@ -252,10 +252,11 @@ def test_input_that_shrinks_while_read(tmp_path, monkeypatch):
 
     from bench.replay import import_file
 
-    def no_map(*args, **kwargs):
-        raise AssertionError("the file was memory-mapped")
+    class NoMap(mmap.mmap):  # still a type: pandas asks isinstance(handle, mmap.mmap)
+        def __new__(cls, *args, **kwargs):
+            raise AssertionError("the file was memory-mapped")
 
-    monkeypatch.setattr(mmap, "mmap", no_map)
+    monkeypatch.setattr(mmap, "mmap", NoMap)
     path = tmp_path / "big.csv"
     path.write_text("t,a\n" + "".join(f"{i / 1000},{i % 7}\n" for i in range(200_000)))
     record = import_file(path)

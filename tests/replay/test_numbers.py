@@ -1,7 +1,9 @@
-"""The numeric block is parsed by pyarrow, and every sample is ``float()`` of its cell, bit for bit.
+"""The numeric block is parsed by pandas, and every sample is ``float()`` of its cell, bit for bit.
 
 Compared as uint64 views (so -0.0, NaN payloads and the last bit count) against Python's own
-``float()``: hard cases, every text layout the import reads (files written here), and the real files.
+``float()``: hostile numerals, every text layout the import reads (files written here), and the real
+files. What pandas would read otherwise than ``float()`` must be refused by the parser and read by
+the reader's own code, exactly as well.
 """
 
 from pathlib import Path
@@ -11,18 +13,29 @@ import pytest
 import replay_support
 from numpy.testing import assert_array_equal
 
-from bench.replay import import_file
+from bench.errors import InputFormatError
+from bench.replay import import_file, table
 from bench.replay.table import parse_numbers
 
 write = replay_support.write
 realdata = replay_support.realdata
 
+#: numerals the parser must read as float() does: halfway cases, 17+ digits, subnormals, leading
+#: zeros, huge exponents, signs, blanks around the number, the NaN and Inf spellings it is told
 HARD = [
     "0.1", "-0.0", "4.9e-324", "2.4703282292062328e-324", "2.2250738585072011e-308",
-    "1.7976931348623157e308", "1e400", "-1e400", "9007199254740993", "0.30000000000000004",
-    "1.00000000000000011102230246251565404236316680908203125", "123456789012345678901234567890",
-    "8.98846567431158e307", "5e-324", "1.", ".5", "+1", "1E+05", "nan", "NaN", "-nan", "inf", "-Inf",
-    "Infinity", "0.000488", "3.906250E-5",
+    "1.7976931348623157e308", "1.7976931348623158e308", "1e400", "-1e400", "9007199254740993",
+    "0.30000000000000004", "1.00000000000000011102230246251565404236316680908203125",
+    "123456789012345678901234567890", "8.98846567431158e307", "5e-324", "1e-320", "-1e-320",
+    "0.00000000000001953", "000123.5", "-00.000", "1e999999", "1e-999999", "1.5e-0000000000000000000003",
+    "0." + "0" * 330 + "49", "4" + "0" * 330, "2.225073858507201136057409796709131975934819546351645648e-308",
+    "1.", ".5", "+1", "+.5e+3", "-.5E-3", "1E+05", " 1.5", "2.5 ", "nan", "NaN", "NAN", "+nan", "inf",
+    "-Inf", "+inf", "INF", "Infinity", "-infinity", "iNfInItY", "0.000488", "3.906250E-5",
+]  # fmt: skip
+#: cells pandas must not be given (or must refuse): float() reads some of them otherwise, or not at all
+LEFT_TO_THE_READER = [
+    "-nan", "-NaN", "1_0", "\u0661", '"1"', "True", "false", "tRuE", "FALSE", "0x10", "1d5", "1,5",
+    "e5", "--1", "1e", ".", "1.2.3", "abc", "nan(1)", "infinityx",
 ]  # fmt: skip
 
 
@@ -31,18 +44,34 @@ def bits(values: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(values, dtype=np.float64).view(np.uint64)
 
 
-def test_hard_cells_equal_float() -> None:
-    got = parse_numbers(("\n".join(HARD) + "\n").encode(), sep=";", width=1)
+@pytest.mark.parametrize("newline", ["\n", "\r\n", "\r"])
+def test_hard_cells_equal_float(newline: str) -> None:
+    block = "".join(f"{k};{t}{newline}" for k, t in enumerate(HARD))  # a row of NaN only: the reader's
+    got = parse_numbers(block.encode(), sep=";", width=2)
     assert got is not None
-    assert_array_equal(bits(got[:, 0]), bits(np.array([float(t) for t in HARD])))
+    assert_array_equal(bits(got[:, 1]), bits(np.array([float(t) for t in HARD])))
 
 
-@pytest.mark.parametrize(
-    "token", ["1_0", "0x10", "1d5", "1,5", "e5", "--1", "1e", ".", "\u0661", '"1"', "1.2.3", "abc"]
-)
-def test_cells_float_refuses_or_pyarrow_leaves_to_the_reader(token: str) -> None:
-    """pyarrow refuses these (float() refuses most; the others go to the reader's own code)."""
+@pytest.mark.parametrize("token", LEFT_TO_THE_READER)
+def test_cells_left_to_the_reader(token: str) -> None:
+    """The parser refuses these: pandas would read some otherwise than float() (-nan's sign, true as 1)."""
     assert parse_numbers(f"1;2\n3;{token}\n".encode(), sep=";", width=2) is None
+
+
+@pytest.mark.parametrize("token", [t for t in LEFT_TO_THE_READER if t not in ('"1"', "1,5")])
+def test_import_reads_them_as_float_or_names_the_line(write, token: str) -> None:
+    """The reader's own code then reads what float() reads, bit for bit, and refuses the rest in one line.
+
+    (A quoted cell is a CSV cell to the delimited reader, and ``1,5`` a decimal comma.)
+    """
+    path = write("t.csv", f"time;a\n0;1\n0.001;{token}\n0.002;3\n")
+    try:
+        expected = float(token)
+    except ValueError:
+        with pytest.raises(InputFormatError, match=r"line 3: column 2 \('a'\)"):
+            import_file(path)
+        return
+    assert_array_equal(bits(import_file(path).data[:, 0]), bits(np.array([1.0, expected, 3.0])))
 
 
 def test_decimal_comma_and_the_point_left_to_the_reader() -> None:
@@ -53,27 +82,63 @@ def test_decimal_comma_and_the_point_left_to_the_reader() -> None:
         assert parse_numbers(ambiguous, sep=";", width=2, decimal=",") is None
 
 
-def test_ragged_and_blank_rows_are_refused() -> None:
-    assert parse_numbers(b"1\t2\n3\n", sep="\t", width=2) is None
-    assert parse_numbers(b"1\t2\n\t\n", sep="\t", width=2) is None
+@pytest.mark.parametrize(
+    "block",
+    [
+        b"1\t2\n3\n",  # a short row (pandas pads it with NaN)
+        b"1\t2\r3\r",  # the same with CR line ends
+        b"1\t2\n3",  # the same without a last line end
+        b"1\t2\t3\n4\t5\n",  # a long first row (pandas cuts it)
+        b"1\t2\n3\t4\t5\n",  # a long row
+        b"1\t2\n\t\n",  # a row of empty cells
+        b"1\t2\n\n3\t4\n",  # a blank line
+    ],
+)
+def test_ragged_and_blank_rows_are_refused(block: bytes) -> None:
+    assert parse_numbers(block, sep="\t", width=2) is None
+
+
+def test_blank_line_in_one_column_is_refused_and_empty_cells_kept() -> None:
     assert parse_numbers(b"1\n\n2\n", sep="\t", width=1) is None
+    got = parse_numbers(b"1\t\n\t2\n3\t4", sep="\t", width=2)  # empty cells, not short rows
+    assert got is not None
+    assert_array_equal(bits(got), bits(np.array([[1.0, np.nan], [np.nan, 2.0], [3.0, 4.0]])))
 
 
-def _doubles(n: int = 300) -> np.ndarray:
+@pytest.mark.parametrize("bad", ["", "1\n", "1;2;3\n", "\n", ";\n", "1;True\n"])
+def test_a_large_block_is_parsed_in_two_halves_alike(monkeypatch, bad: str) -> None:
+    """Cut at a line end near its middle and parsed in two threads: the same values, the same refusals."""
+    monkeypatch.setattr(table, "SPLIT_BYTES", 64)
+    head = "".join(f"{k};{t.strip()}\n" for k, t in enumerate(HARD))
+    got = parse_numbers(f"{head}{bad}7;8\n".encode(), sep=";", width=2)
+    if bad:
+        assert got is None
+        return
+    assert got is not None
+    expected = np.array([float(t) for t in HARD] + [8.0])
+    assert_array_equal(bits(got[:, 1]), bits(expected))
+
+
+def _texts(n: int = 300, hostile: tuple[str, ...] = ()) -> list[list[str]]:
+    """Cells of two channels: full-precision doubles, and the hard numerals (then ``hostile``) in turn."""
     rng = np.random.default_rng(12)
-    v = rng.standard_normal((n, 2)) * np.array([3.0, 1e-5])
-    v[::17, 0] = -0.0
-    v[min(5, n - 1), 1] = 5e-324
-    return v
+    v = rng.standard_normal(n) * 3.0
+    v[::17] = -0.0
+    hard = [t.strip() for t in HARD] + list(hostile)
+    return [[repr(float(v[k])), hard[k % len(hard)]] for k in range(n)]
 
 
-def _cells(v: np.ndarray, decimal: str = ".") -> list[list[str]]:
-    return [[repr(float(x)).replace(".", decimal) for x in row] for row in v]
+def _cells(texts: list[list[str]], decimal: str = ".") -> list[list[str]]:
+    return [[c.replace(".", decimal) for c in row] for row in texts]
 
 
-def _layouts(v: np.ndarray) -> dict[str, str]:
-    t = [f"{k * 0.001:.17f}" for k in range(v.shape[0])]
-    point, comma = _cells(v), _cells(v, ",")
+def _expected(texts: list[list[str]]) -> np.ndarray:
+    return np.array([[float(c) for c in row] for row in texts])
+
+
+def _layouts(texts: list[list[str]]) -> dict[str, str]:
+    t = [f"{k * 0.001:.17f}" for k in range(len(texts))]
+    point, comma = _cells(texts), _cells(texts, ",")
     lvm_head = (
         "LabVIEW Measurement\t\nWriter_Version\t2\nReader_Version\t2\nSeparator\tTab\n"
         "Decimal_Separator\t{dec}\nMulti_Headings\tNo\nX_Columns\tOne\nTime_Pref\tRelative\n"
@@ -102,13 +167,27 @@ def _layouts(v: np.ndarray) -> dict[str, str]:
     }
 
 
-@pytest.mark.parametrize("name", sorted(_layouts(_doubles(1))))
+@pytest.mark.parametrize("name", sorted(_layouts(_texts(1))))
 @pytest.mark.parametrize("newline", ["\n", "\r\n"])
-def test_every_layout_bit_for_bit(write, name: str, newline: str) -> None:
-    v = _doubles()
-    path = write(name, _layouts(v)[name], newline=newline)
+@pytest.mark.parametrize("hostile", [(), ("-nan", "1_5")], ids=["parsed", "read by the reader"])
+def test_every_layout_bit_for_bit(
+    write, monkeypatch, name: str, newline: str, hostile: tuple[str, ...]
+) -> None:
+    """Hard numerals in every layout, parsed by pandas, or (with cells it must not take) by the reader."""
+    texts = _texts(hostile=hostile)
+    path = write(name, _layouts(texts)[name], newline=newline)
+    parsed: list[bool] = []
+    real = table.parse_numbers
+
+    def spy(raw: bytes, **options: object) -> np.ndarray | None:
+        out = real(raw, **options)  # type: ignore[arg-type]
+        parsed.append(out is not None)
+        return out
+
+    monkeypatch.setattr(table, "parse_numbers", spy)
     record = import_file(path)
-    assert_array_equal(bits(record.data[:, -2:]), bits(v))
+    assert parsed == [not hostile]
+    assert_array_equal(bits(record.data[:, -2:]), bits(_expected(texts)))
 
 
 def _tokens(path: Path, first_line: int, columns: slice, sep: str = "\t", decimal: str = ".") -> np.ndarray:
