@@ -64,11 +64,11 @@ def _clipping(values: NDArray, codes: NDArray | None, stated: float | None = Non
     if v.size < 2 * CLIP_RUN:
         return 0
     high, low = v.max(), v.min()
-    if np.count_nonzero((v == high) | (v == low)) == v.size:
+    at_ends = [np.flatnonzero(v == extreme) for extreme in (high, low)]
+    if high == low or at_ends[0].size + at_ends[1].size == v.size:
         return 0  # a binary (0/1) or constant channel
     count = 0
-    for extreme in (high, low):
-        at = np.flatnonzero(v == extreme)
+    for at in at_ends:
         if at.size < 2 * CLIP_RUN:
             continue  # too few for two runs of CLIP_RUN
         # runs of consecutive positions: a new run starts where the position jumps

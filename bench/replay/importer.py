@@ -159,9 +159,11 @@ def import_file(
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-            sha256 = digest[0].result() if digest else _sha256(path)
-        facts = _file_facts(export.path, sha256)
-        return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
+
+            def facts() -> dict[str, Any]:  # the digest is waited for when the record's checks are done
+                return _file_facts(export.path, digest[0].result() if digest else None)
+
+            return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
     except BenchError:
         raise
     except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
@@ -278,7 +280,9 @@ def to_record(
     Record
         Samples as in the file, in each channel's unit.
     """
-    return _to_record(export, _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment)
+    return _to_record(
+        export, lambda: _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment
+    )
 
 
 @dataclass(frozen=True)
@@ -293,7 +297,7 @@ class _TimeBase:
 
 def _to_record(
     export: Export,
-    facts: dict[str, Any],
+    facts: Callable[[], dict[str, Any]],
     *,
     channel_map: ChannelMap | None,
     rate: float | None,
@@ -308,7 +312,7 @@ def _to_record(
     notes += [*chans.notes, *start_notes]
     warnings += [*base.warnings, *chans.warnings]
     meta: dict[str, Any] = {
-        **facts,
+        **facts(),
         "format": export.format,
         "format_description": FORMATS.get(export.format, ""),
         "segment": seg.label,
