@@ -287,10 +287,21 @@ def _add_segments(
             "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
         )
     blocks = _restarts(rows.values, layout)
-    if len(blocks) > 1:
+    where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
+    x_texts = [row[c] for row in sample_rows[:50] for c in layout.x_cols if row[c]]
+    if len(blocks) > 1 and _continue_clock(
+        rows.values[:, layout.x_cols[0]], blocks, print_resolution(x_texts)
+    ):
         notes.append(
-            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, lines "
-            f"{', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}...): each block is a segment"
+            f"the X column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
+            f"{where}), each block of the same length and step: read as one series, the X of each block "
+            "continuing the previous one"
+        )
+        blocks = [(0, rows.values.shape[0])]
+    elif len(blocks) > 1:
+        notes.append(
+            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
+            "blocks of different lengths or steps: each block is a segment"
         )
     label = len(st.segments) + 1
     for k, (a, b) in enumerate(blocks):
@@ -320,6 +331,21 @@ def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:
     if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
         return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
     return list(pairwise(edges))
+
+
+def _continue_clock(x: np.ndarray, blocks: list[tuple[int, int]], resolution: float) -> bool:
+    """Whether restarting blocks are regular (equal lengths, the same X values, one uniform step): if
+    so, ``x`` is rewritten in place so that each block continues the previous one's sample clock."""
+    n = blocks[0][1] - blocks[0][0]
+    if any(b - a != n for a, b in blocks):
+        return False
+    table = x.reshape(len(blocks), n)
+    steps = np.diff(table[0])
+    step = float(np.median(steps))
+    if not (step > 0 and np.all(table == table[0]) and np.ptp(steps) <= 2 * resolution + 1e-9 * step):
+        return False
+    x[:] = (table + (np.arange(len(blocks)) * (n * step))[:, None]).ravel()
+    return True
 
 
 def _parse_table(

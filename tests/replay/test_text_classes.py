@@ -22,14 +22,38 @@ LVM_HEAD = (
 )
 
 
-def test_class4_x_column_restarting_is_read_as_blocks(write) -> None:
+def test_class4_regular_restarts_are_one_series(write) -> None:
+    """Blocks of equal length and step, the X restarting at 0: one series, each block continuing the clock."""
     rows = "".join(f"{k * 0.001:.6f}\t{b * 10 + k}\n" for b in range(3) for k in range(4))
+    path = write("loop.lvm", LVM_HEAD.format(xcols="One", dx="0.001") + rows)
+    record = import_file(path)  # not "time goes backwards"
+    assert_array_equal(record.data[:, 0], [b * 10 + k for b in range(3) for k in range(4)])
+    assert record.sample_rate == 1000.0
+    meta = record.metadata["import"]
+    assert meta["segments_in_file"] == 1
+    assert meta["time_axis"]["uniform"]
+    assert meta["time_axis"]["n_steps"] == 11
+    assert any("restarts every 4 rows" in n and "one series" in n for n in meta["notes"])
+
+
+@pytest.mark.parametrize(
+    "blocks",
+    [[4, 3, 4], [4, 4, 4]],  # lengths differ; the same lengths but another step in the last block
+    ids=["lengths", "steps"],
+)
+def test_class4_irregular_restarts_are_blocks(write, blocks: list[int]) -> None:
+    steps = [0.001, 0.001, 0.001 if blocks[1] == 3 else 0.002]
+    rows = "".join(
+        f"{k * dt:.6f}\t{b * 10 + k}\n"
+        for b, (n, dt) in enumerate(zip(blocks, steps, strict=True))
+        for k in range(n)
+    )
     path = write("loop.lvm", LVM_HEAD.format(xcols="One", dx="0.001") + rows)
     record = import_file(path)  # not "time goes backwards"
     assert_array_equal(record.data[:, 0], [0, 1, 2, 3])
     assert record.sample_rate == 1000.0
     assert record.metadata["import"]["segments_in_file"] == 3
-    assert any("restarts" in n for n in record.metadata["import"]["notes"])
+    assert any("restarts at 2 rows" in n for n in record.metadata["import"]["notes"])
     assert_array_equal(import_file(path, segment=3).data[:, 0], [20, 21, 22, 23])
 
 
