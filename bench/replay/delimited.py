@@ -22,7 +22,7 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
-from bench.replay.table import Rows, SlowReader, scan_rows
+from bench.replay.table import LineReader, Rows, scan_rows
 from bench.replay.text import NAN, Lines, TextFile, canonical_unit
 from bench.replay.timeaxis import check_forward, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
@@ -157,43 +157,22 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     return _Layout(delimiter, quoted, decimal, names, units, start, width, first[0] + 1 if names else 0)
 
 
-def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> SlowReader:
+def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> LineReader:
     """The line-by-line reading of the block: blank lines skipped, thousands grouping, messages."""
 
-    def read(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        rows: list[list[float]] = []
-        row_lines: list[int] = []
-        for k, line in enumerate(chunk):
-            if not line.strip():
-                continue
-            number = base + k + 1  # 1-based line in the file
-            cells = lay.split(line)
-            while len(cells) > lay.width and not cells[-1].strip():
-                cells.pop()
-            if len(cells) != lay.width:
-                raise InputFormatError(
-                    f"{tf.path}: line {number}: ragged row: {len(cells)} cells, expected {lay.width}"
-                )
-            if lay.decimal == "," and len(ambiguous) < 100:
-                ambiguous.extend((number, c.strip()) for c in cells if "." in c and "," not in c)
-            try:
-                rows.append([_number(c, lay.decimal) for c in cells])
-            except ValueError:
-                col, bad = next(
-                    (i, c) for i, c in enumerate(cells) if c.strip() and not _is_numeric_row([c], lay.decimal)
-                )
-                label = lay.names[col] if lay.names and col < len(lay.names) else f"#{col}"
-                raise InputFormatError(
-                    f"{tf.path}: line {number}: column {col + 1} ({label!r}): text {bad!r} in a numeric cell"
-                ) from None
-            row_lines.append(number)
-        return (
-            np.asarray(rows, dtype=float).reshape(-1, lay.width),
-            np.asarray(row_lines, dtype=np.int64),
-            None,
-        )
+    def inspect(number: int, cells: list[str]) -> list[str]:
+        if lay.decimal == "," and len(ambiguous) < 100:
+            ambiguous.extend((number, c.strip()) for c in cells if "." in c and "," not in c)
+        return cells
 
-    return read
+    return LineReader(
+        tf.path,
+        lay.width,
+        lay.split,
+        lambda cell: _number(cell, lay.decimal),
+        lambda col: lay.names[col] if lay.names and col < len(lay.names) else f"#{col}",
+        inspect=inspect,
+    )
 
 
 def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:

@@ -24,8 +24,8 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import Rows, SlowReader, scan_rows
-from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
+from bench.replay.table import LineReader, Rows, scan_rows
+from bench.replay.text import TextFile, cell_number, parse_stamp, sniff_decimal
 from bench.replay.timeaxis import check_forward, print_resolution
 
 __all__ = ["SEGMENT_TAGS", "read_lvm"]
@@ -230,45 +230,30 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     return rows.stop
 
 
-def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> SlowReader:
+def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> LineReader:
     """The line-by-line reading of a segment's rows: the block's end, comments, ragged rows, text."""
     width = layout.width
 
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        table: list[list[str]] = []
-        row_lines: list[int] = []
-        stop = None
-        for k, line in enumerate(chunk):
-            if _is_stop(line, st.sep):
-                stop = base + k
-                break
-            number = base + k + 1
-            cells = _cells(line, st.sep)
-            if len(cells) < width:
-                raise InputFormatError(
-                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
-                    f"(line {layout.column_line}) has {width}"
-                )
-            extra = cells[width:]
-            if layout.comment_col is not None and extra and extra[0]:
-                text = extra[0]
-                for key, v in _UNESCAPES.items():
-                    text = text.replace(key, v)
-                comments.append(f"line {number}: {text}")
-                extra = extra[1:]
-            if any(c.strip() for c in extra):
-                raise InputFormatError(
-                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
-                    f"(line {layout.column_line}) has {width}"
-                    f"{' + Comment' if layout.comment_col is not None else ''}"
-                )
-            table.append(cells[:width])
-            row_lines.append(number)
-        if not table:
-            return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
-        return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
+    def inspect(number: int, cells: list[str]) -> list[str]:
+        if layout.comment_col is None or len(cells) <= width:
+            return cells
+        if text := cells[width]:
+            for key, value in _UNESCAPES.items():
+                text = text.replace(key, value)
+            comments.append(f"line {number}: {text}")
+        return cells[:width] + cells[width + 1 :]
 
-    return slow
+    comment = " + Comment" if layout.comment_col is not None else ""
+    return LineReader(
+        st.path,
+        width,
+        lambda line: line.split(st.sep),
+        lambda cell: cell_number(cell, decimal),
+        lambda col: layout.names[col] if col < len(layout.names) else f"#{col}",
+        expected=f"{comment} (the column line, line {layout.column_line})",
+        stop=lambda line: _is_stop(line, st.sep),
+        inspect=inspect,
+    )
 
 
 def _add_segments(
@@ -346,30 +331,6 @@ def _continue_clock(x: np.ndarray, blocks: list[tuple[int, int]], resolution: fl
         return False
     x[:] = (table + (np.arange(len(blocks)) * (n * step))[:, None]).ravel()
     return True
-
-
-def _parse_table(
-    st: _State, table: list[list[str]], row_lines: list[int], decimal: str, names: list[str]
-) -> np.ndarray:
-    out = np.empty((len(table), len(table[0])), dtype=float)
-    for r, row in enumerate(table):
-        try:
-            if decimal == ",":
-                out[r] = [float(c.replace(",", ".")) if c.strip() else NAN for c in row]
-            else:
-                out[r] = [float(c) if c.strip() else NAN for c in row]
-        except ValueError:
-            for c, cell in enumerate(row):
-                try:
-                    cell_number(cell, decimal)
-                except ValueError:
-                    name = names[c] if c < len(names) else f"#{c}"
-                    raise InputFormatError(
-                        f"{st.path}: line {row_lines[r]}: column {c + 1} ({name!r}): text {cell!r} in a "
-                        "numeric cell"
-                    ) from None
-            raise  # pragma: no cover - the loop always finds the bad cell
-    return out
 
 
 def _header_value(rows: dict[str, list[str]], tag: str, col: int) -> str:

@@ -21,7 +21,7 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import scan_rows
+from bench.replay.table import LineReader, scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp
 from bench.replay.timeaxis import check_forward, print_resolution
 
@@ -29,14 +29,6 @@ __all__ = ["HEADER_TAGS", "read_nicsv"]
 
 #: the four header rows, in order
 HEADER_TAGS = ("Timestamp", "Interval", "Channel name", "Unit")
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        cell_number(cell)
-    except ValueError:
-        return False
-    return True
 
 
 def _split(line: str, delimiter: str, where: str = "") -> list[str]:
@@ -82,31 +74,14 @@ def read_nicsv(tf: TextFile) -> Export:
         raise InputFormatError(f"{path}: line 1: the four header rows name different numbers of channels")
     width = 2 * n_ch
 
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        rows: list[list[float]] = []
-        row_lines: list[int] = []
-        for k, line in enumerate(chunk):
-            if not line.strip():
-                continue
-            cells = _split(line, delimiter)
-            while len(cells) > width and not cells[-1].strip():
-                cells.pop()
-            if len(cells) != width:
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: ragged row: {len(cells)} cells, expected {width} (time and"
-                    f" value for {n_ch} channels)"
-                )
-            try:
-                rows.append([cell_number(c) for c in cells])
-            except ValueError:
-                c, bad = next((c, x) for c, x in enumerate(cells) if not _is_number(x))
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: column {c + 1} ({header[2][2 * (c // 2) + 1]!r}): text "
-                    f"{bad!r} in a numeric cell"
-                ) from None
-            row_lines.append(base + k + 1)
-        return np.asarray(rows, dtype=float).reshape(-1, width), np.asarray(row_lines, dtype=np.int64), None
-
+    slow = LineReader(
+        path,
+        width,
+        lambda line: _split(line, delimiter),
+        cell_number,
+        lambda col: header[2][2 * (col // 2) + 1],
+        expected=f" (time and value for {n_ch} channels)",
+    )
     rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=width, decimal=".", slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")

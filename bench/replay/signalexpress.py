@@ -14,12 +14,10 @@ Two layouts, both seen in real SignalExpress output (jrbrodie77/AccelAnalysis):
 
 from __future__ import annotations
 
-import numpy as np
-
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.lvm import read_lvm
-from bench.replay.table import scan_rows
+from bench.replay.table import LineReader, scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
 
 __all__ = ["TEXT_BLOCKS", "read_signalexpress_csv", "read_signalexpress_text"]
@@ -94,29 +92,14 @@ def read_signalexpress_text(tf: TextFile) -> Export:
     data_start = i
     decimal = sniff_decimal([c for line in lines[i : i + 200] for c in line.split("\t") if c.strip()])
 
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        table: list[list[float]] = []
-        row_lines: list[int] = []
-        for k, line in enumerate(chunk):
-            if not line.strip():
-                continue
-            cells = line.split("\t")
-            while len(cells) > n_ch and not cells[-1].strip():
-                cells.pop()
-            if len(cells) != n_ch:
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: ragged row: {len(cells)} cells for {n_ch} channel(s)"
-                )
-            try:
-                table.append([cell_number(c, decimal) for c in cells])
-            except ValueError:
-                c, bad = next((c, x) for c, x in enumerate(cells) if not _number_like(x, decimal))
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: text {bad!r} in a numeric cell (channel {names[c]!r})"
-                ) from None
-            row_lines.append(base + k + 1)
-        return np.asarray(table, dtype=float).reshape(-1, n_ch), np.asarray(row_lines, dtype=np.int64), None
-
+    slow = LineReader(
+        path,
+        n_ch,
+        lambda line: line.split("\t"),
+        lambda cell: cell_number(cell, decimal),
+        lambda col: names[col],
+        expected=" (one per channel)",
+    )
     rows = scan_rows(lines, i, sep="\t", width=n_ch, decimal=decimal, slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {data_start}: 'data:' is followed by no values")
@@ -158,14 +141,6 @@ def read_signalexpress_text(tf: TextFile) -> Export:
         "SignalExpress text export (channel names:/start times:/dt:/data:)",
     )
     return Export(path=path, format="signalexpress-text", segments=(seg,), notes=notes)
-
-
-def _number_like(cell: str, decimal: str) -> bool:
-    try:
-        cell_number(cell, decimal)
-    except ValueError:
-        return False
-    return True
 
 
 def _unit_from_name(name: str) -> str:

@@ -22,13 +22,15 @@ import warnings
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 from numpy.typing import NDArray
 
+from bench.errors import InputFormatError
 from bench.replay.text import Lines
 
-__all__ = ["NAN_WORDS", "Rows", "parse_numbers", "scan_rows"]
+__all__ = ["NAN_WORDS", "LineReader", "Rows", "parse_numbers", "scan_rows"]
 
 #: the cells pandas is told are NaN: the empty cell and spellings whose :func:`float` is the
 #: positive quiet NaN (``-nan``, whose sign bit is set, is left to the reader's own code)
@@ -193,9 +195,74 @@ class Rows:
     stop: int
 
 
-#: ``slow(first_index, lines) -> (values (k, width), line numbers (k,), stop index or None)``: the
-#: reader's exact line-by-line reading of a block; a stop index ends the block there
-SlowReader = Callable[[int, list[str]], tuple[NDArray, NDArray, int | None]]
+@dataclass(frozen=True)
+class LineReader:
+    """A reader's own line-by-line reading of a block, when the parser refused it.
+
+    Called as ``reader(first_index, lines) -> (values (k, width), line numbers (k,), stop index or
+    None)``: a line that ``stop`` accepts ends the block there; blank lines are skipped; each other
+    line is split into cells, shown to ``inspect`` (which may take a comment cell out), stripped of
+    empty cells beyond ``width``, and read with ``number``. A row of another width, or a cell that
+    ``number`` refuses, is one error naming the file, the line and the column.
+    """
+
+    #: the file, for messages
+    path: Path
+    #: cells per row
+    width: int
+    #: ``split(line) -> cells``
+    split: Callable[[str], list[str]]
+    #: ``number(cell) -> value``, raising ValueError for text
+    number: Callable[[str], float]
+    #: ``label(column) -> name`` for messages
+    label: Callable[[int], str]
+    #: what the width is, for the ragged-row message (``" (the column line, line 22)"``)
+    expected: str = ""
+    #: ``stop(line)``: the line ends the block
+    stop: Callable[[str], bool] | None = None
+    #: ``inspect(line_number, cells) -> cells``: sees every row before it is read
+    inspect: Callable[[int, list[str]], list[str]] | None = None
+
+    def __call__(self, base: int, chunk: list[str]) -> tuple[NDArray, NDArray, int | None]:
+        rows: list[list[float]] = []
+        numbers: list[int] = []
+        end = None
+        for k, line in enumerate(chunk):
+            if self.stop is not None and self.stop(line):
+                end = base + k
+                break
+            if line.strip():
+                rows.append(self._row(base + k + 1, line))
+                numbers.append(base + k + 1)
+        return np.asarray(rows, dtype=float).reshape(-1, self.width), np.asarray(numbers, dtype=np.int64), end
+
+    def _row(self, number: int, line: str) -> list[float]:
+        cells = self.split(line)
+        if self.inspect is not None:
+            cells = self.inspect(number, cells)
+        while len(cells) > self.width and not cells[-1].strip():
+            cells.pop()
+        where = f"{self.path}: line {number}"
+        if len(cells) != self.width:
+            raise InputFormatError(
+                f"{where}: ragged row: {len(cells)} cells, expected {self.width}{self.expected}"
+            )
+        try:
+            return [self.number(c) for c in cells]
+        except ValueError:
+            col = next(c for c, cell in enumerate(cells) if not _reads(self.number, cell))
+            text = cells[col].strip()
+            raise InputFormatError(
+                f"{where}: column {col + 1} ({self.label(col)!r}): text {text!r} in a numeric cell"
+            ) from None
+
+
+def _reads(number: Callable[[str], float], cell: str) -> bool:
+    try:
+        number(cell)
+    except ValueError:
+        return False
+    return True
 
 
 def scan_rows(
@@ -205,7 +272,7 @@ def scan_rows(
     sep: str,
     width: int,
     decimal: str,
-    slow: SlowReader,
+    slow: LineReader,
     stop: int | None = None,
 ) -> Rows:
     """Read the table from line index ``start`` to ``stop``: :func:`parse_numbers`, else ``slow``.
@@ -222,9 +289,8 @@ def scan_rows(
         Cells per line.
     decimal : {".", ","}
         The decimal mark.
-    slow : callable
-        ``slow(i, block) -> (values, line_numbers, end)``: the careful reader of the lines ``block``
-        starting at index ``i``; ``end`` is the index where the table stops, or None if it goes on.
+    slow : LineReader
+        The reader's own reading of the lines, used when the parser refuses them.
     stop : int or None, optional
         0-based index of the line after the block, when the reader knows it; None for the end of
         the file (``slow`` may still end the block earlier).
