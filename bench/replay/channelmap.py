@@ -189,54 +189,59 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
     tables = doc.get("channels", {})
     if not isinstance(tables, dict) or not tables:
         raise InputFormatError(f'{path}: line 1: no [channels."COLUMN"] table')
-    specs: list[ChannelSpec] = []
-    seen: dict[str, int] = {}
-    for column, table in tables.items():
-        line = _table_line(lines, column)
-        where = f"{path}: line {line}: [channels.{column!r}]"
-        if not isinstance(table, dict):
-            raise InputFormatError(f"{where}: expected a table of {', '.join(_CHANNEL_KEYS)}")
-        bad = sorted(set(table) - set(_CHANNEL_KEYS))
-        if bad:
-            raise InputFormatError(f"{where}: unknown key {bad[0]!r}; allowed: {', '.join(_CHANNEL_KEYS)}")
-        sensor = table.get("sensor")
-        if sensor is not None and sensor not in SENSOR_NAMES:
-            raise InputFormatError(
-                f"{where}: sensor {sensor!r} unknown; expected one of {', '.join(SENSOR_NAMES)}"
-            )
-        if sensor is not None:
-            if sensor in seen:
-                raise InputFormatError(f"{where}: sensor {sensor!r} is already mapped at line {seen[sensor]}")
-            seen[sensor] = line
-        sign = table.get("sign", 1)
-        if isinstance(sign, bool) or sign not in (1, -1):
-            raise InputFormatError(f"{where}: sign must be 1 or -1, got {sign!r}")
-        unit = table.get("unit")
-        if unit is not None and unit not in MAP_UNITS:
-            raise InputFormatError(f"{where}: unit {unit!r} unknown; expected one of {', '.join(MAP_UNITS)}")
-        raw = table.get("sensitivity")
-        sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
-        if sensitivity is not None and not sensitivity > 0:
-            raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
-        if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
-            raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
-        stated = table.get("range")
-        if stated is not None and (
-            isinstance(stated, bool) or not isinstance(stated, int | float) or stated <= 0
-        ):
-            raise InputFormatError(f"{where}: range must be a positive number (+-range, column's unit)")
-        specs.append(
-            ChannelSpec(
-                column=column,
-                sensor=sensor,
-                sensitivity=sensitivity,
-                sensitivity_text="" if raw is None else str(raw),
-                sign=int(sign),
-                unit=unit,
-                line=line,
-                range=None if stated is None else float(stated),
-            )
+    seen: dict[str, int] = {}  # sensor -> line
+    specs = [_spec(column, table, _table_line(lines, column), path, seen) for column, table in tables.items()]
+    return ChannelMap(path=path, channels=tuple(specs), geometry=_geometry(doc, lines, path))
+
+
+def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) -> ChannelSpec:
+    """One ``[channels."COLUMN"]`` table, checked (``seen``: sensors mapped so far, and their lines)."""
+    where = f"{path}: line {line}: [channels.{column!r}]"
+    if not isinstance(table, dict):
+        raise InputFormatError(f"{where}: expected a table of {', '.join(_CHANNEL_KEYS)}")
+    bad = sorted(set(table) - set(_CHANNEL_KEYS))
+    if bad:
+        raise InputFormatError(f"{where}: unknown key {bad[0]!r}; allowed: {', '.join(_CHANNEL_KEYS)}")
+    sensor = table.get("sensor")
+    if sensor is not None and sensor not in SENSOR_NAMES:
+        raise InputFormatError(
+            f"{where}: sensor {sensor!r} unknown; expected one of {', '.join(SENSOR_NAMES)}"
         )
+    if sensor is not None:
+        if sensor in seen:
+            raise InputFormatError(f"{where}: sensor {sensor!r} is already mapped at line {seen[sensor]}")
+        seen[sensor] = line
+    sign = table.get("sign", 1)
+    if isinstance(sign, bool) or sign not in (1, -1):
+        raise InputFormatError(f"{where}: sign must be 1 or -1, got {sign!r}")
+    unit = table.get("unit")
+    if unit is not None and unit not in MAP_UNITS:
+        raise InputFormatError(f"{where}: unit {unit!r} unknown; expected one of {', '.join(MAP_UNITS)}")
+    raw = table.get("sensitivity")
+    sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
+    if sensitivity is not None and not sensitivity > 0:
+        raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
+    if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
+        raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
+    stated = table.get("range")
+    if stated is not None and (
+        isinstance(stated, bool) or not isinstance(stated, int | float) or stated <= 0
+    ):
+        raise InputFormatError(f"{where}: range must be a positive number (+-range, column's unit)")
+    return ChannelSpec(
+        column=column,
+        sensor=sensor,
+        sensitivity=sensitivity,
+        sensitivity_text="" if raw is None else str(raw),
+        sign=int(sign),
+        unit=unit,
+        line=line,
+        range=None if stated is None else float(stated),
+    )
+
+
+def _geometry(doc: dict[str, Any], lines: list[str], path: Path) -> dict[str, float]:
+    """The ``[geometry]`` table: plane heights [m], checked."""
     geometry: dict[str, float] = {}
     geo = doc.get("geometry", {})
     if not isinstance(geo, dict):
@@ -250,4 +255,4 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
         raise InputFormatError(
             f"{path}: line {_table_line(lines, 'top_z')}: [geometry]: top_z must be above bottom_z"
         )
-    return ChannelMap(path=path, channels=tuple(specs), geometry=geometry)
+    return geometry

@@ -145,31 +145,40 @@ def import_file(
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
     path = regular_file(path)  # a FIFO would block the reader
-    # the SHA-256 of a text file's bytes (read once) is computed in a thread while they are parsed
-    # (hashlib releases the GIL); a TDMS file is hashed from the disk afterwards
     try:
         with ThreadPoolExecutor(1) as pool:
-            digest: list[Future[str]] = []
-            export = read_export(
-                path,
-                fmt=fmt,
-                progress=progress,
-                seen=lambda raw: digest.append(pool.submit(lambda: hashlib.sha256(raw).hexdigest())),
-            )
+            export, sha256 = _read_hashed(path, fmt, progress, pool)
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-
-            def facts() -> dict[str, Any]:  # the digest is waited for when the record's checks are done
-                return _file_facts(export.path, digest[0].result() if digest else None)
-
-            return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
+            return _to_record(  # the digest is waited for when the record's checks are done
+                export,
+                lambda: _file_facts(export.path, sha256()),
+                channel_map=cmap,
+                rate=rate,
+                segment=segment,
+            )
     except BenchError:
         raise
     except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
         raise InputFormatError(f"{path}: numbers too large for a time axis or a rate: {err}") from err
     except ValueError as err:  # the record refuses what the file states (a rate of 1e-300 Hz, ...)
         raise InputFormatError(f"{path}: {err}") from err
+
+
+def _read_hashed(
+    path: Path, fmt: str | None, progress: Progress | None, pool: ThreadPoolExecutor
+) -> tuple[Export, Callable[[], str | None]]:
+    """The export, and its SHA-256 when ready: a text file's bytes (read once) are hashed in ``pool``
+    while they are parsed (hashlib releases the GIL); None for a TDMS file (hashed from the disk)."""
+    digest: list[Future[str]] = []
+    export = read_export(
+        path,
+        fmt=fmt,
+        progress=progress,
+        seen=lambda raw: digest.append(pool.submit(lambda: hashlib.sha256(raw).hexdigest())),
+    )
+    return export, lambda: digest[0].result() if digest else None
 
 
 def _rate(

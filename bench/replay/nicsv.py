@@ -18,6 +18,7 @@ from __future__ import annotations
 import csv
 
 import numpy as np
+from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
@@ -59,71 +60,73 @@ def read_nicsv(tf: TextFile) -> Export:
     """
     path, lines = tf.path, tf.lines
     delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
-    header: list[list[str]] = []
-    for k, tag in enumerate(HEADER_TAGS):
-        cells = _split(lines[k], delimiter, f"{path}: line {k + 1}") if k < len(lines) else []
-        while cells and not cells[-1].strip():
-            cells.pop()
-        if not cells or cells[0].strip() != tag or len(cells) % 2:
-            raise InputFormatError(
-                f"{path}: line {k + 1}: expected the header row '{tag},<value>,...' (one pair per channel)"
-            )
-        header.append(cells)
+    header = _header(tf, delimiter)
     n_ch = len(header[0]) // 2
-    if any(len(h) // 2 != n_ch for h in header):
-        raise InputFormatError(f"{path}: line 1: the four header rows name different numbers of channels")
-    width = 2 * n_ch
-
     slow = LineReader(
         path,
-        width,
+        2 * n_ch,
         lambda line: _split(line, delimiter),
         cell_number,
         lambda col: header[2][2 * (col // 2) + 1],
         expected=f" (time and value for {n_ch} channels)",
     )
-    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=width, decimal=".", slow=slow)
+    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=2 * n_ch, decimal=".", slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")
-    lines_arr = rows.lines
-    cols = rows.values.T
-    time_texts = [c for i in lines_arr[:50] for c in _split(lines[int(i) - 1], delimiter)[::2] if c.strip()]
-    channels = []
-    for k in range(n_ch):
-        time = np.asarray(cols[2 * k])
-        values = np.asarray(cols[2 * k + 1])
-        live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
-        n = int(live[-1]) + 1 if live.size else 0
-        name = header[2][2 * k + 1].strip()
-        check_forward(time[:n], lines_arr, path, what=f"time of {name!r}")
-        interval = header[1][2 * k + 1].strip()
-        try:
-            dx: float | None = cell_number(interval)
-        except ValueError:
-            dx = None
-        stamp_text = header[0][2 * k + 1].strip()
-        start, unset = parse_stamp(stamp_text)
-        channels.append(
-            Channel(
-                name=name,
-                values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
-                unit_label=header[3][2 * k + 1].strip(),
-                time=time,
-                x0=float(time[0]) if n else None,
-                delta_x=dx,
-                delta_x_text=interval,
-                start_datetime="" if unset else start,
-                index=k,
-                line=3,
-                header={"Timestamp": stamp_text, "Interval": interval, "samples_in_file": str(n)},
-            )
-        )
-    resolution = print_resolution(time_texts)
-    seg = Segment(channels=tuple(channels), lines=lines_arr, time_resolution=resolution)
-    parts = split_by_time_base(seg)
+    time_texts = [c for i in rows.lines[:50] for c in _split(lines[int(i) - 1], delimiter)[::2] if c.strip()]
+    channels = [
+        _channel(tf, header, k, rows.values[:, 2 * k], rows.values[:, 2 * k + 1], rows.lines)
+        for k in range(n_ch)
+    ]
+    seg = Segment(channels=tuple(channels), lines=rows.lines, time_resolution=print_resolution(time_texts))
     notes = (
         *tf.notes,
         f"line ends {tf.newline}, delimiter {delimiter!r}",
         f"{n_ch} channels, a time column each",
     )
-    return Export(path=path, format="nicsv", segments=tuple(parts), notes=notes)
+    return Export(path=path, format="nicsv", segments=tuple(split_by_time_base(seg)), notes=notes)
+
+
+def _header(tf: TextFile, delimiter: str) -> list[list[str]]:
+    """The four header rows, each ``tag, value`` per channel, checked."""
+    header: list[list[str]] = []
+    for k, tag in enumerate(HEADER_TAGS):
+        cells = _split(tf.lines[k], delimiter, f"{tf.path}: line {k + 1}") if tf.lines.has(k) else []
+        while cells and not cells[-1].strip():
+            cells.pop()
+        if not cells or cells[0].strip() != tag or len(cells) % 2:
+            raise InputFormatError(
+                f"{tf.path}: line {k + 1}: expected the header row '{tag},<value>,...' (one pair per channel)"
+            )
+        header.append(cells)
+    if any(len(h) != len(header[0]) for h in header):
+        raise InputFormatError(f"{tf.path}: line 1: the four header rows name different numbers of channels")
+    return header
+
+
+def _channel(
+    tf: TextFile, header: list[list[str]], k: int, time: NDArray, values: NDArray, lines: NDArray
+) -> Channel:
+    """Channel ``k``: its samples up to its last row with a value (the rest NaN) and its header pairs."""
+    live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
+    n = int(live[-1]) + 1 if live.size else 0
+    name, interval, stamp_text = (header[r][2 * k + 1].strip() for r in (2, 1, 0))
+    check_forward(time[:n], lines, tf.path, what=f"time of {name!r}")
+    try:
+        dx: float | None = cell_number(interval)
+    except ValueError:
+        dx = None
+    start, unset = parse_stamp(stamp_text)
+    return Channel(
+        name=name,
+        values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
+        unit_label=header[3][2 * k + 1].strip(),
+        time=time,
+        x0=float(time[0]) if n else None,
+        delta_x=dx,
+        delta_x_text=interval,
+        start_datetime="" if unset else start,
+        index=k,
+        line=3,
+        header={"Timestamp": stamp_text, "Interval": interval, "samples_in_file": str(n)},
+    )

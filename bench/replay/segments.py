@@ -128,18 +128,7 @@ def choose_segment(
         left = len(segs) - 1
         return k, segs[k], [f"imported segment {segment} of {len(segs)} ({labels})"] if left else []
     if cmap is not None:
-        errors: list[InputFormatError] = []
-        for k, seg in enumerate(segs):
-            try:
-                cmap.resolve(seg.names, source=export.path, aliases=seg.aliases)
-            except InputFormatError as err:
-                errors.append(err)
-                continue
-            start = k
-            break
-        else:
-            _mixed_rates(export, cmap)
-            raise errors[0]
+        start = _first_mapped(export, cmap)
     else:
         start = next((k for k, s in enumerate(segs) if any(ch.n_finite for ch in s.channels)), 0)
     parts = [segs[start]]
@@ -155,6 +144,20 @@ def choose_segment(
             f"(choose another with bench import --segment N): {labels}"
         )
     return start, _join(parts), warnings
+
+
+def _first_mapped(export: Export, cmap: ChannelMap) -> int:
+    """Index of the first segment holding every mapped column (else the first segment's error)."""
+    errors: list[InputFormatError] = []
+    for k, seg in enumerate(export.segments):
+        try:
+            cmap.resolve(seg.names, source=export.path, aliases=seg.aliases)
+        except InputFormatError as err:
+            errors.append(err)
+            continue
+        return k
+    _mixed_rates(export, cmap)
+    raise errors[0]
 
 
 def _mixed_rates(export: Export, cmap: ChannelMap) -> None:

@@ -14,6 +14,8 @@ Two layouts, both seen in real SignalExpress output (jrbrodie77/AccelAnalysis):
 
 from __future__ import annotations
 
+from numpy.typing import NDArray
+
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.lvm import read_lvm
@@ -69,78 +71,81 @@ def read_signalexpress_text(tf: TextFile) -> Export:
         positive number, a row with the wrong number of cells, text in a numeric cell.
     """
     path, lines = tf.path, tf.lines
-    values: dict[str, list[str]] = {}
-    i = 0
-    for title in TEXT_BLOCKS:
-        while i < len(lines) and not lines[i].strip():
-            i += 1
-        if i >= len(lines) or lines[i].strip().lower() != title:
-            found = lines[i].strip() if i < len(lines) else "end of file"
-            raise InputFormatError(
-                f"{path}: line {min(i + 1, len(lines))}: expected {title!r}, found {found!r}"
-            )
-        i += 1
-        if title != "data:":
-            if i >= len(lines):
-                raise InputFormatError(f"{path}: line {i}: {title!r} has no value line")
-            values[title] = [c.strip() for c in lines[i].split("\t")]
-            i += 1
+    values, i = _blocks(tf)
     names = [n for n in values["channel names:"] if n] or ["#0"]
-    n_ch = len(names)
-    dts = values["dt:"]
-    starts = values["start times:"]
-    data_start = i
     decimal = sniff_decimal([c for line in lines[i : i + 200] for c in line.split("\t") if c.strip()])
-
     slow = LineReader(
         path,
-        n_ch,
+        len(names),
         lambda line: line.split("\t"),
         lambda cell: cell_number(cell, decimal),
         lambda col: names[col],
         expected=" (one per channel)",
     )
-    rows = scan_rows(lines, i, sep="\t", width=n_ch, decimal=decimal, slow=slow)
+    rows = scan_rows(lines, i, sep="\t", width=len(names), decimal=decimal, slow=slow)
     if not rows.values.shape[0]:
-        raise InputFormatError(f"{path}: line {data_start}: 'data:' is followed by no values")
-    table, row_lines = rows.values, rows.lines
-    channels = []
-    for k, name in enumerate(names):
-        dt_text = dts[k] if k < len(dts) else dts[0]
-        try:
-            dt = cell_number(dt_text, decimal)
-        except ValueError:
-            dt = NAN
-        if not dt > 0:
-            raise InputFormatError(f"{path}: line 6: dt {dt_text!r} is not a positive number of seconds")
-        start_text = starts[k] if k < len(starts) else starts[0]
-        start, unset = parse_stamp(start_text)
-        channels.append(
-            Channel(
-                name=name,
-                values=table[:, k].copy(),
-                unit_label=_unit_from_name(name),
-                delta_x=dt,
-                delta_x_text=dt_text,
-                start_datetime="" if unset else start,
-                index=k,
-                line=2,
-                header={"channel name": name, "start time": start_text, "dt": dt_text},
-            )
-        )
-    seg_notes = [f"values from line {data_start + 1}, decimal {decimal!r}"]
+        raise InputFormatError(f"{path}: line {i}: 'data:' is followed by no values")
+    channels = [_channel(tf, values, k, name, rows.values[:, k], decimal) for k, name in enumerate(names)]
+    seg_notes = [f"values from line {i + 1}, decimal {decimal!r}"]
     if any(ch.unit_label for ch in channels):
         seg_notes.append(
             "unit taken from the quantity in the channel name "
             "(SignalExpress: Acceleration in g, Voltage in V)"
         )
-    seg = Segment(channels=tuple(channels), lines=row_lines, notes=tuple(seg_notes))
+    seg = Segment(channels=tuple(channels), lines=rows.lines, notes=tuple(seg_notes))
     notes = (
         *tf.notes,
         f"line ends {tf.newline}",
         "SignalExpress text export (channel names:/start times:/dt:/data:)",
     )
     return Export(path=path, format="signalexpress-text", segments=(seg,), notes=notes)
+
+
+def _blocks(tf: TextFile) -> tuple[dict[str, list[str]], int]:
+    """The value line of each block title (tab-separated cells) and the index of the first data line."""
+    lines, values, i = tf.lines, {}, 0
+    for title in TEXT_BLOCKS:
+        while lines.has(i) and not lines[i].strip():
+            i += 1
+        if not lines.has(i) or lines[i].strip().lower() != title:
+            found = lines[i].strip() if lines.has(i) else "end of file"
+            raise InputFormatError(
+                f"{tf.path}: line {min(i + 1, len(lines))}: expected {title!r}, found {found!r}"
+            )
+        i += 1
+        if title != "data:":
+            if not lines.has(i):
+                raise InputFormatError(f"{tf.path}: line {i}: {title!r} has no value line")
+            values[title] = [c.strip() for c in lines[i].split("\t")]
+            i += 1
+    return values, i
+
+
+def _channel(
+    tf: TextFile, blocks: dict[str, list[str]], k: int, name: str, samples: NDArray, decimal: str
+) -> Channel:
+    """Channel ``k`` with its ``dt`` (checked) and start time (the first channel's when it has none)."""
+    dts, starts = blocks["dt:"], blocks["start times:"]
+    dt_text = dts[k] if k < len(dts) else dts[0]
+    try:
+        dt = cell_number(dt_text, decimal)
+    except ValueError:
+        dt = NAN
+    if not dt > 0:
+        raise InputFormatError(f"{tf.path}: line 6: dt {dt_text!r} is not a positive number of seconds")
+    start_text = starts[k] if k < len(starts) else starts[0]
+    start, unset = parse_stamp(start_text)
+    return Channel(
+        name=name,
+        values=samples,
+        unit_label=_unit_from_name(name),
+        delta_x=dt,
+        delta_x_text=dt_text,
+        start_datetime="" if unset else start,
+        index=k,
+        line=2,
+        header={"channel name": name, "start time": start_text, "dt": dt_text},
+    )
 
 
 def _unit_from_name(name: str) -> str:
