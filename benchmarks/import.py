@@ -6,14 +6,19 @@ The file is a plain CSV of ``--rows`` rows x (time + 4 channels) of full-precisi
 under one names row, 95 MB for a million rows: what every reader takes with its default options.
 Timed, best of ``--repeat``, in the same run:
 
-* **bench read**: :func:`bench.replay.read_export` (detection, the header, the numeric block parsed
-  by pyarrow's CSV reader, the time column checked);
-* **bench import**: :func:`bench.replay.import_file` (the above plus SHA-256 of the file, hashed in
-  a thread meanwhile, the time axis analysis, clipping and NaN counts: what ``bench import`` does
-  before writing the record);
-* **pandas**: ``pandas.read_csv(path)`` with default options, to a float64 array;
-* **pyarrow**: ``pyarrow.csv.read_csv(path)`` with default options, to a float64 array.
+* **bench read**: :func:`bench.replay.read_export` (the file read once, detection, the header, the
+  numeric block parsed by pandas' C parser, in two threads, every column float64, the time column
+  checked);
+* **bench import**: :func:`bench.replay.import_file` (the above plus the SHA-256 of the bytes read,
+  hashed in a thread meanwhile, the time axis analysis, clipping and NaN counts: what ``bench import``
+  does before writing the record);
+* **pandas**: ``pandas.read_csv(path)`` with default options, to a float64 array (since pandas 3.1
+  it reads a large local file in parallel threads from a memory map);
+* **pyarrow**: ``pyarrow.csv.read_csv(path)`` with default options (multi-threaded), to a float64
+  array.
 
+Each is timed (wall clock, best of ``--repeat``) and its process CPU time (all threads) is printed
+beside it: on a shared machine the CPU time says what a reader costs when the wall time is noisy.
 Every result is checked bit for bit (uint64 views) against the doubles written. Target: bench import
 no slower than pandas (ratio >= 1).
 """
@@ -21,6 +26,7 @@ no slower than pandas (ratio >= 1).
 from __future__ import annotations
 
 import argparse
+import resource
 import tempfile
 import time
 from pathlib import Path
@@ -33,14 +39,16 @@ from pyarrow import csv
 from bench.replay import import_file, read_export
 
 
-def best(func, repeat: int) -> tuple[float, object]:
-    """Best wall time [s] of ``func()`` and its last result."""
-    times, result = [], None
+def best(func, repeat: int) -> tuple[float, float, object]:
+    """Best wall time [s] of ``func()``, the CPU time [s] of that run (all threads), its result."""
+    runs, result = [], None
     for _ in range(repeat):
-        t0 = time.perf_counter()
+        r0, t0 = resource.getrusage(resource.RUSAGE_SELF), time.perf_counter()
         result = func()
-        times.append(time.perf_counter() - t0)
-    return min(times), result
+        t1, r1 = time.perf_counter(), resource.getrusage(resource.RUSAGE_SELF)
+        runs.append((t1 - t0, r1.ru_utime + r1.ru_stime - r0.ru_utime - r0.ru_stime))
+    wall, cpu = min(runs)
+    return wall, cpu, result
 
 
 def exact(values: np.ndarray, data: np.ndarray) -> bool:
@@ -66,20 +74,24 @@ def main() -> None:
         mb = path.stat().st_size / 1e6
         print(f"file: {args.rows} rows x (time + 4 channels), {mb:.1f} MB, one names row")
 
-        t_read, export = best(lambda: read_export(path), args.repeat)
-        t_import, rec = best(lambda: import_file(path), args.repeat)
-        t_pandas, frame = best(lambda: pd.read_csv(path), args.repeat)
-        t_arrow, table = best(lambda: csv.read_csv(path), args.repeat)
+        t_read, c_read, export = best(lambda: read_export(path), args.repeat)
+        t_import, c_import, rec = best(lambda: import_file(path), args.repeat)
+        t_pandas, c_pandas, frame = best(lambda: pd.read_csv(path), args.repeat)
+        t_arrow, c_arrow, table = best(lambda: csv.read_csv(path), args.repeat)
 
         assert export is not None
         bench_ok = exact(rec.data, data)  # type: ignore[attr-defined]
         pandas_ok = exact(frame.to_numpy(dtype=float)[:, 1:], data)  # type: ignore[attr-defined]
         arrow = np.column_stack([c.to_numpy() for c in table.columns[1:]])  # type: ignore[attr-defined]
         arrow_ok = exact(arrow, data)
-        print(f"bench read    {t_read:6.2f} s  {mb / t_read:6.0f} MB/s")
-        print(f"bench import  {t_import:6.2f} s  {mb / t_import:6.0f} MB/s  (bit-exact: {bench_ok})")
-        print(f"pandas        {t_pandas:6.2f} s  {mb / t_pandas:6.0f} MB/s  (bit-exact: {pandas_ok})")
-        print(f"pyarrow       {t_arrow:6.2f} s  {mb / t_arrow:6.0f} MB/s  (bit-exact: {arrow_ok})")
+        rows = [
+            ("bench read", t_read, c_read, ""),
+            ("bench import", t_import, c_import, f"  (bit-exact: {bench_ok})"),
+            ("pandas", t_pandas, c_pandas, f"  (bit-exact: {pandas_ok})"),
+            ("pyarrow", t_arrow, c_arrow, f"  (bit-exact: {arrow_ok})"),
+        ]
+        for name, wall, cpu, ok in rows:
+            print(f"{name:13s} {wall:6.3f} s  {mb / wall:6.0f} MB/s  CPU {cpu:.3f} s{ok}")
         print(f"pandas {pd.__version__}, pyarrow {pa.__version__}, numpy {np.__version__}")
         print(f"ratio bench import / pandas speed: {t_pandas / t_import:.2f} (target >= 1); "
               f"bench read / pandas: {t_pandas / t_read:.2f}; "
