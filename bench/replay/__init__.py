@@ -6,7 +6,7 @@ sniffing in :mod:`~bench.replay.detect`, the TOML channel map in :mod:`~bench.re
 and :mod:`~bench.replay.importer`, which turns what a reader found (an
 :class:`~bench.replay.export.Export`) into a :class:`~bench.records.Record` (``source="import"``)
 with the samples kept bit for bit. Shared rules: :mod:`~bench.replay.text` (decoding, lines, number
-cells, time stamps, unit labels), :mod:`~bench.replay.table` (numeric blocks, parsed by pyarrow),
+cells, time stamps, unit labels), :mod:`~bench.replay.table` (numeric blocks, parsed by pandas),
 :mod:`~bench.replay.timeaxis` (direction, uniformity, rate snapping), :mod:`~bench.replay.segments`
 (which segments make the record), :mod:`~bench.replay.channels` (units, sensors, clipping). The
 writing direction (``bench export``) is :mod:`bench.export`.
