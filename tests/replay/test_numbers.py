@@ -211,6 +211,8 @@ def _tokens(path: Path, first_line: int, columns: slice, sep: str = "\t", decima
         ("jrbrodie77_vibedata.csv", 9, slice(1, 3), ",", "."),
         ("jrbrodie77_warehouse_table1_up-down_nofan_010715.txt", 8, slice(0, 1), "\t", "."),
         ("kinxy_fridge_data.lvm", 2, slice(1, 17), "\t", "."),
+        ("ladisk_with_empty_fields.lvm", 24, slice(1, 8), "\t", "."),
+        ("ladisk_no_decimal_separator.lvm", 23, slice(1, 6, 2), "\t", "."),
     ],
 )
 def test_real_files_bit_for_bit(
