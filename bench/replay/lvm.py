@@ -60,10 +60,6 @@ class _State:
         return self.tf.path
 
 
-def _cells(line: str, sep: str) -> list[str]:
-    return line.split(sep)
-
-
 def _blank(line: str, sep: str) -> bool:
     return not line.replace(sep, "").strip()
 
@@ -80,21 +76,24 @@ def _sniff_separator(lines: Sequence[str]) -> str:
     return "," if "," in first and "\t" not in first else "\t"
 
 
+def _tags(st: _State, i: int, what: str) -> tuple[dict[str, list[str]], int]:
+    """The tag rows (tag -> cells) from line index ``i`` to the next end tag, and the index after it."""
+    lines, start = st.tf.lines, i
+    rows: dict[str, list[str]] = {}
+    while lines.has(i) and (cells := lines[i].split(st.sep))[0] != END:
+        if cells[0]:
+            rows[cells[0]] = cells
+        i += 1
+    if not lines.has(i):
+        raise InputFormatError(f"{st.path}: line {start + 1}: {what} has no {END} line")
+    return rows, i + 1
+
+
 def _file_header(st: _State, i: int) -> int:
     """Read a file header starting at line index ``i``; return the index after its end tag."""
-    header: dict[str, str] = {}
     start = i
-    n = len(st.tf.lines)
-    i += 1
-    while i < n:
-        cells = _cells(st.tf.lines[i], st.sep)
-        if cells[0] == END:
-            break
-        if cells[0]:
-            header[cells[0]] = st.sep.join(cells[1:]).rstrip(st.sep).strip()
-        i += 1
-    else:
-        raise InputFormatError(f"{st.path}: line {start + 1}: file header has no {END} line")
+    rows, i = _tags(st, i, "file header")
+    header = {t: st.sep.join(cells[1:]).rstrip(st.sep).strip() for t, cells in rows.items() if t != MAGIC}
     if header.get("Separator") and _SEPARATORS.get(header["Separator"], header["Separator"]) != st.sep:
         raise InputFormatError(
             f"{st.path}: line {start + 1}: Separator {header['Separator']!r} but the lines are split by "
@@ -107,7 +106,7 @@ def _file_header(st: _State, i: int) -> int:
     st.file_header = header
     declared = header.get("Decimal_Separator")
     st.decimal = declared if declared in (".", ",") else None
-    return i + 1
+    return i
 
 
 @dataclass(frozen=True)
@@ -129,25 +128,16 @@ class _Layout:
 
 def _segment(st: _State, i: int) -> int:
     """Read a segment (header, column line, rows) from line index ``i``; return the next index."""
-    lines = st.tf.lines
-    n = len(lines)
+    lines, start = st.tf.lines, i
     rows: dict[str, list[str]] = {}
-    start = i
-    if _cells(lines[i], st.sep)[0] != "X_Value":
-        while i < n and _cells(lines[i], st.sep)[0] != END:
-            cells = _cells(lines[i], st.sep)
-            if cells[0]:
-                rows[cells[0]] = cells
+    if lines[i].split(st.sep)[0] != "X_Value":
+        rows, i = _tags(st, i, "segment header")
+        while lines.has(i) and _blank(lines[i], st.sep):
             i += 1
-        if i >= n:
-            raise InputFormatError(f"{st.path}: line {start + 1}: segment header has no {END} line")
-        i += 1
-        while i < n and _blank(lines[i], st.sep):
-            i += 1
-    if i >= n or _cells(lines[i], st.sep)[0] != "X_Value":
-        where = i + 1 if i < n else n
+    if not lines.has(i) or lines[i].split(st.sep)[0] != "X_Value":
+        where = i + 1 if lines.has(i) else len(lines)
         raise InputFormatError(f"{st.path}: line {where}: expected the column line 'X_Value...' here")
-    names = _cells(lines[i], st.sep)
+    names = lines[i].split(st.sep)
     while names and names[-1] == "":
         names.pop()
     comment_col = len(names) - 1 if names and names[-1] == "Comment" else None
@@ -203,7 +193,7 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
         line = lines[k]
         if _is_stop(line, st.sep):
             break
-        sample_rows.append(_cells(line, st.sep)[:width])
+        sample_rows.append(line.split(st.sep)[:width])
         k += 1
     if not sample_rows:
         raise InputFormatError(f"{st.path}: line {layout.column_line}: column line with no data rows")
@@ -455,7 +445,7 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
         if _blank(line, st.sep):
             i += 1
             continue
-        head = _cells(line, st.sep)[0]
+        head = line.split(st.sep)[0]
         if head == MAGIC:
             i = _file_header(st, i)
         elif head == "***Start_Special***":
@@ -470,7 +460,7 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
             raise InputFormatError(f"{st.path}: line {i + 1}: {END} without a header before it")
         else:
             try:
-                cell_number(head or _cells(line, st.sep)[1], ",")
+                cell_number(head or line.split(st.sep)[1], ",")
             except (ValueError, IndexError):
                 raise InputFormatError(
                     f"{st.path}: line {i + 1}: unexpected {head!r}: not an LVM tag, column line or data row"
