@@ -13,7 +13,6 @@ is a channel and the rate must come from ``--rate``.
 
 from __future__ import annotations
 
-import csv
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, replace
@@ -23,7 +22,7 @@ import numpy as np
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.table import LineReader, Rows, scan_rows
-from bench.replay.text import NAN, Lines, TextFile, canonical_unit
+from bench.replay.text import NAN, Lines, TextFile, canonical_unit, split_quoted
 from bench.replay.timeaxis import check_forward, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
 
@@ -121,12 +120,7 @@ class _Layout:
         line : str
             One line of the file, without its line end.
         """
-        if not self.quoted:
-            return line.split(self.delimiter)
-        try:
-            return next(csv.reader([line], delimiter=self.delimiter))
-        except csv.Error as err:  # a lone carriage return or a broken quote (issue 16, found by fuzzing)
-            raise InputFormatError(f"a lone carriage return or a broken quote in a line: {err}") from err
+        return split_quoted(line, self.delimiter) if self.quoted else line.split(self.delimiter)
 
 
 def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:

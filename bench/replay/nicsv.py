@@ -15,29 +15,19 @@ may differ in interval, in which case they form separate segments (one per time 
 
 from __future__ import annotations
 
-import csv
-
 import numpy as np
 from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
 from bench.replay.table import LineReader, scan_rows
-from bench.replay.text import NAN, TextFile, cell_number, parse_stamp
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, split_quoted
 from bench.replay.timeaxis import check_forward, print_resolution
 
 __all__ = ["HEADER_TAGS", "read_nicsv"]
 
 #: the four header rows, in order
 HEADER_TAGS = ("Timestamp", "Interval", "Channel name", "Unit")
-
-
-def _split(line: str, delimiter: str, where: str = "") -> list[str]:
-    try:
-        return next(csv.reader([line], delimiter=delimiter))
-    except csv.Error as err:  # a lone carriage return or a broken quote (issue 16, found by fuzzing)
-        prefix = f"{where}: " if where else ""
-        raise InputFormatError(f"{prefix}a lone carriage return or a broken quote in a line: {err}") from err
 
 
 def read_nicsv(tf: TextFile) -> Export:
@@ -65,7 +55,7 @@ def read_nicsv(tf: TextFile) -> Export:
     slow = LineReader(
         path,
         2 * n_ch,
-        lambda line: _split(line, delimiter),
+        lambda line: split_quoted(line, delimiter),
         cell_number,
         lambda col: header[2][2 * (col // 2) + 1],
         expected=f" (time and value for {n_ch} channels)",
@@ -73,7 +63,9 @@ def read_nicsv(tf: TextFile) -> Export:
     rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=2 * n_ch, decimal=".", slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")
-    time_texts = [c for i in rows.lines[:50] for c in _split(lines[int(i) - 1], delimiter)[::2] if c.strip()]
+    time_texts = [
+        c for i in rows.lines[:50] for c in split_quoted(lines[int(i) - 1], delimiter)[::2] if c.strip()
+    ]
     channels = [
         _channel(tf, header, k, rows.values[:, 2 * k], rows.values[:, 2 * k + 1], rows.lines)
         for k in range(n_ch)
@@ -91,7 +83,7 @@ def _header(tf: TextFile, delimiter: str) -> list[list[str]]:
     """The four header rows, each ``tag, value`` per channel, checked."""
     header: list[list[str]] = []
     for k, tag in enumerate(HEADER_TAGS):
-        cells = _split(tf.lines[k], delimiter, f"{tf.path}: line {k + 1}") if tf.lines.has(k) else []
+        cells = split_quoted(tf.lines[k], delimiter, f"{tf.path}: line {k + 1}") if tf.lines.has(k) else []
         while cells and not cells[-1].strip():
             cells.pop()
         if not cells or cells[0].strip() != tag or len(cells) % 2:

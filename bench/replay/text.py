@@ -13,6 +13,7 @@ The file is read as bytes and its lines are decoded when a reader asks for them
 
 from __future__ import annotations
 
+import csv
 import math
 import re
 from collections.abc import Callable, Sequence
@@ -38,6 +39,7 @@ __all__ = [
     "parse_stamp",
     "read_text",
     "sniff_decimal",
+    "split_quoted",
 ]
 
 NAN = math.nan
@@ -315,6 +317,30 @@ def cell_number(cell: str, decimal: str = ".") -> float:
     if decimal == ",":
         cell = cell.replace(",", ".")
     return float(cell)
+
+
+def split_quoted(line: str, delimiter: str, where: str = "") -> list[str]:
+    """The cells of a CSV line whose cells may be quoted (``"a;b"`` is one cell).
+
+    Parameters
+    ----------
+    line : str
+        One line, without its line end.
+    delimiter : str
+        The cell separator.
+    where : str, optional
+        ``"file: line N"``, to begin the message with.
+
+    Raises
+    ------
+    InputFormatError
+        On a lone carriage return or a broken quote (issue 16, found by fuzzing).
+    """
+    try:
+        return next(csv.reader([line], delimiter=delimiter))
+    except csv.Error as err:
+        prefix = f"{where}: " if where else ""
+        raise InputFormatError(f"{prefix}a lone carriage return or a broken quote in a line: {err}") from err
 
 
 _DATE_YMD = re.compile(r"(\d{4})[/-](\d{1,2})[/-](\d{1,2})")
