@@ -46,7 +46,7 @@ NAN = math.nan
 
 #: bytes of a UTF-8 byte-order mark
 BOM = b"\xef\xbb\xbf"
-_INDEX_BLOCK = 1 << 20
+_INDEX_BLOCK = 1 << 16  # bytes indexed first; then as many as are already indexed (doubling)
 
 
 class Lines(Sequence[str]):
@@ -97,7 +97,7 @@ class Lines(Sequence[str]):
         size = len(self.data)
         while self._starts.size <= i and self._scanned < size:
             a = self._scanned
-            b = min(size, a + _INDEX_BLOCK)
+            b = min(size, a + max(_INDEX_BLOCK, a))
             block = self._view[a : b + 1]  # one more byte: a CR ending the block may start a CRLF
             lf = np.flatnonzero(block[: b - a] == 10)
             cr = np.flatnonzero(block[: b - a] == 13)
