@@ -18,6 +18,7 @@ what its layout allows, and names the offending line in every error.
 from __future__ import annotations
 
 import csv
+import re
 import warnings
 from collections.abc import Callable, Iterator
 from concurrent.futures import ThreadPoolExecutor
@@ -85,7 +86,7 @@ def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str
     parts = _halves(memoryview(raw))
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", pd.errors.ParserWarning)  # a first row too long: cut, not refused
+            warnings.simplefilter("error", pd.errors.ParserWarning)  # also checked: see _first_row_fits
             with ThreadPoolExecutor(1) as pool:
                 later = [pool.submit(_columns, part, sep, width, decimal) for part in parts[1:]]
                 pieces = [_columns(parts[0], sep, width, decimal), *(f.result() for f in later)]
@@ -119,6 +120,8 @@ def _columns(raw: memoryview, sep: str, width: int, decimal: str) -> list[NDArra
     """
     import pandas as pd
 
+    if not _first_row_fits(raw, sep, width):
+        raise ValueError("a first row of more cells")  # pandas would cut it (with a mere warning)
     frame = pd.read_csv(
         _Reader(raw),
         sep=sep,
@@ -136,6 +139,16 @@ def _columns(raw: memoryview, sep: str, width: int, decimal: str) -> list[NDArra
     if frame.shape[1] != width:
         raise ValueError("columns")
     return [frame[k].to_numpy() for k in range(width)]
+
+
+def _first_row_fits(raw: memoryview, sep: str, width: int) -> bool:
+    """Whether the first line has at most ``width`` cells (or one more, empty: a trailing separator)."""
+    head = raw[: 1 << 16].tobytes()
+    line = re.split(rb"[\r\n]", head, maxsplit=1)[0]
+    if len(line) == len(head) < len(raw):
+        return False  # a first line longer than 64 KiB: not a row of numbers to parse here
+    cells = line.split(sep.encode())
+    return len(cells) <= width or (len(cells) == width + 1 and not cells[-1].strip())
 
 
 class _Reader:

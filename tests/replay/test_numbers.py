@@ -6,6 +6,7 @@ files. What pandas would read otherwise than ``float()`` must be refused by the 
 the reader's own code, exactly as well.
 """
 
+import warnings
 from pathlib import Path
 
 import numpy as np
@@ -96,6 +97,15 @@ def test_decimal_comma_and_the_point_left_to_the_reader() -> None:
 )
 def test_ragged_and_blank_rows_are_refused(block: bytes) -> None:
     assert parse_numbers(block, sep="\t", width=2) is None
+
+
+def test_a_long_first_row_is_refused_whatever_the_warning_filters(monkeypatch) -> None:
+    """pandas cuts a first row of more cells with a mere ParserWarning; the parser checks it itself."""
+    monkeypatch.setattr(warnings, "simplefilter", lambda *args, **kwargs: None)
+    with warnings.catch_warnings():
+        warnings.filterwarnings("ignore")
+        assert parse_numbers(b"1\t2\t3\n4\t5\n", sep="\t", width=2) is None
+        assert parse_numbers(b"1\t2\t\n4\t5\t\n", sep="\t", width=2) is not None  # trailing separators
 
 
 def test_blank_line_in_one_column_is_refused_and_empty_cells_kept() -> None:
