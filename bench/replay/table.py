@@ -31,11 +31,13 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.replay.text import Lines
 
-__all__ = ["NAN_WORDS", "LineReader", "Rows", "parse_numbers", "scan_rows"]
+__all__ = ["NAN_WORDS", "PARSE_BYTES", "LineReader", "Rows", "parse_numbers", "scan_rows"]
 
 #: the cells pandas is told are NaN: the empty cell and spellings whose :func:`float` is the
 #: positive quiet NaN (``-nan``, whose sign bit is set, is left to the reader's own code)
 NAN_WORDS = ("", "nan", "NaN", "NAN", "+nan", "+NaN", "+NAN")
+#: smaller blocks are read by the reader's own code (as fast as the parser there, and no pandas import)
+PARSE_BYTES = 256 << 10
 #: blocks of more bytes are parsed in two halves at once (pandas' parser releases the GIL)
 SPLIT_BYTES = 8 << 20
 #: letters of ``true``/``false`` (any case), which pandas would read as 1.0/0.0: never in a number
@@ -290,6 +292,9 @@ def scan_rows(
 ) -> Rows:
     """Read the table from line index ``start`` to ``stop``: :func:`parse_numbers`, else ``slow``.
 
+    A block of fewer than :data:`PARSE_BYTES` bytes goes to ``slow`` directly: for a few thousand
+    lines the reader's own reading takes milliseconds, less than importing pandas.
+
     Parameters
     ----------
     lines : Lines
@@ -314,7 +319,8 @@ def scan_rows(
     """
     if not lines.has(start) or (stop is not None and start >= stop):
         return Rows(np.zeros((0, width)), np.zeros(0, dtype=np.int64), start)
-    values = parse_numbers(lines.raw(start, stop), sep=sep, width=width, decimal=decimal)
+    raw = lines.raw(start, stop)
+    values = parse_numbers(raw, sep=sep, width=width, decimal=decimal) if len(raw) >= PARSE_BYTES else None
     # the parser splits lines as Lines does and refuses blank and ragged ones: a row is a line
     if values is not None and (stop is None or values.shape[0] == min(stop, len(lines)) - start):
         end = start + values.shape[0]

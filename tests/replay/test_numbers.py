@@ -181,11 +181,18 @@ def _layouts(texts: list[list[str]]) -> dict[str, str]:
 
 @pytest.mark.parametrize("name", sorted(_layouts(_texts(1))))
 @pytest.mark.parametrize("newline", ["\n", "\r\n"])
-@pytest.mark.parametrize("hostile", [(), ("-nan", "1_5")], ids=["parsed", "read by the reader"])
+@pytest.mark.parametrize(
+    ("hostile", "small"),
+    [((), False), (("-nan", "1_5"), False), ((), True)],
+    ids=["parsed", "refused, read by the reader", "small, read by the reader"],
+)
 def test_every_layout_bit_for_bit(
-    write, monkeypatch, name: str, newline: str, hostile: tuple[str, ...]
+    write, monkeypatch, name: str, newline: str, hostile: tuple[str, ...], small: bool
 ) -> None:
-    """Hard numerals in every layout, parsed by pandas, or (with cells it must not take) by the reader."""
+    """Hard numerals in every layout, parsed by pandas, or (with cells it must not take, or in a block
+    too small to be worth it) read by the reader's own code."""
+    if not small:
+        monkeypatch.setattr(table, "PARSE_BYTES", 0)
     texts = _texts(hostile=hostile)
     path = write(name, _layouts(texts)[name], newline=newline)
     parsed: list[bool] = []
@@ -198,7 +205,7 @@ def test_every_layout_bit_for_bit(
 
     monkeypatch.setattr(table, "parse_numbers", spy)
     record = import_file(path)
-    assert parsed == [not hostile]
+    assert parsed == ([] if small else [not hostile])
     assert_array_equal(bits(record.data[:, -2:]), bits(_expected(texts)))
 
 
@@ -227,10 +234,20 @@ def _tokens(path: Path, first_line: int, columns: slice, sep: str = "\t", decima
         ("ladisk_no_decimal_separator.lvm", 23, slice(1, 6, 2), "\t", "."),
     ],
 )
+@pytest.mark.parametrize("parser", [True, False], ids=["parsed", "read by the reader"])
 def test_real_files_bit_for_bit(
-    realdata: Path, name: str, first_line: int, columns: slice, sep: str, decimal: str
+    realdata: Path,
+    monkeypatch,
+    name: str,
+    first_line: int,
+    columns: slice,
+    sep: str,
+    decimal: str,
+    parser: bool,
 ) -> None:
-    """Every sample of the real files equals Python's float() of its text (uint64 views)."""
+    """Every sample of the real files equals Python's float() of its text (uint64 views), whether the
+    numeric block is parsed by pandas (forced: the files are small) or read by the reader's own code."""
+    monkeypatch.setattr(table, "PARSE_BYTES", 0 if parser else 1 << 40)
     record = import_file(realdata / name)
     expected = _tokens(realdata / name, first_line, columns, sep, decimal)
     assert_array_equal(bits(record.data), bits(expected))
