@@ -1,7 +1,8 @@
 """The numeric block of a text export, parsed by pandas' C parser; line by line only when it fails.
 
 A reader hands :func:`scan_rows` the line where its table starts (and, when it knows it, where it
-ends) and its own line-by-line reading of a block. The block's bytes go first to
+ends) and its own line-by-line reading of a block (:class:`LineReader`). A block of at least
+:data:`PARSE_BYTES` bytes goes first to
 :func:`parse_numbers`: ``pandas.read_csv`` with its C engine, every column float64 (no type
 inference), no quoting, no header, no index, and only the empty cell and the plain NaN spellings as
 NaN. Since pandas 3.1 every float conversion of that parser is correctly rounded (fast_float), so
