@@ -39,6 +39,8 @@ __all__ = ["NAN_WORDS", "PARSE_BYTES", "LineReader", "Rows", "parse_numbers", "s
 NAN_WORDS = ("", "nan", "NaN", "NAN", "+nan", "+NaN", "+NAN")
 #: smaller blocks are read by the reader's own code (as fast as the parser there, and no pandas import)
 PARSE_BYTES = 256 << 10
+#: a large block the parser refused is parsed again in pieces of about this size
+PIECE_BYTES = 1 << 20
 #: blocks of more bytes are parsed in two halves at once (pandas' parser releases the GIL)
 SPLIT_BYTES = 8 << 20
 #: letters of ``true``/``false`` (any case), which pandas would read as 1.0/0.0: never in a number
@@ -327,6 +329,23 @@ def scan_rows(
         end = start + values.shape[0]
         return Rows(values, np.arange(start + 1, end + 1, dtype=np.int64), end)
     end = len(lines) if stop is None else min(stop, len(lines))
-    got, numbers, stop_at = slow(start, lines[start:end])
-    table = np.asfortranarray(got.reshape(-1, width))
-    return Rows(table, numbers.astype(np.int64), end if stop_at is None else stop_at)
+    # refused: a large block is parsed again in pieces, and only the refused pieces are read line by line
+    step = end - start if len(raw) < PARSE_BYTES else max(1000, (end - start) * PIECE_BYTES // len(raw))
+    parts: list[tuple[NDArray, NDArray]] = []
+    for a in range(start, end, step):
+        b = min(a + step, end)
+        got = (
+            None
+            if b - a == end - start
+            else parse_numbers(lines.raw(a, b), sep=sep, width=width, decimal=decimal)
+        )
+        if got is not None and got.shape[0] == b - a:
+            parts.append((got, np.arange(a + 1, b + 1, dtype=np.int64)))
+            continue
+        got, numbers, stop_at = slow(a, lines[a:b])
+        parts.append((got.reshape(-1, width), numbers.astype(np.int64)))
+        if stop_at is not None:
+            end = stop_at
+            break
+    table = np.asfortranarray(np.concatenate([p[0] for p in parts]))
+    return Rows(table, np.concatenate([p[1] for p in parts]), end)

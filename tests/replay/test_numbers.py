@@ -131,6 +131,33 @@ def test_a_large_block_is_parsed_in_two_halves_alike(monkeypatch, bad: str) -> N
     assert_array_equal(bits(got[:, 1]), bits(expected))
 
 
+@pytest.mark.parametrize("bad", ["-nan", "abc"])
+def test_a_refused_large_block_is_parsed_again_in_pieces(write, monkeypatch, bad: str) -> None:
+    """One cell pandas must not take sends only its piece to the reader: the same values, the right line."""
+    monkeypatch.setattr(table, "PARSE_BYTES", 1 << 10)
+    monkeypatch.setattr(table, "PIECE_BYTES", 1 << 10)
+    parsed: list[bool] = []
+    real = table.parse_numbers
+
+    def spy(raw: bytes, **options: object) -> np.ndarray | None:
+        out = real(raw, **options)  # type: ignore[arg-type]
+        parsed.append(out is not None)
+        return out
+
+    monkeypatch.setattr(table, "parse_numbers", spy)
+    rows = [[f"{k * 0.001:.3f}", repr(k / 7)] for k in range(5000)]
+    rows[3210][1] = bad
+    path = write("big.csv", "time,a\n" + "".join(f"{t},{a}\n" for t, a in rows))
+    if bad == "abc":
+        with pytest.raises(InputFormatError, match="line 3212: column 2"):
+            import_file(path)
+        return
+    record = import_file(path)
+    assert parsed.count(False) == 2  # the whole block, then the piece holding the cell
+    assert parsed.count(True) > 2
+    assert_array_equal(bits(record.data[:, 0]), bits(np.array([float(a) for _, a in rows])))
+
+
 def _texts(n: int = 300, hostile: tuple[str, ...] = ()) -> list[list[str]]:
     """Cells of two channels: full-precision doubles, and the hard numerals (then ``hostile``) in turn."""
     rng = np.random.default_rng(12)
