@@ -329,8 +329,15 @@ def scan_rows(
         end = start + values.shape[0]
         return Rows(values, np.arange(start + 1, end + 1, dtype=np.int64), end)
     end = len(lines) if stop is None else min(stop, len(lines))
-    # refused: a large block is parsed again in pieces, and only the refused pieces are read line by line
-    step = end - start if len(raw) < PARSE_BYTES else max(1000, (end - start) * PIECE_BYTES // len(raw))
+    return _pieces(lines, start, end, len(raw), sep=sep, width=width, decimal=decimal, slow=slow)
+
+
+def _pieces(
+    lines: Lines, start: int, end: int, size: int, *, sep: str, width: int, decimal: str, slow: LineReader
+) -> Rows:
+    """A block the parser refused (or did not try: ``size`` bytes): a large one parsed again in pieces
+    of about :data:`PIECE_BYTES`, only the refused pieces read by ``slow`` (see :func:`scan_rows`)."""
+    step = end - start if size < PARSE_BYTES else max(1000, (end - start) * PIECE_BYTES // size)
     parts: list[tuple[NDArray, NDArray]] = []
     for a in range(start, end, step):
         b = min(a + step, end)
