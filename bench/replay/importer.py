@@ -14,7 +14,7 @@ from __future__ import annotations
 import hashlib
 import os
 from collections.abc import Callable
-from concurrent.futures import ThreadPoolExecutor
+from concurrent.futures import Future, ThreadPoolExecutor
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -46,7 +46,11 @@ MAX_COMMENTS = 200
 
 
 def read_export(
-    path: str | os.PathLike[str], *, fmt: str | None = None, progress: Progress | None = None
+    path: str | os.PathLike[str],
+    *,
+    fmt: str | None = None,
+    progress: Progress | None = None,
+    seen: Callable[[bytes], None] | None = None,
 ) -> Export:
     """Read a lab export with the reader of its (detected or given) format.
 
@@ -60,6 +64,8 @@ def read_export(
         Force a format (:data:`bench.replay.detect.FORMATS`) instead of detecting it.
     progress : callable or None, optional
         ``progress(done_bytes, total_bytes)`` [bytes]; not called for TDMS.
+    seen : callable or None, optional
+        ``seen(content)``, called with a text file's bytes once read; not called for TDMS.
 
     Returns
     -------
@@ -85,7 +91,7 @@ def read_export(
     name = fmt or detect_format(path)
     if name == "tdms":
         return read_tdms(path)
-    tf = read_text(path)
+    tf = read_text(path, seen)
     if progress is not None:
         progress(len(tf.lines.data), len(tf.lines.data))
     if not tf.lines:
@@ -138,25 +144,41 @@ def import_file(
     InputFormatError
         One line naming the file, the line and the cause (see ``docs/replay.md``).
     """
-    path = regular_file(path)  # before the hashing thread opens it (a FIFO would block it)
-    # the SHA-256 of the source is computed in a thread while the file is parsed (hashlib releases
-    # the GIL), so it costs no time where a second core is free
+    path = regular_file(path)  # a FIFO would block the reader
     try:
         with ThreadPoolExecutor(1) as pool:
-            digest = pool.submit(_sha256, path)
-            export = read_export(path, fmt=fmt, progress=progress)
+            export, sha256 = _read_hashed(path, fmt, progress, pool)
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-            sha256 = digest.result()
-        facts = _file_facts(export.path, sha256)
-        return _to_record(export, facts, channel_map=cmap, rate=rate, segment=segment)
+            return _to_record(  # the digest is waited for when the record's checks are done
+                export,
+                lambda: _file_facts(export.path, sha256()),
+                channel_map=cmap,
+                rate=rate,
+                segment=segment,
+            )
     except BenchError:
         raise
     except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
         raise InputFormatError(f"{path}: numbers too large for a time axis or a rate: {err}") from err
     except ValueError as err:  # the record refuses what the file states (a rate of 1e-300 Hz, ...)
         raise InputFormatError(f"{path}: {err}") from err
+
+
+def _read_hashed(
+    path: Path, fmt: str | None, progress: Progress | None, pool: ThreadPoolExecutor
+) -> tuple[Export, Callable[[], str | None]]:
+    """The export, and its SHA-256 when ready: a text file's bytes (read once) are hashed in ``pool``
+    while they are parsed (hashlib releases the GIL); None for a TDMS file (hashed from the disk)."""
+    digest: list[Future[str]] = []
+    export = read_export(
+        path,
+        fmt=fmt,
+        progress=progress,
+        seen=lambda raw: digest.append(pool.submit(lambda: hashlib.sha256(raw).hexdigest())),
+    )
+    return export, lambda: digest[0].result() if digest else None
 
 
 def _rate(
@@ -267,7 +289,9 @@ def to_record(
     Record
         Samples as in the file, in each channel's unit.
     """
-    return _to_record(export, _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment)
+    return _to_record(
+        export, lambda: _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment
+    )
 
 
 @dataclass(frozen=True)
@@ -282,7 +306,7 @@ class _TimeBase:
 
 def _to_record(
     export: Export,
-    facts: dict[str, Any],
+    facts: Callable[[], dict[str, Any]],
     *,
     channel_map: ChannelMap | None,
     rate: float | None,
@@ -297,7 +321,7 @@ def _to_record(
     notes += [*chans.notes, *start_notes]
     warnings += [*base.warnings, *chans.warnings]
     meta: dict[str, Any] = {
-        **facts,
+        **facts(),
         "format": export.format,
         "format_description": FORMATS.get(export.format, ""),
         "segment": seg.label,

@@ -24,8 +24,8 @@ import numpy as np
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import Rows, SlowReader, scan_rows
-from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
+from bench.replay.table import LineReader, Rows, scan_rows
+from bench.replay.text import TextFile, cell_number, parse_stamp, sniff_decimal
 from bench.replay.timeaxis import check_forward, print_resolution
 
 __all__ = ["SEGMENT_TAGS", "read_lvm"]
@@ -60,10 +60,6 @@ class _State:
         return self.tf.path
 
 
-def _cells(line: str, sep: str) -> list[str]:
-    return line.split(sep)
-
-
 def _blank(line: str, sep: str) -> bool:
     return not line.replace(sep, "").strip()
 
@@ -80,21 +76,24 @@ def _sniff_separator(lines: Sequence[str]) -> str:
     return "," if "," in first and "\t" not in first else "\t"
 
 
+def _tags(st: _State, i: int, what: str) -> tuple[dict[str, list[str]], int]:
+    """The tag rows (tag -> cells) from line index ``i`` to the next end tag, and the index after it."""
+    lines, start = st.tf.lines, i
+    rows: dict[str, list[str]] = {}
+    while lines.has(i) and (cells := lines[i].split(st.sep))[0] != END:
+        if cells[0]:
+            rows[cells[0]] = cells
+        i += 1
+    if not lines.has(i):
+        raise InputFormatError(f"{st.path}: line {start + 1}: {what} has no {END} line")
+    return rows, i + 1
+
+
 def _file_header(st: _State, i: int) -> int:
     """Read a file header starting at line index ``i``; return the index after its end tag."""
-    header: dict[str, str] = {}
     start = i
-    n = len(st.tf.lines)
-    i += 1
-    while i < n:
-        cells = _cells(st.tf.lines[i], st.sep)
-        if cells[0] == END:
-            break
-        if cells[0]:
-            header[cells[0]] = st.sep.join(cells[1:]).rstrip(st.sep).strip()
-        i += 1
-    else:
-        raise InputFormatError(f"{st.path}: line {start + 1}: file header has no {END} line")
+    rows, i = _tags(st, i, "file header")
+    header = {t: st.sep.join(cells[1:]).rstrip(st.sep).strip() for t, cells in rows.items() if t != MAGIC}
     if header.get("Separator") and _SEPARATORS.get(header["Separator"], header["Separator"]) != st.sep:
         raise InputFormatError(
             f"{st.path}: line {start + 1}: Separator {header['Separator']!r} but the lines are split by "
@@ -107,7 +106,7 @@ def _file_header(st: _State, i: int) -> int:
     st.file_header = header
     declared = header.get("Decimal_Separator")
     st.decimal = declared if declared in (".", ",") else None
-    return i + 1
+    return i
 
 
 @dataclass(frozen=True)
@@ -129,25 +128,16 @@ class _Layout:
 
 def _segment(st: _State, i: int) -> int:
     """Read a segment (header, column line, rows) from line index ``i``; return the next index."""
-    lines = st.tf.lines
-    n = len(lines)
+    lines, start = st.tf.lines, i
     rows: dict[str, list[str]] = {}
-    start = i
-    if _cells(lines[i], st.sep)[0] != "X_Value":
-        while i < n and _cells(lines[i], st.sep)[0] != END:
-            cells = _cells(lines[i], st.sep)
-            if cells[0]:
-                rows[cells[0]] = cells
+    if lines[i].split(st.sep)[0] != "X_Value":
+        rows, i = _tags(st, i, "segment header")
+        while lines.has(i) and _blank(lines[i], st.sep):
             i += 1
-        if i >= n:
-            raise InputFormatError(f"{st.path}: line {start + 1}: segment header has no {END} line")
-        i += 1
-        while i < n and _blank(lines[i], st.sep):
-            i += 1
-    if i >= n or _cells(lines[i], st.sep)[0] != "X_Value":
-        where = i + 1 if i < n else n
+    if not lines.has(i) or lines[i].split(st.sep)[0] != "X_Value":
+        where = i + 1 if lines.has(i) else len(lines)
         raise InputFormatError(f"{st.path}: line {where}: expected the column line 'X_Value...' here")
-    names = _cells(lines[i], st.sep)
+    names = lines[i].split(st.sep)
     while names and names[-1] == "":
         names.pop()
     comment_col = len(names) - 1 if names and names[-1] == "Comment" else None
@@ -179,7 +169,7 @@ def _block_end(st: _State, i: int) -> int | None:
     """Index of the first line from ``i`` on that ends the rows (:func:`_is_stop`), found in the bytes;
     None for the end of the file, or when lone CRs make line counting by LF unsafe."""
     lines = st.tf.lines
-    if lines.lone_cr:
+    if lines.has_cr and lines.ends[2]:
         return None
     sep = re.escape(st.sep.encode())
     heads = (MAGIC, END, "***Start_Special***", "X_Value", *SEGMENT_TAGS)
@@ -203,7 +193,7 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
         line = lines[k]
         if _is_stop(line, st.sep):
             break
-        sample_rows.append(_cells(line, st.sep)[:width])
+        sample_rows.append(line.split(st.sep)[:width])
         k += 1
     if not sample_rows:
         raise InputFormatError(f"{st.path}: line {layout.column_line}: column line with no data rows")
@@ -230,45 +220,30 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
     return rows.stop
 
 
-def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> SlowReader:
+def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> LineReader:
     """The line-by-line reading of a segment's rows: the block's end, comments, ragged rows, text."""
     width = layout.width
 
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        table: list[list[str]] = []
-        row_lines: list[int] = []
-        stop = None
-        for k, line in enumerate(chunk):
-            if _is_stop(line, st.sep):
-                stop = base + k
-                break
-            number = base + k + 1
-            cells = _cells(line, st.sep)
-            if len(cells) < width:
-                raise InputFormatError(
-                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
-                    f"(line {layout.column_line}) has {width}"
-                )
-            extra = cells[width:]
-            if layout.comment_col is not None and extra and extra[0]:
-                text = extra[0]
-                for key, v in _UNESCAPES.items():
-                    text = text.replace(key, v)
-                comments.append(f"line {number}: {text}")
-                extra = extra[1:]
-            if any(c.strip() for c in extra):
-                raise InputFormatError(
-                    f"{st.path}: line {number}: ragged row: {len(cells)} cells where the column line "
-                    f"(line {layout.column_line}) has {width}"
-                    f"{' + Comment' if layout.comment_col is not None else ''}"
-                )
-            table.append(cells[:width])
-            row_lines.append(number)
-        if not table:
-            return np.zeros((0, width)), np.zeros(0, dtype=np.int64), stop
-        return _parse_table(st, table, row_lines, decimal, layout.names), np.asarray(row_lines), stop
+    def inspect(number: int, cells: list[str]) -> list[str]:
+        if layout.comment_col is None or len(cells) <= width:
+            return cells
+        if text := cells[width]:
+            for key, value in _UNESCAPES.items():
+                text = text.replace(key, value)
+            comments.append(f"line {number}: {text}")
+        return cells[:width] + cells[width + 1 :]
 
-    return slow
+    comment = " + Comment" if layout.comment_col is not None else ""
+    return LineReader(
+        st.path,
+        width,
+        lambda line: line.split(st.sep),
+        lambda cell: cell_number(cell, decimal),
+        lambda col: layout.names[col] if col < len(layout.names) else f"#{col}",
+        expected=f"{comment} (the column line, line {layout.column_line})",
+        stop=lambda line: _is_stop(line, st.sep),
+        inspect=inspect,
+    )
 
 
 def _add_segments(
@@ -287,10 +262,21 @@ def _add_segments(
             "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
         )
     blocks = _restarts(rows.values, layout)
-    if len(blocks) > 1:
+    where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
+    x_texts = [row[c] for row in sample_rows[:50] for c in layout.x_cols if row[c]]
+    if len(blocks) > 1 and _continue_clock(
+        rows.values[:, layout.x_cols[0]], blocks, print_resolution(x_texts)
+    ):
         notes.append(
-            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, lines "
-            f"{', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}...): each block is a segment"
+            f"the X column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
+            f"{where}), each block of the same length and step: read as one series, the X of each block "
+            "continuing the previous one"
+        )
+        blocks = [(0, rows.values.shape[0])]
+    elif len(blocks) > 1:
+        notes.append(
+            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
+            "blocks of different lengths or steps: each block is a segment"
         )
     label = len(st.segments) + 1
     for k, (a, b) in enumerate(blocks):
@@ -322,28 +308,19 @@ def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:
     return list(pairwise(edges))
 
 
-def _parse_table(
-    st: _State, table: list[list[str]], row_lines: list[int], decimal: str, names: list[str]
-) -> np.ndarray:
-    out = np.empty((len(table), len(table[0])), dtype=float)
-    for r, row in enumerate(table):
-        try:
-            if decimal == ",":
-                out[r] = [float(c.replace(",", ".")) if c.strip() else NAN for c in row]
-            else:
-                out[r] = [float(c) if c.strip() else NAN for c in row]
-        except ValueError:
-            for c, cell in enumerate(row):
-                try:
-                    cell_number(cell, decimal)
-                except ValueError:
-                    name = names[c] if c < len(names) else f"#{c}"
-                    raise InputFormatError(
-                        f"{st.path}: line {row_lines[r]}: column {c + 1} ({name!r}): text {cell!r} in a "
-                        "numeric cell"
-                    ) from None
-            raise  # pragma: no cover - the loop always finds the bad cell
-    return out
+def _continue_clock(x: np.ndarray, blocks: list[tuple[int, int]], resolution: float) -> bool:
+    """Whether restarting blocks are regular (equal lengths, the same X values, one uniform step): if
+    so, ``x`` is rewritten in place so that each block continues the previous one's sample clock."""
+    n = blocks[0][1] - blocks[0][0]
+    if any(b - a != n for a, b in blocks):
+        return False
+    table = x.reshape(len(blocks), n)
+    steps = np.diff(table[0])
+    step = float(np.median(steps))
+    if not (step > 0 and np.all(table == table[0]) and np.ptp(steps) <= 2 * resolution + 1e-9 * step):
+        return False
+    x[:] = (table + (np.arange(len(blocks)) * (n * step))[:, None]).ravel()
+    return True
 
 
 def _header_value(rows: dict[str, list[str]], tag: str, col: int) -> str:
@@ -468,7 +445,7 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
         if _blank(line, st.sep):
             i += 1
             continue
-        head = _cells(line, st.sep)[0]
+        head = line.split(st.sep)[0]
         if head == MAGIC:
             i = _file_header(st, i)
         elif head == "***Start_Special***":
@@ -483,7 +460,7 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
             raise InputFormatError(f"{st.path}: line {i + 1}: {END} without a header before it")
         else:
             try:
-                cell_number(head or _cells(line, st.sep)[1], ",")
+                cell_number(head or line.split(st.sep)[1], ",")
             except (ValueError, IndexError):
                 raise InputFormatError(
                     f"{st.path}: line {i + 1}: unexpected {head!r}: not an LVM tag, column line or data row"

@@ -15,36 +15,19 @@ may differ in interval, in which case they form separate segments (one per time 
 
 from __future__ import annotations
 
-import csv
-
 import numpy as np
+from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
-from bench.replay.table import scan_rows
-from bench.replay.text import NAN, TextFile, cell_number, parse_stamp
+from bench.replay.table import LineReader, scan_rows
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, split_quoted
 from bench.replay.timeaxis import check_forward, print_resolution
 
 __all__ = ["HEADER_TAGS", "read_nicsv"]
 
 #: the four header rows, in order
 HEADER_TAGS = ("Timestamp", "Interval", "Channel name", "Unit")
-
-
-def _is_number(cell: str) -> bool:
-    try:
-        cell_number(cell)
-    except ValueError:
-        return False
-    return True
-
-
-def _split(line: str, delimiter: str, where: str = "") -> list[str]:
-    try:
-        return next(csv.reader([line], delimiter=delimiter))
-    except csv.Error as err:  # a lone carriage return or a broken quote (issue 16, found by fuzzing)
-        prefix = f"{where}: " if where else ""
-        raise InputFormatError(f"{prefix}a lone carriage return or a broken quote in a line: {err}") from err
 
 
 def read_nicsv(tf: TextFile) -> Export:
@@ -67,88 +50,75 @@ def read_nicsv(tf: TextFile) -> Export:
     """
     path, lines = tf.path, tf.lines
     delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
-    header: list[list[str]] = []
-    for k, tag in enumerate(HEADER_TAGS):
-        cells = _split(lines[k], delimiter, f"{path}: line {k + 1}") if k < len(lines) else []
-        while cells and not cells[-1].strip():
-            cells.pop()
-        if not cells or cells[0].strip() != tag or len(cells) % 2:
-            raise InputFormatError(
-                f"{path}: line {k + 1}: expected the header row '{tag},<value>,...' (one pair per channel)"
-            )
-        header.append(cells)
+    header = _header(tf, delimiter)
     n_ch = len(header[0]) // 2
-    if any(len(h) // 2 != n_ch for h in header):
-        raise InputFormatError(f"{path}: line 1: the four header rows name different numbers of channels")
-    width = 2 * n_ch
-
-    def slow(base: int, chunk: list[str]) -> tuple[np.ndarray, np.ndarray, int | None]:
-        rows: list[list[float]] = []
-        row_lines: list[int] = []
-        for k, line in enumerate(chunk):
-            if not line.strip():
-                continue
-            cells = _split(line, delimiter)
-            while len(cells) > width and not cells[-1].strip():
-                cells.pop()
-            if len(cells) != width:
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: ragged row: {len(cells)} cells, expected {width} (time and"
-                    f" value for {n_ch} channels)"
-                )
-            try:
-                rows.append([cell_number(c) for c in cells])
-            except ValueError:
-                c, bad = next((c, x) for c, x in enumerate(cells) if not _is_number(x))
-                raise InputFormatError(
-                    f"{path}: line {base + k + 1}: column {c + 1} ({header[2][2 * (c // 2) + 1]!r}): text "
-                    f"{bad!r} in a numeric cell"
-                ) from None
-            row_lines.append(base + k + 1)
-        return np.asarray(rows, dtype=float).reshape(-1, width), np.asarray(row_lines, dtype=np.int64), None
-
-    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=width, decimal=".", slow=slow)
+    slow = LineReader(
+        path,
+        2 * n_ch,
+        lambda line: split_quoted(line, delimiter),
+        cell_number,
+        lambda col: header[2][2 * (col // 2) + 1],
+        expected=f" (time and value for {n_ch} channels)",
+    )
+    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=2 * n_ch, decimal=".", slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")
-    lines_arr = rows.lines
-    cols = rows.values.T
-    time_texts = [c for i in lines_arr[:50] for c in _split(lines[int(i) - 1], delimiter)[::2] if c.strip()]
-    channels = []
-    for k in range(n_ch):
-        time = np.asarray(cols[2 * k])
-        values = np.asarray(cols[2 * k + 1])
-        live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
-        n = int(live[-1]) + 1 if live.size else 0
-        name = header[2][2 * k + 1].strip()
-        check_forward(time[:n], lines_arr, path, what=f"time of {name!r}")
-        interval = header[1][2 * k + 1].strip()
-        try:
-            dx: float | None = cell_number(interval)
-        except ValueError:
-            dx = None
-        stamp_text = header[0][2 * k + 1].strip()
-        start, unset = parse_stamp(stamp_text)
-        channels.append(
-            Channel(
-                name=name,
-                values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
-                unit_label=header[3][2 * k + 1].strip(),
-                time=time,
-                x0=float(time[0]) if n else None,
-                delta_x=dx,
-                delta_x_text=interval,
-                start_datetime="" if unset else start,
-                index=k,
-                line=3,
-                header={"Timestamp": stamp_text, "Interval": interval, "samples_in_file": str(n)},
-            )
-        )
-    resolution = print_resolution(time_texts)
-    seg = Segment(channels=tuple(channels), lines=lines_arr, time_resolution=resolution)
-    parts = split_by_time_base(seg)
+    time_texts = [
+        c for i in rows.lines[:50] for c in split_quoted(lines[int(i) - 1], delimiter)[::2] if c.strip()
+    ]
+    channels = [
+        _channel(tf, header, k, rows.values[:, 2 * k], rows.values[:, 2 * k + 1], rows.lines)
+        for k in range(n_ch)
+    ]
+    seg = Segment(channels=tuple(channels), lines=rows.lines, time_resolution=print_resolution(time_texts))
     notes = (
         *tf.notes,
         f"line ends {tf.newline}, delimiter {delimiter!r}",
         f"{n_ch} channels, a time column each",
     )
-    return Export(path=path, format="nicsv", segments=tuple(parts), notes=notes)
+    return Export(path=path, format="nicsv", segments=tuple(split_by_time_base(seg)), notes=notes)
+
+
+def _header(tf: TextFile, delimiter: str) -> list[list[str]]:
+    """The four header rows, each ``tag, value`` per channel, checked."""
+    header: list[list[str]] = []
+    for k, tag in enumerate(HEADER_TAGS):
+        cells = split_quoted(tf.lines[k], delimiter, f"{tf.path}: line {k + 1}") if tf.lines.has(k) else []
+        while cells and not cells[-1].strip():
+            cells.pop()
+        if not cells or cells[0].strip() != tag or len(cells) % 2:
+            raise InputFormatError(
+                f"{tf.path}: line {k + 1}: expected the header row '{tag},<value>,...' (one pair per channel)"
+            )
+        header.append(cells)
+    if any(len(h) != len(header[0]) for h in header):
+        raise InputFormatError(f"{tf.path}: line 1: the four header rows name different numbers of channels")
+    return header
+
+
+def _channel(
+    tf: TextFile, header: list[list[str]], k: int, time: NDArray, values: NDArray, lines: NDArray
+) -> Channel:
+    """Channel ``k``: its samples up to its last row with a value (the rest NaN) and its header pairs."""
+    live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
+    n = int(live[-1]) + 1 if live.size else 0
+    name, interval, stamp_text = (header[r][2 * k + 1].strip() for r in (2, 1, 0))
+    check_forward(time[:n], lines, tf.path, what=f"time of {name!r}")
+    try:
+        dx: float | None = cell_number(interval)
+    except ValueError:
+        dx = None
+    start, unset = parse_stamp(stamp_text)
+    return Channel(
+        name=name,
+        values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
+        unit_label=header[3][2 * k + 1].strip(),
+        time=time,
+        x0=float(time[0]) if n else None,
+        delta_x=dx,
+        delta_x_text=interval,
+        start_datetime="" if unset else start,
+        index=k,
+        line=3,
+        header={"Timestamp": stamp_text, "Interval": interval, "samples_in_file": str(n)},
+    )
