@@ -75,6 +75,13 @@ def plot_bode(
     amp.set_ylabel("1X semi-major axis [mm]")
     amp.legend(loc="best", fontsize="small")
     amp.grid(True, alpha=0.3)
+    if track.passage:  # the whole motion's largest excursion (it may lie before the first tracked speed)
+        text = "largest excursion (direct orbit): " + ", ".join(
+            f"{PLANE_LABELS.get(name, name)} {1e3 * pk.radius:.2f} mm at {pk.time:.2f} s"
+            + ("" if pk.speed_hz is None else f", {pk.speed_hz:.2f} Hz")
+            for name, pk in track.passage.items()
+        )
+        amp.set_title(text, fontsize="small")
     pha.set_xlabel("speed [Hz]")
     keyphasor = str(track.settings.get("phase_reference", "")).startswith("keyphasor")
     pha.set_ylabel("forward 1X phase vs " + ("keyphasor" if keyphasor else "bottom-x") + " [deg]")
