@@ -211,7 +211,9 @@ def record_command(
     if profile_spec is not None:
         from bench.cli.runup import record_runup
 
-        record_runup(params, profile_spec, config, formulation, seed, target, overwrite, gap, as_json)
+        record_runup(
+            params, profile_spec, config, formulation, seed, target, overwrite, gap, as_json, yield_strength
+        )
         return
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)

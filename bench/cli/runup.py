@@ -25,6 +25,7 @@ def record_runup(
     overwrite: bool,
     gap: float,
     as_json: bool,
+    yield_strength: float | None = None,
 ) -> None:
     """Simulate, write and summarize a run-up record.
 
@@ -48,6 +49,8 @@ def record_runup(
         Tub-to-cabinet gap [m].
     as_json : bool
         Print one JSON document.
+    yield_strength : float, optional
+        Rod yield strength [Pa] (``--yield``); default the summary's.
     """
     from bench.model.profile import profile_from_text_or_file
     from bench.records import write_record
@@ -70,7 +73,11 @@ def record_runup(
     else:
         rec = simulate_runup(params, profile, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
-    summary = record_summary(rec, gap=gap)
+    summary = (
+        record_summary(rec, gap=gap)
+        if yield_strength is None
+        else record_summary(rec, gap=gap, yield_strength=yield_strength)
+    )
     for warning in rec.warnings:
         click.echo(f"Warning: {warning}", err=True)
     if as_json:

@@ -71,3 +71,15 @@ def test_a_hold_over_several_file_points_passes(bench, in_tmp):
     (in_tmp / "ok.csv").write_text("0,0\n2,4\n2.8,4\n3.5,4\n4.5,0\n")  # 1.5 s at 4 Hz: 6 revolutions
     result = bench("record", "--case", "tuned", "--profile", "ok.csv", "-o", "ok.h5", "--json")
     assert result.exit_code == 0, result.stderr
+
+
+def test_yield_is_used_by_the_runup_summary(bench, in_tmp):
+    """``--yield`` with ``--profile`` sets the summary's yield strength (it was silently the default)."""
+    import json
+
+    args = ["record", "--case", "tuned", "--profile", "ramp:0Hz:13Hz:3s", "-o", "y.h5", "--json"]
+    result = bench(*args, "--yield", "100MPa")
+    assert result.exit_code == 0, result.stderr
+    summary = json.loads(result.stdout)["runup"]
+    assert summary["yield_strength_pa"] == pytest.approx(1e8)
+    assert summary["first_yield_time_s"] is not None  # 100 MPa is reached on the way to 13 Hz
