@@ -369,7 +369,8 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
         # the file is built in memory and written by Python: a full disk or ``ulimit -f`` is then an
         # OSError of our own write, never an HDF5 write failure (which h5py reports at exit, then
         # crashes in)
-        with h5py.File(tmp.name, "w", driver="core", backing_store=False) as f:
+        # libver v108: attributes over 64 kB (a speed profile of many points) are stored densely
+        with h5py.File(tmp.name, "w", driver="core", backing_store=False, libver=("v108", "latest")) as f:
             build(f)
             f.flush()
             image = f.id.get_file_image()

@@ -68,6 +68,17 @@ def test_round_trip_keeps_data_and_metadata(tmp_path):
         assert_array_equal(getattr(back.truth, key), getattr(rec.truth, key))
 
 
+def test_metadata_larger_than_an_hdf5_header_round_trips(tmp_path):
+    """A long list in the metadata (a logged speed profile of 60,000 points, 480 kB) is written and read
+    back: HDF5's compact attributes stop at 64 kB ("object header message is too large")."""
+    from dataclasses import replace as _replace
+
+    profile = {"time_s": np.arange(60000.0).tolist(), "speed_hz": np.linspace(0, 13, 60000).tolist()}
+    rec = _replace(_record(), metadata={"profile": profile})
+    back = read_record(write_record(rec, tmp_path / "big.h5"))
+    assert back.metadata["profile"]["time_s"] == profile["time_s"]
+
+
 def test_plain_h5py_reads_the_layout(tmp_path):
     write_record(_record(), tmp_path / "r.h5")
     with h5py.File(tmp_path / "r.h5", "r") as f:
