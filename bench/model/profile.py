@@ -273,7 +273,9 @@ def parse_profile(text: str) -> SpeedProfile:
 def load_profile(path: str | os.PathLike[str]) -> SpeedProfile:
     """A profile from a CSV (two columns, time [s] and speed [Hz], optional header) or TOML file.
 
-    The TOML form holds two arrays, ``time_s = [...]`` and ``speed_hz = [...]``.
+    A CSV header may state the units (``time [ms], speed [rpm]``, ``time_s,speed_rpm``); without one
+    the columns are s and Hz. A byte-order mark is ignored. The TOML form holds two arrays,
+    ``time_s = [...]`` and ``speed_hz = [...]`` (or ``speed_rpm``).
 
     Parameters
     ----------
@@ -293,36 +295,91 @@ def load_profile(path: str | os.PathLike[str]) -> SpeedProfile:
     """
     p = Path(path)
     try:
-        text = p.read_text(encoding="utf-8")
+        text = p.read_text(encoding="utf-8-sig")  # a byte-order mark is not part of the first row
     except (OSError, UnicodeDecodeError) as err:
         raise InputFormatError(f"{p}: cannot read the profile ({err})") from None
-    if p.suffix.lower() == ".toml":
-        import tomllib
-
-        try:
-            data = tomllib.loads(text)
-            t, f = np.asarray(data["time_s"], dtype=float), np.asarray(data["speed_hz"], dtype=float)
-        except (tomllib.TOMLDecodeError, KeyError, TypeError, ValueError) as err:
-            raise InputFormatError(f"{p}: expected arrays time_s and speed_hz of numbers ({err})") from None
-    else:
-        rows: list[tuple[float, float]] = []
-        for n, line in enumerate(text.splitlines(), start=1):
-            fields = line.replace(";", ",").replace(",", " ").split()
-            if not fields or line.lstrip().startswith("#"):
-                continue
-            try:
-                rows.append((float(fields[0]), float(fields[1])))
-            except (ValueError, IndexError):
-                if rows or n > 1:
-                    raise InputFormatError(
-                        f"{p}, line {n}: expected two numbers, time [s] and speed [Hz]"
-                    ) from None
-        if not rows:
-            raise InputFormatError(f"{p}: no (time, speed) rows")
-        t, f = np.array(rows).T
+    t, f = _toml_points(p, text) if p.suffix.lower() == ".toml" else _csv_points(p, text)
     check_breakpoints(t, f, where=str(p))
     _file_holds(t, f, str(p))
     return SpeedProfile(t, f, text=p.name)
+
+
+def _toml_points(p: Path, text: str) -> tuple[NDArray, NDArray]:
+    """``time_s`` and ``speed_hz`` (or ``speed_rpm``) of a TOML profile, as float arrays."""
+    import tomllib
+
+    try:
+        data = tomllib.loads(text)
+    except tomllib.TOMLDecodeError as err:
+        raise InputFormatError(f"{p}: not TOML ({err})") from None
+    keys = [k for k in ("speed_hz", "speed_rpm") if k in data]
+    if "time_s" not in data or len(keys) != 1:
+        raise InputFormatError(f"{p}: expected the arrays time_s and speed_hz (or speed_rpm) of numbers")
+    out = []
+    for key, scale in (("time_s", 1.0), (keys[0], 1.0 / 60.0 if keys[0] == "speed_rpm" else 1.0)):
+        values = data[key]
+        if not isinstance(values, list) or not all(
+            isinstance(v, int | float) and not isinstance(v, bool) for v in values
+        ):
+            raise InputFormatError(f"{p}: {key} must be an array of numbers, got {values!r:.60}")
+        out.append(scale * np.asarray(values, dtype=float))
+    if out[0].shape != out[1].shape:
+        raise InputFormatError(f"{p}: time_s has {out[0].size} values but {keys[0]} has {out[1].size}")
+    return out[0], out[1]
+
+
+def _csv_points(p: Path, text: str) -> tuple[NDArray, NDArray]:
+    """The (time, speed) rows of a CSV profile in s and Hz; a header line may state their units."""
+    rows: list[tuple[float, float]] = []
+    scales = (1.0, 1.0)
+    header_seen = False
+    for n, line in enumerate(text.splitlines(), start=1):
+        fields = line.replace(";", ",").replace(",", " ").split()
+        if not fields or line.lstrip().startswith("#"):
+            continue
+        try:
+            rows.append((scales[0] * float(fields[0]), scales[1] * float(fields[1])))
+        except (ValueError, IndexError):
+            if rows or header_seen:
+                raise InputFormatError(f"{p}, line {n}: expected two numbers, time [s] and speed [Hz]") from None
+            header_seen = True
+            scales = _header_scales(p, n, line)
+    if not rows:
+        raise InputFormatError(f"{p}: no (time, speed) rows")
+    t, f = np.array(rows).T
+    return t, f
+
+
+def _header_scales(p: Path, n: int, line: str) -> tuple[float, float]:
+    """Factors to s and Hz from a header's units: ``time [ms]``, ``speed (rpm)``, ``speed_rpm``.
+
+    A bracketed unit must be one of its column's kind; a ``_suffix`` counts only when it is a unit
+    (``time_s``, ``speed_hz``; ``motor_speed`` states none). No unit: s and Hz.
+    """
+    import re
+
+    from bench.units import parse_quantity
+
+    names = [c.strip() for c in re.split(r"[,;\t]", line) if c.strip()]
+    if len(names) < 2:  # whitespace-separated: "time (s)  speed (rpm)" keeps its bracketed units
+        units = re.findall(r"[\[(][^\])]*[\])]", line)
+        names = units if len(units) == 2 else line.split()
+    scales = []
+    for name, kind, si in zip(names[:2], ("time", "frequency"), ("s", "Hz"), strict=False):
+        bracket = re.search(r"[\[(]\s*([^\])]+?)\s*[\])]", name)
+        unit = bracket.group(1) if bracket else name.rsplit("_", 1)[-1] if "_" in name else None
+        try:
+            scales.append(parse_quantity(f"1 {unit}", kind) if unit else 1.0)
+        except UnitError:
+            if bracket:
+                raise InputFormatError(
+                    f"{p}, line {n}: column {name!r} states the unit {unit!r}, not a "
+                    f"{'time' if kind == 'time' else 'speed'} unit (give {si}"
+                    + (" or ms)" if kind == "time" else ", rpm or rad/s)")
+                ) from None
+            scales.append(1.0)
+    scales += [1.0] * (2 - len(scales))
+    return scales[0], scales[1]
 
 
 def _file_holds(time: NDArray, speed_hz: NDArray, where: str) -> None:

@@ -76,3 +76,41 @@ def test_bad_files(tmp_path: Path) -> None:
     bad_toml.write_text("time = [0, 1]\n")
     with pytest.raises(InputFormatError, match="time_s and speed_hz"):
         load_profile(bad_toml)
+
+
+@pytest.mark.parametrize(
+    ("name", "content"),
+    [
+        ("bom.csv", "\ufeff0,0\n5,13\n10,13\n"),  # a BOM on a headerless first row: the row was dropped
+        ("bom_header.csv", "\ufefftime,speed\n0,0\n5,13\n10,13\n"),
+        ("comment.csv", "# logged by the drive\ntime,speed\n0,0\n5,13\n10,13\n"),  # was refused
+        ("units.csv", "time [ms];speed [rpm]\n0;0\n5000;780\n10000;780\n"),  # was read as s and Hz
+        ("suffix.csv", "time_s,speed_rpm\n0,0\n5,780\n10,780\n"),
+        ("spaces.txt", "Time (s)  Speed (rpm)\n0 0\n5 780\n10 780\n"),
+        ("bom.toml", "\ufefftime_s = [0, 5, 10]\nspeed_hz = [0, 13, 13]\n"),
+        ("rpm.toml", "time_s = [0, 5, 10]\nspeed_rpm = [0, 780, 780]\n"),
+    ],
+)
+def test_file_headers_units_and_byte_order_marks(tmp_path: Path, name: str, content: str) -> None:
+    path = tmp_path / name
+    path.write_text(content, encoding="utf-8")
+    p = load_profile(path)
+    assert_allclose(p.time, [0.0, 5.0, 10.0])
+    assert_allclose(p.speed_hz, [0.0, 13.0, 13.0])
+
+
+@pytest.mark.parametrize(
+    ("name", "content", "match"),
+    [
+        ("unit.csv", "time,speed [m/s]\n0,0\n5,13\n", r"'m/s', not a speed unit"),
+        ("bool.toml", "time_s = [0, 5]\nspeed_hz = [true, false]\n", "array of numbers"),  # was 1, 0 Hz
+        ("lengths.toml", "time_s = [0, 5]\nspeed_hz = [0, 13, 13]\n", "time_s has 2 values but speed_hz has 3"),
+        ("nested.toml", "time_s = [0, 5]\nspeed_hz = [[0], [13]]\n", "array of numbers"),
+        ("both.toml", "time_s = [0, 5]\nspeed_hz = [0, 13]\nspeed_rpm = [0, 780]\n", "or speed_rpm"),
+    ],
+)
+def test_bad_file_units_and_arrays(tmp_path: Path, name: str, content: str, match: str) -> None:
+    path = tmp_path / name
+    path.write_text(content)
+    with pytest.raises(InputFormatError, match=match):
+        load_profile(path)
