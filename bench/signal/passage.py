@@ -16,7 +16,7 @@ Trusted samples: the high-pass's edge transient lasts about two corner periods a
 record (:data:`EDGE_PERIODS`, 4 s at 0.5 Hz), except at an end where the machine is at rest (a run-up's
 start, a coast-down's end: the acceleration there is below :data:`QUIET_FRACTION` of the record's
 largest 1 s rms), where the signal starts from zero and nothing is cut. The peak is searched on the
-trusted samples only.
+trusted samples only; a record shorter than its cuts has none, and no peak (``bench track`` warns).
 
 Accuracy (``tests/signal/test_passage.py``): the paper machine, mistuned at 250 g, 0 -> 13 Hz in 10 s
 through the virtual bench (10 ug/sqrt(Hz)): the peak radius of both planes within 3 % of the model's
@@ -181,9 +181,10 @@ def direct_orbits(
         tilt_spacing=tilt_spacing,
     )
     n = acc.shape[0]
-    edge = min(int(np.ceil(EDGE_PERIODS * sample_rate / highpass)), n // 2)
+    edge = int(np.ceil(EDGE_PERIODS * sample_rate / highpass))
     quiet_start, quiet_end = _at_rest(acc, sample_rate)
-    trusted = slice(0 if quiet_start else edge, n if quiet_end else n - edge)
+    lo, hi = (0 if quiet_start else edge), (n if quiet_end else n - edge)
+    trusted = slice(lo, hi) if hi > lo else slice(0, 0)  # shorter than its cuts: nothing is trusted
     return DirectOrbits(
         time=time,
         displacement=disp,

@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError, ParameterError
 from bench.records import Record
 from bench.signal.orbits import WhirlThresholds, ellipse, whirl_mode
-from bench.signal.passage import DirectOrbits, PassagePeak, direct_orbits
+from bench.signal.passage import EDGE_PERIODS, DirectOrbits, PassagePeak, direct_orbits
 from bench.signal.pipeline import (
     ChainCorrection,
     PlaneSelection,
@@ -499,6 +499,13 @@ def track_record(
         "except where the machine is at rest",
         "warnings": [],
     }
+    passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))
+    if not passage:
+        settings["warnings"].append(
+            f"no largest excursion (passage_peak): the record's {record.duration:g} s are all within the "
+            f"direct orbit's edge transients ({EDGE_PERIODS:g} periods of its {direct.highpass_hz:g} Hz "
+            "high-pass cut at each end where the machine moves); record longer, from rest"
+        )
     return Track(
         speed=tracked,
         amplitudes=amps,
@@ -507,7 +514,7 @@ def track_record(
         planes=planes,
         whirl_mode=modes,
         settings=settings,
-        passage=direct.peaks(_speed_where_tracked(speed, record.time, tracked.time)),
+        passage=passage,
     )
 
 

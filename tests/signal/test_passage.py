@@ -76,3 +76,15 @@ def test_a_chirp_excursion_is_its_known_orbit_radius() -> None:
         lo, hi = EDGE_PERIODS / PASSAGE_HIGHPASS_HZ, t[-1] - EDGE_PERIODS / PASSAGE_HIGHPASS_HZ
         inside = (t >= lo) & (t <= hi)
         assert track.passage[plane].radius == pytest.approx(envelope[inside].max(), rel=0.01)
+
+
+@pytest.mark.parametrize("profile", ["ramp:0Hz:13Hz:3s", "ramp:5Hz:13Hz:5s"])
+def test_a_record_shorter_than_its_cuts_has_no_passage_peak(profile: str) -> None:
+    """Cuts of 4 s at each moving end leave nothing of a 3 s run-up or a 5 s ramp between speeds: the
+    trusted range used to be clamped to the record's middle, and its one sample (or the edge of the
+    end's ringing) reported as the largest excursion (2.8 mm for the model's 8.3 mm)."""
+    params = with_unbalance(load_case("mistuned"), 0.25)
+    record = simulate_runup(params, parse_profile(profile), seed=1)
+    track = track_record(record)
+    assert track.passage == {}
+    assert any("no largest excursion" in w for w in track.settings["warnings"])
