@@ -10,7 +10,15 @@ from typing import TYPE_CHECKING, Any
 
 import click
 
-from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
+from bench.cli.helpers import (
+    check_distinct_outputs,
+    check_plot_path,
+    echo,
+    echo_json,
+    format_table,
+    load_params,
+    save_figure,
+)
 from bench.cli.options import (
     Quantity,
     case_option,
@@ -154,6 +162,7 @@ def fit_command(
 
     if not runs and not notebooks:
         raise ParameterError("no runs: give record or export files, and/or --runs NOTEBOOK.toml")
+    check_distinct_outputs([*runs, *notebooks], {"--plot": plot_path, "-o": output})
     check_plot_path(plot_path, overwrite=overwrite)
     if output is not None:
         check_output(output, overwrite=overwrite)

@@ -17,6 +17,7 @@ if TYPE_CHECKING:
     from matplotlib.figure import Figure
 
 __all__ = [
+    "check_distinct_outputs",
     "check_plot_path",
     "echo",
     "echo_json",
@@ -111,6 +112,34 @@ def format_table(headers: Sequence[str], rows: Sequence[Sequence[str]], *, align
         return "  ".join(parts).rstrip()
 
     return [line(headers), *(line(r) for r in rows)]
+
+
+def check_distinct_outputs(inputs: Sequence[str | os.PathLike[str]], outputs: dict[str, Any]) -> None:
+    """Refuse an output that names an input, or two outputs that name one file (one would be lost).
+
+    Parameters
+    ----------
+    inputs : sequence of str or os.PathLike
+        The files the command reads.
+    outputs : dict
+        Option name (``"--plot"``) -> its path, or None when not given.
+
+    Raises
+    ------
+    ParameterError
+        Naming the options, before any work is done (``--overwrite`` or not).
+    """
+    from pathlib import Path
+
+    seen: dict[Path, str] = {Path(p).resolve(): "the input" for p in inputs}
+    for option, path in outputs.items():
+        if path is None:
+            continue
+        key = Path(path).resolve()
+        if key in seen:
+            raise ParameterError(f"{option} {path} is {seen[key]} too: give each output its own file")
+        seen[key] = option
+    return None
 
 
 def check_plot_path(path: str | os.PathLike[str] | None, *, overwrite: bool) -> None:

@@ -8,6 +8,7 @@ from typing import Any, get_args
 import click
 
 from bench.cli.helpers import (
+    check_distinct_outputs,
     check_plot_path,
     echo,
     echo_json,
@@ -94,6 +95,7 @@ def orbits_command(
     from bench.signal.pipeline import record_orbits
     from bench.signal.quality import check_clear_one_times, orbit_checks
 
+    check_distinct_outputs([input_path], {"--plot": plot_path, "--csv": csv_path})
     check_plot_path(plot_path, overwrite=overwrite)
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)

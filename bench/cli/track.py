@@ -8,6 +8,7 @@ from typing import Any
 import click
 
 from bench.cli.helpers import (
+    check_distinct_outputs,
     check_plot_path,
     echo,
     echo_json,
@@ -99,6 +100,7 @@ def track_command(
     from bench.inputs import open_input
     from bench.signal.track import track_record
 
+    check_distinct_outputs([input_path], {"--plot": plot_path, "--csv": csv_path})
     check_plot_path(plot_path, overwrite=overwrite)
     speeds = _snapshot_speeds(snapshots, plot_path)
     if csv_path is not None:

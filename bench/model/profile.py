@@ -341,7 +341,9 @@ def _csv_points(p: Path, text: str) -> tuple[NDArray, NDArray]:
             rows.append((scales[0] * float(fields[0]), scales[1] * float(fields[1])))
         except (ValueError, IndexError):
             if rows or header_seen:
-                raise InputFormatError(f"{p}, line {n}: expected two numbers, time [s] and speed [Hz]") from None
+                raise InputFormatError(
+                    f"{p}, line {n}: expected two numbers, time [s] and speed [Hz]"
+                ) from None
             header_seen = True
             scales = _header_scales(p, n, line)
     if not rows:

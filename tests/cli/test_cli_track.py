@@ -15,7 +15,7 @@ from tests.signal.test_track import chirp_record
 @pytest.fixture(scope="module")
 def chirp_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("track") / "chirp.h5"
-    record, _ = chirp_record(duration=8.0)
+    record, _ = chirp_record(duration=9.0)  # 8 s would be all edge cuts of the passage's direct orbit
     write_record(record, path)
     return path
 
@@ -105,3 +105,19 @@ def test_full_spectrum_cascade_puts_forward_whirl_at_plus_1x() -> None:
     assert plus - minus > 10.0  # the laws' backward part is 0.2 of the forward (-14 dB)
     assert snapshot_instants(track, [6.0])[0] == int(np.argmin(np.abs(track.speed_hz - 6.0)))
     assert len(plot_snapshots(track, [6.0, 7.0]).axes) == 2
+
+
+@pytest.mark.parametrize("command", ["track", "orbits"])
+def test_outputs_never_name_the_input_or_each_other(
+    bench, chirp_file: Path, tmp_path: Path, command: str
+) -> None:
+    """--csv onto the input record replaced it with a CSV; --plot and --csv on one file kept only one."""
+    record = tmp_path / "r.h5"
+    record.write_bytes(chirp_file.read_bytes())
+    before = record.read_bytes()
+    same = tmp_path / "same.png"
+    for args in (["--csv", str(record)], ["--plot", str(same), "--csv", str(same)]):
+        result = bench(command, str(record), *args, "--overwrite")
+        bench.assert_error(result, "give each output its own file")
+    assert record.read_bytes() == before
+    assert not same.exists()
