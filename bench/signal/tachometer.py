@@ -30,7 +30,7 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.signal.speed_track import SpeedTrack
 
-__all__ = ["HYSTERESIS", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_speed"]
+__all__ = ["HYSTERESIS", "MAX_RATIO", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_speed"]
 
 #: the channel name (channel map: ``sensor = "tachometer"``)
 TACHOMETER = "tachometer"
@@ -42,6 +42,9 @@ JITTER_SMOOTHED = 0.05
 SMOOTHING_EDGES = 9
 #: fewest pulses a tachometer channel must hold [-]
 MIN_PULSES = 4
+#: largest ratio of one revolution's duration to the one before (or its inverse) [-]: a missing pulse
+#: gives 2, an extra one less than 1/1.6 or, after it, more than 1.6; speeds do not change that fast
+MAX_RATIO = 1.6
 
 
 def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYSTERESIS) -> NDArray:
@@ -83,6 +86,32 @@ def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYST
     return (j + frac) / sample_rate
 
 
+def _check_intervals(edges: NDArray, source: str) -> None:
+    """Refuse a pulse train with a missing or an extra pulse: a revolution that lasts :data:`MAX_RATIO`
+    times the one before, or 1/:data:`MAX_RATIO` of it (a missing pulse doubles an interval, an extra
+    one splits it). The first and last ratios are not checked: from rest (or to rest) the first
+    revolution lasts 2.4 times the second.
+
+    Parameters
+    ----------
+    edges : numpy.ndarray
+        Edge times [s], increasing.
+    source : str
+        Name of the channel or input for messages.
+    """
+    periods = np.diff(edges)
+    ratio = periods[1:] / periods[:-1]
+    inner = np.arange(1, ratio.size - 1)
+    bad = inner[(ratio[inner] > MAX_RATIO) | (ratio[inner] < 1.0 / MAX_RATIO)]
+    if bad.size:
+        k = int(bad[0]) + 1
+        raise InputFormatError(
+            f"{source}: the tachometer's revolution from {edges[k]:.4g} s lasts {ratio[k - 1]:.2f} times "
+            f"the one before ({bad.size} such jump{'s' if bad.size != 1 else ''}): a missing or an extra "
+            "pulse; fix the channel or track without it (--no-tachometer)"
+        )
+
+
 def tachometer_speed(
     signal: NDArray, sample_rate: float, *, delay: float = 0.0, source: str = "tachometer"
 ) -> SpeedTrack:
@@ -114,7 +143,15 @@ def tachometer_speed(
     from scipy.interpolate import CubicSpline
     from scipy.signal import savgol_filter
 
-    edges = pulse_edges(signal, sample_rate) - delay
+    x = np.asarray(signal, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        raise InputFormatError(
+            f"{source}: the tachometer channel holds {bad.size} NaN or infinite sample"
+            f"{'s' if bad.size != 1 else ''}, the first at {bad[0] / sample_rate:g} s; fix the channel or "
+            "track without it (--no-tachometer)"
+        )
+    edges = pulse_edges(x, sample_rate) - delay
     if edges.size < MIN_PULSES:
         raise InputFormatError(
             f"{source}: the tachometer channel has {edges.size} pulse{'s' if edges.size != 1 else ''}; "
@@ -123,6 +160,7 @@ def tachometer_speed(
         )
     if np.any(np.diff(edges) <= 0):
         raise InputFormatError(f"{source}: the tachometer's pulses are not in order")
+    _check_intervals(edges, source)
     k = np.arange(edges.size, dtype=float)
     d3 = np.diff(edges, 3)
     jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0

@@ -145,3 +145,37 @@ def test_windows_stepped_by_a_fraction_of_a_revolution() -> None:
     np.testing.assert_allclose(quarter.planes["bottom"].semi_major[inner], major[inner], rtol=2e-4)
     with pytest.raises(Exception, match="step must be"):
         track_record(tacho, step=0.3)
+
+
+def _faulty(kind: str, theta: np.ndarray) -> np.ndarray:
+    pulses = keyphasor(theta)
+    rev = np.floor(theta / (2 * np.pi))
+    frac = theta / (2 * np.pi) - rev
+    if kind == "missing":
+        pulses[rev == 30] = 0.0
+    elif kind == "double":
+        pulses[(rev == 30) & (frac > 0.5) & (frac < 0.6)] = 5.0
+    elif kind == "nan":
+        pulses[4000] = np.nan
+    return pulses
+
+
+@pytest.mark.parametrize(
+    ("kind", "needle"),
+    [("missing", r"1\.9\d times the one before"), ("double", "missing or an extra pulse"), ("nan", "1 NaN")],
+)
+def test_a_missing_an_extra_or_a_nan_pulse_is_refused(kind: str, needle: str) -> None:
+    """A missing pulse made one revolution twice as long (the speed halved there, 2 Hz off), an extra
+    one split it (13.7 Hz on a 13 Hz run), both silently; NaN was counted as "0 pulses"."""
+    record, _ = chirp_record(duration=8.0)
+    faulty = with_tachometer(record, _faulty(kind, chirp_theta(record.time)))
+    with pytest.raises(InputFormatError, match=needle):
+        track_record(faulty)
+    assert track_record(faulty, tachometer=False).time.size > 0
+
+
+def test_a_run_from_rest_and_a_coast_to_rest_pass_the_interval_check() -> None:
+    """The first revolutions from rest (and the last ones into rest) are long: not a missing pulse."""
+    t = np.arange(0, 10.0, 1 / FS)
+    for theta in (2 * np.pi * 0.65 * t**2, 2 * np.pi * 0.65 * (100.0 - (10.0 - t) ** 2)):
+        assert tachometer_speed(keyphasor(theta), FS).speed_hz.size > 20
