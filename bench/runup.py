@@ -154,6 +154,19 @@ def _channel_volts(
     return volts, displacement(motion, sensor), force @ np.asarray(sensor.axis)
 
 
+def _start_warning(profile: SpeedProfile) -> list[str]:
+    """A warning when the program starts spinning: the machine starts at rest all the same."""
+    f0 = float(profile.speed_hz[0])
+    if f0 == 0:
+        return []
+    return [
+        f"the profile starts at {f0:g} Hz but the machine starts at rest: its first seconds are the "
+        "transient of an unbalance applied at full speed (no real run-up or coast-down does that), and "
+        "the run-up summary's peak orbit includes it; start the program from 0 Hz (e.g. "
+        f"ramp:0Hz:{f0:g}Hz:10s,hold:10s,...) to simulate a passage from a steady spin"
+    ]
+
+
 def simulate_runup(
     params: Params,
     profile: SpeedProfile,
@@ -231,7 +244,8 @@ def simulate_runup(
         if progress is not None:
             progress(0.7 + 0.3 * (c + 1) / n_ch)
     dig = digitize(volts, sensors, cfg, delays, gains, phases)
-    codes, infos, warnings, range_v = dig.codes, list(dig.infos), dig.warnings, dig.range_v
+    codes, infos, range_v = dig.codes, list(dig.infos), dig.range_v
+    warnings = [*dig.warnings, *_start_warning(profile)]
     data = codes.astype(float) * usb6009.code_step(range_v) / cfg.sensitivity
     motion = tr.evaluate(t_nom)
     planes = plane_displacement(motion, params.L_B)

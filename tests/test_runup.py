@@ -121,3 +121,18 @@ def test_cli_says_when_the_105mm_rods_yield(tmp_path: Path) -> None:
     time_s = float(line.split(" at ")[1].split(" s")[0])
     assert 8.0 < time_s < 10.0  # during the ramp
     assert "peak rod stress" in res.output
+
+
+def test_a_program_that_starts_spinning_is_warned_about() -> None:
+    """A coast-down from 13 Hz starts the machine at rest with the unbalance at full speed: the summary's
+    peak orbit (25 mm, clearance -0.1 mm on the mistuned case) is that start, not the passage. Warned."""
+    from bench.cases import load_case, with_unbalance
+    from bench.model.profile import parse_profile
+    from bench.runup import simulate_runup
+
+    params = with_unbalance(load_case("mistuned"), 0.25)
+    rec = simulate_runup(params, parse_profile("ramp:13Hz:0Hz:3s"))
+    assert any("starts at 13 Hz but the machine starts at rest" in w for w in rec.warnings)
+    assert not any(
+        "starts at rest" in w for w in simulate_runup(params, parse_profile("ramp:0:13:2s")).warnings
+    )
