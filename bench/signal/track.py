@@ -446,17 +446,20 @@ def track_record(
     speed = _speed(record, acc, revolutions, band, tachometer, source)
     correction = chain_correction(record, selection, enabled=correct_chain)
     spacing = selection.spacing if (correct_tilt and len(selection.planes) == 2) else None
-    times, speeds, amps, errs = order_track(
-        acc,
-        record.sample_rate,
-        speed,
-        revolutions=revolutions,
-        step=step,
-        harmonics=harmonics,
-        correction=correction,
-        tilt_spacing=spacing,
-        window=window,
-    )
+    try:
+        times, speeds, amps, errs = order_track(
+            acc,
+            record.sample_rate,
+            speed,
+            revolutions=revolutions,
+            step=step,
+            harmonics=harmonics,
+            correction=correction,
+            tilt_spacing=spacing,
+            window=window,
+        )
+    except InputFormatError as err:  # name the input, as the other refusals do
+        raise InputFormatError(f"{source}: {err}") from None
     tracked = SpeedTrack(
         time=times + record.start_time,
         speed_hz=speeds,

@@ -179,3 +179,10 @@ def test_a_run_from_rest_and_a_coast_to_rest_pass_the_interval_check() -> None:
     t = np.arange(0, 10.0, 1 / FS)
     for theta in (2 * np.pi * 0.65 * t**2, 2 * np.pi * 0.65 * (100.0 - (10.0 - t) ** 2)):
         assert tachometer_speed(keyphasor(theta), FS).speed_hz.size > 20
+
+
+def test_too_many_revolutions_with_a_tachometer_names_the_input() -> None:
+    record, _ = chirp_record(duration=8.0)
+    keyed = with_tachometer(record, keyphasor(chirp_theta(record.time)))
+    with pytest.raises(InputFormatError, match=r"^run\.h5: the record is too short to track"):
+        track_record(keyed, revolutions=1000, source="run.h5")
