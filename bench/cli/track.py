@@ -139,7 +139,12 @@ def _snapshot_speeds(text: str | None, plot_path: str | None) -> list[float]:
         return []
     if plot_path is None:
         raise ParameterError("--snapshots draws on the --plot figure: give --plot FILE too")
-    speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    from bench.errors import UnitError
+
+    try:
+        speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    except UnitError as err:
+        raise UnitError(f"--snapshots: {err}") from None
     if not speeds or any(not f > 0 for f in speeds):
         raise ParameterError(f"--snapshots: expected speeds > 0 such as 5Hz,13Hz, got {text!r}")
     return speeds

@@ -84,6 +84,9 @@ def test_snapshots_and_full_spectrum_cascade(bench, chirp_file: Path, tmp_path: 
     bench.assert_error(
         bench("track", str(chirp_file), "--plot", str(tmp_path / "y.png"), "--snapshots", "fast"), "fast"
     )
+    for text in ("5m", "Hz", "6Hz,nanHz"):  # the unit errors name the option too
+        result = bench("track", str(chirp_file), "--plot", str(tmp_path / "z.png"), "--snapshots", text)
+        bench.assert_error(result, "--snapshots: cannot parse")
 
 
 def test_full_spectrum_cascade_puts_forward_whirl_at_plus_1x() -> None:
