@@ -10,7 +10,8 @@ samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then 
 interpolates it between the edges with a cubic spline; the speed is its derivative. When the edge
 jitter exceeds :data:`JITTER_SMOOTHED` of a sample (edges that are steps between two samples: half a
 sample of quantization), the edge times are first smoothed against the revolution count by a local
-cubic over :data:`SMOOTHING_EDGES` edges (Savitzky-Golay), which keeps a smooth speed change.
+cubic of the count against time over :data:`SMOOTHING_EDGES` edges (:func:`smooth_edges`), which keeps
+a smooth speed change, a start from rest included.
 
 Uncertainty: the edge jitter ``sigma_t`` is estimated from the third differences of the edge times
 (``var(d^3 t) = 20 sigma_t^2`` for white jitter; a smooth speed change adds little), and each
@@ -30,7 +31,15 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.signal.speed_track import SpeedTrack
 
-__all__ = ["HYSTERESIS", "MAX_RATIO", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_speed"]
+__all__ = [
+    "HYSTERESIS",
+    "MAX_RATIO",
+    "MIN_PULSES",
+    "TACHOMETER",
+    "pulse_edges",
+    "smooth_edges",
+    "tachometer_speed",
+]
 
 #: the channel name (channel map: ``sensor = "tachometer"``)
 TACHOMETER = "tachometer"
@@ -38,7 +47,7 @@ TACHOMETER = "tachometer"
 HYSTERESIS = 0.2
 #: edge times are smoothed when their jitter exceeds this fraction of a sample [-]
 JITTER_SMOOTHED = 0.05
-#: edges in the local cubic (Savitzky-Golay) that smooths jittery edge times [-]
+#: edges in the local cubic that smooths jittery edge times [-]
 SMOOTHING_EDGES = 9
 #: fewest pulses a tachometer channel must hold [-]
 MIN_PULSES = 4
@@ -112,6 +121,38 @@ def _check_intervals(edges: NDArray, source: str) -> None:
         )
 
 
+def smooth_edges(edges: NDArray, width: int = SMOOTHING_EDGES) -> NDArray:
+    """Jittery edge times smoothed by a local cubic of the revolution count against time.
+
+    Each edge is moved to where the cubic fitted (least squares) to the ``width`` edges about it, the
+    count ``k`` as a function of ``t``, reaches its own count (one Newton step). From rest at a constant
+    rate the count is a quadratic in time, so the first revolutions keep no bias; smoothing the times
+    against the count instead (Savitzky-Golay), ``t ~ sqrt(k)`` there, put the first tracked instant's
+    speed 1.5-7 % off.
+
+    Parameters
+    ----------
+    edges : numpy.ndarray, shape (n,)
+        Edge times [s], increasing, ``n >= width``.
+    width : int, optional
+        Edges per local fit (odd) [-]; the first and last ``width // 2`` edges use the end windows.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+    """
+    n = edges.size
+    start = np.clip(np.arange(n) - width // 2, 0, n - width)
+    idx = start[:, None] + np.arange(width)
+    tw = edges[idx] - edges[:, None]  # about each edge's own time
+    scale = np.abs(tw).max(axis=1)
+    basis = (tw / scale[:, None])[..., None] ** np.arange(4)  # (n, width, 4)
+    counts = (idx - np.arange(n)[:, None]).astype(float)
+    normal = np.einsum("nwi,nwj->nij", basis, basis)
+    coef = np.linalg.solve(normal, np.einsum("nwi,nw->ni", basis, counts)[..., None])[..., 0]
+    return np.asarray(edges - scale * coef[:, 0] / coef[:, 1])  # p(t_i) = k_i, p' = coef_1 / scale
+
+
 def tachometer_speed(
     signal: NDArray, sample_rate: float, *, delay: float = 0.0, source: str = "tachometer"
 ) -> SpeedTrack:
@@ -141,7 +182,6 @@ def tachometer_speed(
         If the channel holds fewer than :data:`MIN_PULSES` pulses.
     """
     from scipy.interpolate import CubicSpline
-    from scipy.signal import savgol_filter
 
     x = np.asarray(signal, dtype=float)
     bad = np.flatnonzero(~np.isfinite(x))
@@ -165,8 +205,7 @@ def tachometer_speed(
     d3 = np.diff(edges, 3)
     jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0
     if jitter > JITTER_SMOOTHED / sample_rate and edges.size >= SMOOTHING_EDGES:
-        # edge times against the revolution count, smoothed: a local cubic over SMOOTHING_EDGES edges
-        edges = savgol_filter(edges, SMOOTHING_EDGES, 3)
+        edges = smooth_edges(edges)
     spline = CubicSpline(edges, 2.0 * np.pi * k)
     n = np.asarray(signal).shape[0]
     t = np.arange(n) / sample_rate

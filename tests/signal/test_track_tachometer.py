@@ -186,3 +186,16 @@ def test_too_many_revolutions_with_a_tachometer_names_the_input() -> None:
     keyed = with_tachometer(record, keyphasor(chirp_theta(record.time)))
     with pytest.raises(InputFormatError, match=r"^run\.h5: the record is too short to track"):
         track_record(keyed, revolutions=1000, source="run.h5")
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.9])  # the first edge 1 revolution or 0.1 revolution in
+def test_hard_step_pulses_from_rest_keep_the_first_revolutions(offset: float) -> None:
+    """From rest at 1.3 Hz/s with pulses that are steps between samples (smoothed edges): the speed of
+    the revolutions from the 4th on within 0.5 %; smoothing the times against the count (t ~ sqrt(k)
+    there) put them 1.5 % (TTL) to 7 % (negative pulses) off at bench track's first instant."""
+    t = np.arange(0, 12.0, 1 / FS)
+    turns = 0.65 * t**2 + offset
+    pulses = np.where(turns - np.floor(turns) < 0.1, 5.0, 0.0)
+    speed = tachometer_speed(pulses, FS)
+    truth = 1.3 * speed.time
+    np.testing.assert_allclose(speed.speed_hz[3:], truth[3:], rtol=5e-3)
