@@ -391,7 +391,7 @@ def track_speed(
     resonances on slow ramps (0.1 Hz/s and 36 deg/Hz make 0.01 Hz), not at a fast resonance passage.
     """
     check_acceleration(acc, sample_rate, revolutions)
-    if int(revolutions) != revolutions or revolutions < 2:
+    if not (np.isfinite(revolutions) and int(revolutions) == revolutions and revolutions >= 2):  # NaN, inf
         raise ParameterError(f"revolutions must be an integer >= 2, got {revolutions!r}")
     n = acc.shape[0]
     span, f = _ridge_span(acc, sample_rate, band)

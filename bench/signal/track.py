@@ -439,7 +439,7 @@ def track_record(
         For a record with no plane, gaps, no clear 1X, too short to track, or a tachometer channel with
         too few pulses.
     """
-    if int(revolutions) != revolutions or revolutions < 1:
+    if not (np.isfinite(revolutions) and int(revolutions) == revolutions and revolutions >= 1):  # NaN, inf
         raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
     selection: PlaneSelection = select_planes(record, source)
     acc = calibrated_acceleration(record, selection, source)

@@ -253,3 +253,13 @@ def test_a_constant_speed_record_agrees_with_bench_orbits() -> None:
         np.testing.assert_allclose(track.planes[plane].semi_major, orbit.semi_major, rtol=2e-4)
         np.testing.assert_allclose(track.planes[plane].phase_deg, orbit.phase_deg, atol=0.05)
     assert set(track.whirl_mode) == {orbits.whirl_mode}
+
+
+@pytest.mark.parametrize("revolutions", [float("nan"), float("inf"), 1.5, 0])
+def test_revolutions_that_are_not_a_count_are_one_line(revolutions: float) -> None:
+    """NaN raised numpy's "cannot convert float NaN to integer" (a ValueError, not a ParameterError)."""
+    from bench.errors import ParameterError
+
+    record, _ = chirp_record(duration=4.0)
+    with pytest.raises(ParameterError, match="revolutions must be an integer"):
+        track_record(record, revolutions=revolutions)
