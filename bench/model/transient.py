@@ -52,6 +52,8 @@ WINDOW_NODES = 4096
 NEWTON_TOL = 1e-9
 #: quasi-Newton iterations per window before SimulationError
 MAX_NEWTON = 40
+#: most steps of one transient [-] (2,000 s at the 2 ms default; about 2 kB of memory a step)
+MAX_STEPS = 1_000_000
 #: spins at which the quasi-Newton matrices of a window are formed (Chebyshev interpolation between)
 CHEBYSHEV_NODES = 6
 
@@ -471,6 +473,11 @@ def simulate_transient(
             f"transient end time {end!r} s must lie after the profile's start {profile.start:g} s"
         )
     n_steps = math.ceil(round((end - profile.start) / dt, 9))
+    if n_steps > MAX_STEPS:
+        raise ParameterError(
+            f"transient of {end - profile.start:g} s at a {1e3 * dt:g} ms step is {n_steps:.3g} steps; at "
+            f"most {MAX_STEPS:.0e} ({MAX_STEPS * dt:g} s): shorten the profile"
+        )
     x_eq = np.concatenate([gravity_equilibrium(params, formulation=formulation), np.zeros(params.n_dof)])
     a0, a1, a2 = _jacobian_model(params, formulation, x_eq, 2 * math.pi * profile.max_speed_hz)
 

@@ -105,3 +105,12 @@ def test_quasi_newton_converges_in_a_few_iterations() -> None:
     p = with_unbalance(load_case("tuned"), 0.5)
     tr = simulate_transient(p, parse_profile("ramp:0Hz:13Hz:10s"), t_end=9.0)
     assert tr.info["newton_iterations"] <= 4
+
+
+def test_a_transient_of_too_many_steps_is_refused_up_front() -> None:
+    """20,000 s at 2 ms (a 40 Hz record of a long hold) ran out of memory after a while; now one line."""
+    from bench.model.transient import simulate_transient
+
+    params = with_unbalance(load_case("mistuned"), 0.25)
+    with pytest.raises(ParameterError, match="at most 1e\\+06"):
+        simulate_transient(params, parse_profile("ramp:0Hz:13Hz:60s,hold:20000s"))
