@@ -360,14 +360,15 @@ def _header_scales(p: Path, n: int, line: str) -> tuple[float, float]:
     """
     import re
 
-    from bench.units import parse_quantity
+    from bench.units import Kind, parse_quantity
 
     names = [c.strip() for c in re.split(r"[,;\t]", line) if c.strip()]
     if len(names) < 2:  # whitespace-separated: "time (s)  speed (rpm)" keeps its bracketed units
         units = re.findall(r"[\[(][^\])]*[\])]", line)
         names = units if len(units) == 2 else line.split()
     scales = []
-    for name, kind, si in zip(names[:2], ("time", "frequency"), ("s", "Hz"), strict=False):
+    kinds: tuple[Kind, Kind] = ("time", "frequency")
+    for name, kind, si in zip(names[:2], kinds, ("s", "Hz"), strict=False):
         bracket = re.search(r"[\[(]\s*([^\])]+?)\s*[\])]", name)
         unit = bracket.group(1) if bracket else name.rsplit("_", 1)[-1] if "_" in name else None
         try:

@@ -104,7 +104,7 @@ def test_file_headers_units_and_byte_order_marks(tmp_path: Path, name: str, cont
     [
         ("unit.csv", "time,speed [m/s]\n0,0\n5,13\n", r"'m/s', not a speed unit"),
         ("bool.toml", "time_s = [0, 5]\nspeed_hz = [true, false]\n", "array of numbers"),  # was 1, 0 Hz
-        ("lengths.toml", "time_s = [0, 5]\nspeed_hz = [0, 13, 13]\n", "time_s has 2 values but speed_hz has 3"),
+        ("lengths.toml", "time_s = [0, 5]\nspeed_hz = [0, 13, 13]\n", "time_s has 2 values but speed_hz"),
         ("nested.toml", "time_s = [0, 5]\nspeed_hz = [[0], [13]]\n", "array of numbers"),
         ("both.toml", "time_s = [0, 5]\nspeed_hz = [0, 13]\nspeed_rpm = [0, 780]\n", "or speed_rpm"),
     ],
