@@ -2,7 +2,8 @@
 
 A channel named ``tachometer`` (``sensor = "tachometer"`` in the channel map, ``docs/channel-map.md``)
 carries TTL-like pulses, one per revolution. :func:`pulse_edges` finds the rising edges: the threshold
-is the mid-level between the low and high levels (the 1st and 99th percentiles), with a hysteresis of
+is the mid-level between the low and high levels (the 1st and 99th percentiles; for pulses filling
+less than 1 % of the samples, the median and the pulses' own level), with a hysteresis of
 :data:`HYSTERESIS` of the swing either side (an edge counts once the signal has been below the lower and
 then above the upper threshold), and the instant of each edge is interpolated linearly between the two
 samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then puts the angle
@@ -56,6 +57,20 @@ MIN_PULSES = 4
 MAX_RATIO = 1.6
 
 
+def _levels(x: NDArray) -> tuple[float, float]:
+    """The low and high levels of a pulse train: the 1st and 99th percentiles, or, when the pulses fill
+    less than 1 % of the samples (short keyphasor notches at a low speed: the percentiles then both
+    sit on the base level), the base level (median) and the median of the samples more than halfway
+    from it to the farther extreme."""
+    low, high = (float(v) for v in np.percentile(x, [1.0, 99.0]))
+    base, lo, hi = float(np.median(x)), float(x.min()), float(x.max())
+    if high - low >= 0.5 * (hi - lo):
+        return low, high
+    far = hi if hi - base >= base - lo else lo
+    pulse = float(np.median(x[np.abs(x - base) > 0.5 * abs(far - base)]))
+    return min(base, pulse), max(base, pulse)
+
+
 def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYSTERESIS) -> NDArray:
     """Instants of the rising edges of a pulse train [s from the first sample], sub-sample.
 
@@ -76,7 +91,7 @@ def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYST
     x = np.asarray(signal, dtype=float)
     if x.size < 3 or not np.all(np.isfinite(x)):
         return np.zeros(0)
-    low, high = np.percentile(x, [1.0, 99.0])
+    low, high = _levels(x)
     swing = high - low
     if not swing > 1e-9 * max(abs(high), abs(low), 1e-300):
         return np.zeros(0)

@@ -199,3 +199,15 @@ def test_hard_step_pulses_from_rest_keep_the_first_revolutions(offset: float) ->
     speed = tachometer_speed(pulses, FS)
     truth = 1.3 * speed.time
     np.testing.assert_allclose(speed.speed_hz[3:], truth[3:], rtol=5e-3)
+
+
+@pytest.mark.parametrize("width", [0.005, 0.003])  # 1 and 0.6 ms pulses at 5 Hz: 0.7 % / 0.3 % duty
+@pytest.mark.parametrize("negative", [False, True])
+def test_short_pulses_are_found(width: float, negative: bool) -> None:
+    """Pulses filling less than 1 % of the samples hid above the 99th percentile: "0 pulses"."""
+    t = np.arange(0, 10.0, 1 / FS)
+    turns = 5.0 * t
+    pulses = np.where(turns - np.floor(turns) < width, 5.0, 0.0)
+    edges = pulse_edges(5.0 - pulses if negative else pulses, FS)
+    assert edges.size in (49, 50)
+    np.testing.assert_allclose(np.diff(edges), 0.2, atol=2e-3)
