@@ -93,6 +93,7 @@ def orbits_command(
     """
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
+    from bench.signal.planes import clipping_warnings, select_planes
     from bench.signal.quality import check_clear_one_times, orbit_checks
 
     check_distinct_outputs([input_path], {"--plot": plot_path, "--csv": csv_path})
@@ -123,6 +124,7 @@ def orbits_command(
     warnings = [
         *orbits.settings.get("warnings", []),
         *orbit_checks(orbits, record, speed_given=speed is not None),
+        *clipping_warnings(record, select_planes(record, str(input_path))),
     ]
     emit_warnings(warnings)
     if plot_path is not None:

@@ -18,7 +18,7 @@ from bench.errors import InputFormatError
 from bench.records import Record
 from bench.signal import calibrate
 
-__all__ = ["PLANES", "PlaneSelection", "calibrated_acceleration", "select_planes"]
+__all__ = ["PLANES", "PlaneSelection", "calibrated_acceleration", "clipping_warnings", "select_planes"]
 
 #: measurement planes and their channels
 PLANES = ("bottom", "top")
@@ -132,3 +132,26 @@ def calibrated_acceleration(record: Record, selection: PlaneSelection, source: s
             "equal): no 1X found, no orbit to compute"
         )
     return acc
+
+
+def clipping_warnings(record: Record, selection: PlaneSelection) -> list[str]:
+    """One warning naming the plane channels with clipped samples (none when no count is known).
+
+    Parameters
+    ----------
+    record : Record
+        The record; :attr:`ChannelInfo.clipped` counts the samples at the input range.
+    selection : PlaneSelection
+        The plane channels analysed.
+    """
+    clipped = [
+        f"{record.channels[c].name} ({record.channels[c].clipped})"
+        for c in selection.columns
+        if (record.channels[c].clipped or 0) > 0
+    ]
+    if not clipped:
+        return []
+    return [
+        f"clipped samples in {', '.join(clipped)}: the 1X and the orbit are wrong where a channel clips; "
+        "record again with a larger input range"
+    ]

@@ -54,6 +54,7 @@ from bench.signal.pipeline import (
     chain_correction,
     select_planes,
 )
+from bench.signal.planes import clipping_warnings
 from bench.signal.revfit import fit_windows
 from bench.signal.speed_track import (
     DEFAULT_BAND,
@@ -502,6 +503,7 @@ def track_record(
         "except where the machine is at rest",
         "warnings": [],
     }
+    settings["warnings"].extend(clipping_warnings(record, selection))
     passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))
     if not passage:
         settings["warnings"].append(

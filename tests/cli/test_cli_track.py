@@ -124,3 +124,16 @@ def test_outputs_never_name_the_input_or_each_other(
         bench.assert_error(result, "give each output its own file")
     assert record.read_bytes() == before
     assert not same.exists()
+
+
+@pytest.mark.parametrize("command", ["track", "orbits"])
+def test_clipped_channels_are_warned_about(bench, tmp_path: Path, command: str) -> None:
+    """A record clipped at +-1 V (2 V/g sensors) was tracked and orbited without a word."""
+    path = tmp_path / "clip.h5"
+    args = ["record", "--case", "tuned", "--range", "1V", "--sensitivity", "2V/g", "-o", str(path), "-q"]
+    if command == "track":
+        args += ["--profile", "ramp:0Hz:13Hz:10s,hold:2s"]
+    assert bench(*args).exit_code == 0
+    result = bench(command, str(path), "--json")
+    assert result.exit_code == 0, result.stderr
+    assert any("clipped samples in bottom-x" in w for w in bench.json(command, str(path))["warnings"])
