@@ -2,8 +2,8 @@
 
 A channel named ``tachometer`` (``sensor = "tachometer"`` in the channel map, ``docs/channel-map.md``)
 carries TTL-like pulses, one per revolution. :func:`pulse_edges` finds the rising edges: the threshold
-is the mid-level between the low and high levels (the 1st and 99th percentiles; for pulses filling
-less than 1 % of the samples, the median and the pulses' own level), with a hysteresis of
+is the mid-level between the low and high levels (the 1st and 99th percentiles; the 0.1th and 99.9th
+for pulses filling less than 1 % of the samples), with a hysteresis of
 :data:`HYSTERESIS` of the swing either side (an edge counts once the signal has been below the lower and
 then above the upper threshold), and the instant of each edge is interpolated linearly between the two
 samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then puts the angle
@@ -58,17 +58,14 @@ MAX_RATIO = 1.6
 
 
 def _levels(x: NDArray) -> tuple[float, float]:
-    """The low and high levels of a pulse train: the 1st and 99th percentiles, or, when the pulses fill
-    less than 1 % of the samples (short keyphasor notches at a low speed: the percentiles then both
-    sit on the base level), the base level (median) and the median of the samples more than halfway
-    from it to the farther extreme."""
-    low, high = (float(v) for v in np.percentile(x, [1.0, 99.0]))
-    base, lo, hi = float(np.median(x)), float(x.min()), float(x.max())
-    if high - low >= 0.5 * (hi - lo):
-        return low, high
-    far = hi if hi - base >= base - lo else lo
-    pulse = float(np.median(x[np.abs(x - base) > 0.5 * abs(far - base)]))
-    return min(base, pulse), max(base, pulse)
+    """The low and high levels of a pulse train: the 1st and 99th percentiles, or the 0.1th and 99.9th
+    when the pulses fill less than 1 % of the samples (short keyphasor notches at a low speed: the 1st
+    and 99th percentiles then both sit on the base level). A glitch of fewer than 0.1 % of the samples
+    moves neither."""
+    low, high, low2, high2 = (float(v) for v in np.percentile(x, [1.0, 99.0, 0.1, 99.9]))
+    if high - low < 0.5 * (high2 - low2):
+        return low2, high2
+    return low, high
 
 
 def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYSTERESIS) -> NDArray:

@@ -211,3 +211,12 @@ def test_short_pulses_are_found(width: float, negative: bool) -> None:
     edges = pulse_edges(5.0 - pulses if negative else pulses, FS)
     assert edges.size in (49, 50)
     np.testing.assert_allclose(np.diff(edges), 0.2, atol=2e-3)
+
+
+def test_a_glitch_does_not_set_the_pulse_levels() -> None:
+    """One 50 V spike among 0/5 V pulses: the levels stay 0 and 5 V (all 49 edges found)."""
+    t = np.arange(0, 10.0, 1 / FS)
+    turns = 5.0 * t
+    pulses = np.where(turns - np.floor(turns) < 0.1, 5.0, 0.0)
+    pulses[5000] = 50.0
+    assert pulse_edges(pulses, FS).size in (49, 50)
