@@ -8,6 +8,7 @@ from typing import Any
 import click
 
 from bench.cli.helpers import (
+    check_distinct_outputs,
     check_plot_path,
     echo,
     echo_json,
@@ -99,6 +100,7 @@ def track_command(
     from bench.inputs import open_input
     from bench.signal.track import track_record
 
+    check_distinct_outputs([input_path], {"--plot": plot_path, "--csv": csv_path})
     check_plot_path(plot_path, overwrite=overwrite)
     speeds = _snapshot_speeds(snapshots, plot_path)
     if csv_path is not None:
@@ -137,7 +139,12 @@ def _snapshot_speeds(text: str | None, plot_path: str | None) -> list[float]:
         return []
     if plot_path is None:
         raise ParameterError("--snapshots draws on the --plot figure: give --plot FILE too")
-    speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    from bench.errors import UnitError
+
+    try:
+        speeds = [parse_quantity(part.strip(), "frequency") for part in text.split(",") if part.strip()]
+    except UnitError as err:
+        raise UnitError(f"--snapshots: {err}") from None
     if not speeds or any(not f > 0 for f in speeds):
         raise ParameterError(f"--snapshots: expected speeds > 0 such as 5Hz,13Hz, got {text!r}")
     return speeds

@@ -2,7 +2,8 @@
 
 A channel named ``tachometer`` (``sensor = "tachometer"`` in the channel map, ``docs/channel-map.md``)
 carries TTL-like pulses, one per revolution. :func:`pulse_edges` finds the rising edges: the threshold
-is the mid-level between the low and high levels (the 1st and 99th percentiles), with a hysteresis of
+is the mid-level between the low and high levels (the 1st and 99th percentiles; the 0.1th and 99.9th
+for pulses filling less than 1 % of the samples), with a hysteresis of
 :data:`HYSTERESIS` of the swing either side (an edge counts once the signal has been below the lower and
 then above the upper threshold), and the instant of each edge is interpolated linearly between the two
 samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then puts the angle
@@ -10,7 +11,8 @@ samples that straddle the mid-level (sub-sample). :func:`tachometer_speed` then 
 interpolates it between the edges with a cubic spline; the speed is its derivative. When the edge
 jitter exceeds :data:`JITTER_SMOOTHED` of a sample (edges that are steps between two samples: half a
 sample of quantization), the edge times are first smoothed against the revolution count by a local
-cubic over :data:`SMOOTHING_EDGES` edges (Savitzky-Golay), which keeps a smooth speed change.
+cubic of the count against time over :data:`SMOOTHING_EDGES` edges (:func:`smooth_edges`), which keeps
+a smooth speed change, a start from rest included.
 
 Uncertainty: the edge jitter ``sigma_t`` is estimated from the third differences of the edge times
 (``var(d^3 t) = 20 sigma_t^2`` for white jitter; a smooth speed change adds little), and each
@@ -30,7 +32,15 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.signal.speed_track import SpeedTrack
 
-__all__ = ["HYSTERESIS", "MIN_PULSES", "TACHOMETER", "pulse_edges", "tachometer_speed"]
+__all__ = [
+    "HYSTERESIS",
+    "MAX_RATIO",
+    "MIN_PULSES",
+    "TACHOMETER",
+    "pulse_edges",
+    "smooth_edges",
+    "tachometer_speed",
+]
 
 #: the channel name (channel map: ``sensor = "tachometer"``)
 TACHOMETER = "tachometer"
@@ -38,10 +48,24 @@ TACHOMETER = "tachometer"
 HYSTERESIS = 0.2
 #: edge times are smoothed when their jitter exceeds this fraction of a sample [-]
 JITTER_SMOOTHED = 0.05
-#: edges in the local cubic (Savitzky-Golay) that smooths jittery edge times [-]
+#: edges in the local cubic that smooths jittery edge times [-]
 SMOOTHING_EDGES = 9
 #: fewest pulses a tachometer channel must hold [-]
 MIN_PULSES = 4
+#: largest ratio of one revolution's duration to the one before (or its inverse) [-]: a missing pulse
+#: gives 2, an extra one less than 1/1.6 or, after it, more than 1.6; speeds do not change that fast
+MAX_RATIO = 1.6
+
+
+def _levels(x: NDArray) -> tuple[float, float]:
+    """The low and high levels of a pulse train: the 1st and 99th percentiles, or the 0.1th and 99.9th
+    when the pulses fill less than 1 % of the samples (short keyphasor notches at a low speed: the 1st
+    and 99th percentiles then both sit on the base level). A glitch of fewer than 0.1 % of the samples
+    moves neither."""
+    low, high, low2, high2 = (float(v) for v in np.percentile(x, [1.0, 99.0, 0.1, 99.9]))
+    if high - low < 0.5 * (high2 - low2):
+        return low2, high2
+    return low, high
 
 
 def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYSTERESIS) -> NDArray:
@@ -64,7 +88,7 @@ def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYST
     x = np.asarray(signal, dtype=float)
     if x.size < 3 or not np.all(np.isfinite(x)):
         return np.zeros(0)
-    low, high = np.percentile(x, [1.0, 99.0])
+    low, high = _levels(x)
     swing = high - low
     if not swing > 1e-9 * max(abs(high), abs(low), 1e-300):
         return np.zeros(0)
@@ -81,6 +105,64 @@ def pulse_edges(signal: NDArray, sample_rate: float, *, hysteresis: float = HYST
     j = j[(j >= 0) & (j + 1 < x.size)]
     frac = (mid - x[j]) / (x[j + 1] - x[j])
     return (j + frac) / sample_rate
+
+
+def _check_intervals(edges: NDArray, source: str) -> None:
+    """Refuse a pulse train with a missing or an extra pulse: a revolution that lasts :data:`MAX_RATIO`
+    times the one before, or 1/:data:`MAX_RATIO` of it (a missing pulse doubles an interval, an extra
+    one splits it). The first and last ratios are not checked: from rest (or to rest) the first
+    revolution lasts 2.4 times the second.
+
+    Parameters
+    ----------
+    edges : numpy.ndarray
+        Edge times [s], increasing.
+    source : str
+        Name of the channel or input for messages.
+    """
+    periods = np.diff(edges)
+    ratio = periods[1:] / periods[:-1]
+    inner = np.arange(1, ratio.size - 1)
+    bad = inner[(ratio[inner] > MAX_RATIO) | (ratio[inner] < 1.0 / MAX_RATIO)]
+    if bad.size:
+        k = int(bad[0]) + 1
+        raise InputFormatError(
+            f"{source}: the tachometer's revolution from {edges[k]:.4g} s lasts {ratio[k - 1]:.2f} times "
+            f"the one before ({bad.size} such jump{'s' if bad.size != 1 else ''}): a missing or an extra "
+            "pulse; fix the channel or track without it (--no-tachometer)"
+        )
+
+
+def smooth_edges(edges: NDArray, width: int = SMOOTHING_EDGES) -> NDArray:
+    """Jittery edge times smoothed by a local cubic of the revolution count against time.
+
+    Each edge is moved to where the cubic fitted (least squares) to the ``width`` edges about it, the
+    count ``k`` as a function of ``t``, reaches its own count (one Newton step). From rest at a constant
+    rate the count is a quadratic in time, so the first revolutions keep no bias; smoothing the times
+    against the count instead (Savitzky-Golay), ``t ~ sqrt(k)`` there, put the first tracked instant's
+    speed 1.5-7 % off.
+
+    Parameters
+    ----------
+    edges : numpy.ndarray, shape (n,)
+        Edge times [s], increasing, ``n >= width``.
+    width : int, optional
+        Edges per local fit (odd) [-]; the first and last ``width // 2`` edges use the end windows.
+
+    Returns
+    -------
+    numpy.ndarray, shape (n,)
+    """
+    n = edges.size
+    start = np.clip(np.arange(n) - width // 2, 0, n - width)
+    idx = start[:, None] + np.arange(width)
+    tw = edges[idx] - edges[:, None]  # about each edge's own time
+    scale = np.abs(tw).max(axis=1)
+    basis = (tw / scale[:, None])[..., None] ** np.arange(4)  # (n, width, 4)
+    counts = (idx - np.arange(n)[:, None]).astype(float)
+    normal = np.einsum("nwi,nwj->nij", basis, basis)
+    coef = np.linalg.solve(normal, np.einsum("nwi,nw->ni", basis, counts)[..., None])[..., 0]
+    return np.asarray(edges - scale * coef[:, 0] / coef[:, 1])  # p(t_i) = k_i, p' = coef_1 / scale
 
 
 def tachometer_speed(
@@ -112,9 +194,16 @@ def tachometer_speed(
         If the channel holds fewer than :data:`MIN_PULSES` pulses.
     """
     from scipy.interpolate import CubicSpline
-    from scipy.signal import savgol_filter
 
-    edges = pulse_edges(signal, sample_rate) - delay
+    x = np.asarray(signal, dtype=float)
+    bad = np.flatnonzero(~np.isfinite(x))
+    if bad.size:
+        raise InputFormatError(
+            f"{source}: the tachometer channel holds {bad.size} NaN or infinite sample"
+            f"{'s' if bad.size != 1 else ''}, the first at {bad[0] / sample_rate:g} s; fix the channel or "
+            "track without it (--no-tachometer)"
+        )
+    edges = pulse_edges(x, sample_rate) - delay
     if edges.size < MIN_PULSES:
         raise InputFormatError(
             f"{source}: the tachometer channel has {edges.size} pulse{'s' if edges.size != 1 else ''}; "
@@ -123,12 +212,12 @@ def tachometer_speed(
         )
     if np.any(np.diff(edges) <= 0):
         raise InputFormatError(f"{source}: the tachometer's pulses are not in order")
+    _check_intervals(edges, source)
     k = np.arange(edges.size, dtype=float)
     d3 = np.diff(edges, 3)
     jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0
     if jitter > JITTER_SMOOTHED / sample_rate and edges.size >= SMOOTHING_EDGES:
-        # edge times against the revolution count, smoothed: a local cubic over SMOOTHING_EDGES edges
-        edges = savgol_filter(edges, SMOOTHING_EDGES, 3)
+        edges = smooth_edges(edges)
     spline = CubicSpline(edges, 2.0 * np.pi * k)
     n = np.asarray(signal).shape[0]
     t = np.arange(n) / sample_rate

@@ -46,7 +46,7 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError, ParameterError
 from bench.records import Record
 from bench.signal.orbits import WhirlThresholds, ellipse, whirl_mode
-from bench.signal.passage import DirectOrbits, PassagePeak, direct_orbits
+from bench.signal.passage import EDGE_PERIODS, DirectOrbits, PassagePeak, direct_orbits
 from bench.signal.pipeline import (
     ChainCorrection,
     PlaneSelection,
@@ -54,6 +54,7 @@ from bench.signal.pipeline import (
     chain_correction,
     select_planes,
 )
+from bench.signal.planes import clipping_warnings
 from bench.signal.revfit import fit_windows
 from bench.signal.speed_track import (
     DEFAULT_BAND,
@@ -439,24 +440,27 @@ def track_record(
         For a record with no plane, gaps, no clear 1X, too short to track, or a tachometer channel with
         too few pulses.
     """
-    if int(revolutions) != revolutions or revolutions < 1:
+    if not (np.isfinite(revolutions) and int(revolutions) == revolutions and revolutions >= 1):  # NaN, inf
         raise ParameterError(f"revolutions must be an integer >= 1, got {revolutions!r}")
     selection: PlaneSelection = select_planes(record, source)
     acc = calibrated_acceleration(record, selection, source)
     speed = _speed(record, acc, revolutions, band, tachometer, source)
     correction = chain_correction(record, selection, enabled=correct_chain)
     spacing = selection.spacing if (correct_tilt and len(selection.planes) == 2) else None
-    times, speeds, amps, errs = order_track(
-        acc,
-        record.sample_rate,
-        speed,
-        revolutions=revolutions,
-        step=step,
-        harmonics=harmonics,
-        correction=correction,
-        tilt_spacing=spacing,
-        window=window,
-    )
+    try:
+        times, speeds, amps, errs = order_track(
+            acc,
+            record.sample_rate,
+            speed,
+            revolutions=revolutions,
+            step=step,
+            harmonics=harmonics,
+            correction=correction,
+            tilt_spacing=spacing,
+            window=window,
+        )
+    except InputFormatError as err:  # name the input, as the other refusals do
+        raise InputFormatError(f"{source}: {err}") from None
     tracked = SpeedTrack(
         time=times + record.start_time,
         speed_hz=speeds,
@@ -499,6 +503,14 @@ def track_record(
         "except where the machine is at rest",
         "warnings": [],
     }
+    settings["warnings"].extend(clipping_warnings(record, selection))
+    passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))
+    if not passage:
+        settings["warnings"].append(
+            f"no largest excursion (passage_peak): the record's {record.duration:g} s are all within the "
+            f"direct orbit's edge transients ({EDGE_PERIODS:g} periods of its {direct.highpass_hz:g} Hz "
+            "high-pass cut at each end where the machine moves); record longer, from rest"
+        )
     return Track(
         speed=tracked,
         amplitudes=amps,
@@ -507,7 +519,7 @@ def track_record(
         planes=planes,
         whirl_mode=modes,
         settings=settings,
-        passage=direct.peaks(_speed_where_tracked(speed, record.time, tracked.time)),
+        passage=passage,
     )
 
 

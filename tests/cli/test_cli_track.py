@@ -15,7 +15,7 @@ from tests.signal.test_track import chirp_record
 @pytest.fixture(scope="module")
 def chirp_file(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("track") / "chirp.h5"
-    record, _ = chirp_record(duration=8.0)
+    record, _ = chirp_record(duration=9.0)  # 8 s would be all edge cuts of the passage's direct orbit
     write_record(record, path)
     return path
 
@@ -84,6 +84,9 @@ def test_snapshots_and_full_spectrum_cascade(bench, chirp_file: Path, tmp_path: 
     bench.assert_error(
         bench("track", str(chirp_file), "--plot", str(tmp_path / "y.png"), "--snapshots", "fast"), "fast"
     )
+    for text in ("5m", "Hz", "6Hz,nanHz"):  # the unit errors name the option too
+        result = bench("track", str(chirp_file), "--plot", str(tmp_path / "z.png"), "--snapshots", text)
+        bench.assert_error(result, "--snapshots: cannot parse")
 
 
 def test_full_spectrum_cascade_puts_forward_whirl_at_plus_1x() -> None:
@@ -105,3 +108,32 @@ def test_full_spectrum_cascade_puts_forward_whirl_at_plus_1x() -> None:
     assert plus - minus > 10.0  # the laws' backward part is 0.2 of the forward (-14 dB)
     assert snapshot_instants(track, [6.0])[0] == int(np.argmin(np.abs(track.speed_hz - 6.0)))
     assert len(plot_snapshots(track, [6.0, 7.0]).axes) == 2
+
+
+@pytest.mark.parametrize("command", ["track", "orbits"])
+def test_outputs_never_name_the_input_or_each_other(
+    bench, chirp_file: Path, tmp_path: Path, command: str
+) -> None:
+    """--csv onto the input record replaced it with a CSV; --plot and --csv on one file kept only one."""
+    record = tmp_path / "r.h5"
+    record.write_bytes(chirp_file.read_bytes())
+    before = record.read_bytes()
+    same = tmp_path / "same.png"
+    for args in (["--csv", str(record)], ["--plot", str(same), "--csv", str(same)]):
+        result = bench(command, str(record), *args, "--overwrite")
+        bench.assert_error(result, "give each output its own file")
+    assert record.read_bytes() == before
+    assert not same.exists()
+
+
+@pytest.mark.parametrize("command", ["track", "orbits"])
+def test_clipped_channels_are_warned_about(bench, tmp_path: Path, command: str) -> None:
+    """A record clipped at +-1 V (2 V/g sensors) was tracked and orbited without a word."""
+    path = tmp_path / "clip.h5"
+    args = ["record", "--case", "tuned", "--range", "1V", "--sensitivity", "2V/g", "-o", str(path), "-q"]
+    if command == "track":
+        args += ["--profile", "ramp:0Hz:13Hz:10s,hold:2s"]
+    assert bench(*args).exit_code == 0
+    result = bench(command, str(path), "--json")
+    assert result.exit_code == 0, result.stderr
+    assert any("clipped samples in bottom-x" in w for w in bench.json(command, str(path))["warnings"])

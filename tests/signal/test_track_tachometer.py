@@ -145,3 +145,78 @@ def test_windows_stepped_by_a_fraction_of_a_revolution() -> None:
     np.testing.assert_allclose(quarter.planes["bottom"].semi_major[inner], major[inner], rtol=2e-4)
     with pytest.raises(Exception, match="step must be"):
         track_record(tacho, step=0.3)
+
+
+def _faulty(kind: str, theta: np.ndarray) -> np.ndarray:
+    pulses = keyphasor(theta)
+    rev = np.floor(theta / (2 * np.pi))
+    frac = theta / (2 * np.pi) - rev
+    if kind == "missing":
+        pulses[rev == 30] = 0.0
+    elif kind == "double":
+        pulses[(rev == 30) & (frac > 0.5) & (frac < 0.6)] = 5.0
+    elif kind == "nan":
+        pulses[4000] = np.nan
+    return pulses
+
+
+@pytest.mark.parametrize(
+    ("kind", "needle"),
+    [("missing", r"1\.9\d times the one before"), ("double", "missing or an extra pulse"), ("nan", "1 NaN")],
+)
+def test_a_missing_an_extra_or_a_nan_pulse_is_refused(kind: str, needle: str) -> None:
+    """A missing pulse made one revolution twice as long (the speed halved there, 2 Hz off), an extra
+    one split it (13.7 Hz on a 13 Hz run), both silently; NaN was counted as "0 pulses"."""
+    record, _ = chirp_record(duration=8.0)
+    faulty = with_tachometer(record, _faulty(kind, chirp_theta(record.time)))
+    with pytest.raises(InputFormatError, match=needle):
+        track_record(faulty)
+    assert track_record(faulty, tachometer=False).time.size > 0
+
+
+def test_a_run_from_rest_and_a_coast_to_rest_pass_the_interval_check() -> None:
+    """The first revolutions from rest (and the last ones into rest) are long: not a missing pulse."""
+    t = np.arange(0, 10.0, 1 / FS)
+    for theta in (2 * np.pi * 0.65 * t**2, 2 * np.pi * 0.65 * (100.0 - (10.0 - t) ** 2)):
+        assert tachometer_speed(keyphasor(theta), FS).speed_hz.size > 20
+
+
+def test_too_many_revolutions_with_a_tachometer_names_the_input() -> None:
+    record, _ = chirp_record(duration=8.0)
+    keyed = with_tachometer(record, keyphasor(chirp_theta(record.time)))
+    with pytest.raises(InputFormatError, match=r"^run\.h5: the record is too short to track"):
+        track_record(keyed, revolutions=1000, source="run.h5")
+
+
+@pytest.mark.parametrize("offset", [0.0, 0.9])  # the first edge 1 revolution or 0.1 revolution in
+def test_hard_step_pulses_from_rest_keep_the_first_revolutions(offset: float) -> None:
+    """From rest at 1.3 Hz/s with pulses that are steps between samples (smoothed edges): the speed of
+    the revolutions from the 4th on within 0.5 %; smoothing the times against the count (t ~ sqrt(k)
+    there) put them 1.5 % (TTL) to 7 % (negative pulses) off at bench track's first instant."""
+    t = np.arange(0, 12.0, 1 / FS)
+    turns = 0.65 * t**2 + offset
+    pulses = np.where(turns - np.floor(turns) < 0.1, 5.0, 0.0)
+    speed = tachometer_speed(pulses, FS)
+    truth = 1.3 * speed.time
+    np.testing.assert_allclose(speed.speed_hz[3:], truth[3:], rtol=5e-3)
+
+
+@pytest.mark.parametrize("width", [0.005, 0.003])  # 1 and 0.6 ms pulses at 5 Hz: 0.7 % / 0.3 % duty
+@pytest.mark.parametrize("negative", [False, True])
+def test_short_pulses_are_found(width: float, negative: bool) -> None:
+    """Pulses filling less than 1 % of the samples hid above the 99th percentile: "0 pulses"."""
+    t = np.arange(0, 10.0, 1 / FS)
+    turns = 5.0 * t
+    pulses = np.where(turns - np.floor(turns) < width, 5.0, 0.0)
+    edges = pulse_edges(5.0 - pulses if negative else pulses, FS)
+    assert edges.size in (49, 50)
+    np.testing.assert_allclose(np.diff(edges), 0.2, atol=2e-3)
+
+
+def test_a_glitch_does_not_set_the_pulse_levels() -> None:
+    """One 50 V spike among 0/5 V pulses: the levels stay 0 and 5 V (all 49 edges found)."""
+    t = np.arange(0, 10.0, 1 / FS)
+    turns = 5.0 * t
+    pulses = np.where(turns - np.floor(turns) < 0.1, 5.0, 0.0)
+    pulses[5000] = 50.0
+    assert pulse_edges(pulses, FS).size in (49, 50)
