@@ -298,6 +298,20 @@ def _key(path: Path) -> str:
     return f"{st.st_size}:{st.st_mtime_ns}"
 
 
+def _context(root: Path, channel_map: Path | None) -> str:
+    """What else a journal's rows depend on: the folder and the channel map's content (a resume
+    with another map, or in another folder, processes every run again)."""
+    import hashlib
+
+    digest = hashlib.sha256(str(root.resolve()).encode("utf-8", "surrogateescape"))
+    if channel_map is not None:
+        try:
+            digest.update(b"\0map\0" + channel_map.read_bytes())
+        except OSError:
+            digest.update(b"unreadable map")
+    return digest.hexdigest()[:16]
+
+
 def _read_journal(journal: Path) -> dict[str, tuple[str, RunRow]]:
     """file -> (key, row) of the runs a previous batch finished (a cut last line is ignored)."""
     import json
@@ -305,17 +319,19 @@ def _read_journal(journal: Path) -> dict[str, tuple[str, RunRow]]:
     out: dict[str, tuple[str, RunRow]] = {}
     if not journal.is_file():
         return out
-    text = journal.read_text(encoding="utf-8")
-    if text and not text.endswith("\n"):  # cut short: the next entry starts on a line of its own
-        with journal.open("a", encoding="utf-8") as f:
-            f.write("\n")
-    for line in text.splitlines():
-        try:
-            entry = json.loads(line)
+    data = journal.read_bytes()
+    if data and not data.endswith(b"\n"):  # cut short: the next entry starts on a line of its own
+        with journal.open("ab") as f:
+            f.write(b"\n")
+    for line in data.splitlines():
+        try:  # a damaged line (cut short, bytes that are not UTF-8, not an entry) is processed again
+            entry = json.loads(line.decode("utf-8"))
             row = RunRow(**{**entry["row"], "warnings": tuple(entry["row"]["warnings"])})
-        except (ValueError, KeyError, TypeError):
-            continue  # the line being written when the batch stopped
-        out[row.file] = (str(entry["key"]), row)
+            key = entry["key"]
+        except (ValueError, KeyError, TypeError, AttributeError):
+            continue
+        if isinstance(key, str) and isinstance(row.file, str):
+            out[row.file] = (key, row)
     return out
 
 
@@ -398,8 +414,9 @@ def run_batch(
         ``progress(done_files, total_files)`` after each file.
     journal : path-like, optional
         A JSON-lines file of finished runs: runs found there for the same file version (size and
-        modification time) are not processed again, and every new run is appended as it finishes, so
-        that an interrupted batch resumes. The caller removes it once the tables are written.
+        modification time), folder and channel map content are not processed again, and every new
+        run is appended as it finishes, so that an interrupted batch resumes. The caller removes it
+        once the tables are written.
 
     Returns
     -------
@@ -419,7 +436,8 @@ def run_batch(
     states = load_run_states(channel_map) if channel_map is not None and named is None else []
     files = find_runs(root, exclude=skip)
     done = _read_journal(Path(journal)) if journal is not None else {}
-    keys = {p: _key(p) for p in files}
+    context = _context(root, channel_map)
+    keys = {p: f"{_key(p)}:{context}" for p in files}
     names = {p: str(p.relative_to(root)) for p in files}
     kept = {p: done[names[p]][1] for p in files if names[p] in done and done[names[p]][0] == keys[p]}
     todo_files = [p for p in files if p not in kept]

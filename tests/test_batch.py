@@ -149,3 +149,31 @@ def test_cli_resume(folder: Path, tmp_path: Path) -> None:
     assert ok.exit_code == 0, ok.stderr
     assert "5 resumed" in ok.stdout
     assert not (tmp_path / "s.csv.parts.jsonl").exists()
+
+
+def test_a_resume_with_another_map_or_a_damaged_journal_processes_the_runs_again(
+    folder: Path, tmp_path: Path
+) -> None:
+    """A journal's rows hold only for the channel map they were made with; a line of bytes that are
+    not UTF-8 (a crash mid-write, a damaged disk) is one run processed again, not a failed resume."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    journal = tmp_path / "s.csv.parts.jsonl"
+    first_map = tmp_path / "a.toml"
+    first_map.write_text('[channels."#0"]\nunit = "m/s^2"\n')
+    first = run_batch(folder, journal=journal, channels=first_map)
+    assert run_batch(folder, journal=journal, channels=first_map).resumed == len(first.runs)
+    other_map = tmp_path / "b.toml"
+    other_map.write_text("")
+    assert run_batch(folder, journal=journal, channels=other_map).resumed == 0
+    assert run_batch(folder, journal=journal).resumed == 0
+    first_map.write_text('[channels."#1"]\nunit = "m/s^2"\n')  # the map corrected in place
+    assert run_batch(folder, journal=journal, channels=first_map).resumed == 0
+    journal.write_bytes(b"")
+    full = run_batch(folder, journal=journal)
+    lines = journal.read_bytes().splitlines(keepends=True)
+    journal.write_bytes(b"".join(lines[:2]) + b'{"key": "\xff\xfe' + lines[2][12:] + b'{"row": {}}\n[1]\n')
+    again = run_batch(folder, journal=journal)
+    assert again.resumed == 2
+    assert [r.to_dict() for r in again.runs] == [r.to_dict() for r in full.runs]
