@@ -369,7 +369,9 @@ def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: boo
         # the file is built in memory and written by Python: a full disk or ``ulimit -f`` is then an
         # OSError of our own write, never an HDF5 write failure (which h5py reports at exit, then
         # crashes in)
-        with h5py.File(tmp.name, "w", driver="core", backing_store=False) as f:
+        # HDF5 1.8's object headers (libver v108, readable since 2008): attributes over 64 KiB
+        # (the names of thousands of channels) are stored densely instead of failing
+        with h5py.File(tmp.name, "w", driver="core", backing_store=False, libver=("v108", "v108")) as f:
             build(f)
             f.flush()
             image = f.id.get_file_image()

@@ -260,3 +260,19 @@ def test_stored_field_declarations_are_unique_keys():
         keys = [spec.key for spec in stored_fields(cls)]
         assert len(keys) == len(set(keys)), cls
         assert all(spec.doc and spec.unit is not None for spec in stored_fields(cls))
+
+
+def test_attributes_beyond_64_kib_are_written(tmp_path) -> None:
+    """The names of a 10,000-column export are one attribute of 160 kB, beyond the 64 KiB of HDF5's
+    compact attributes: such a record must be written, not refused with HDF5's 'object header
+    message is too large' (shown here with lists in the metadata, to keep the test fast)."""
+    rec = Record(
+        data=np.arange(4.0).reshape(2, 2),
+        sample_rate=1000.0,
+        channels=(ChannelInfo(name="a", unit="V"), ChannelInfo(name="b", unit="V")),
+        source="import",
+        metadata={"import": {"warnings": [f"warning {k}" for k in range(5000)], "x": list(range(10_000))}},
+    )
+    back = read_record(write_record(rec, tmp_path / "wide.h5"))
+    assert back.metadata["import"]["warnings"] == rec.metadata["import"]["warnings"]
+    assert back.metadata["import"]["x"] == list(range(10_000))
