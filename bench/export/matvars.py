@@ -27,6 +27,7 @@ from bench.errors import InputFormatError
 from bench.records import Record
 from bench.replay.channelmap import ChannelMap
 from bench.replay.export import Channel, Export, Segment
+from bench.replay.timeaxis import check_forward
 
 __all__ = ["read_foreign_mat"]
 
@@ -53,11 +54,24 @@ def _columns(name: str, value: np.ndarray) -> list[tuple[str, np.ndarray]]:
     return [(f"{name}(:,{k + 1})", matrix[:, k]) for k in range(matrix.shape[1])]
 
 
-def _scalar(mat: Mapping[str, Any], names: tuple[str, ...]) -> tuple[str, float] | None:
+def _scalar(
+    path: Path, mat: Mapping[str, Any], names: tuple[str, ...], strict: bool
+) -> tuple[str, float] | None:
+    """The first scalar variable named in ``names``; one that is not a positive finite number is an
+    error when ``strict`` (a NaN ``fs`` is not "no time base"), else ignored (``--rate`` given)."""
     for var, value in mat.items():
         arr = _numeric(value)
-        if var.lower() in names and arr is not None and arr.size == 1 and float(arr.ravel()[0]) > 0:
-            return var, float(arr.ravel()[0])
+        if var.lower() in names and arr is not None and arr.size == 1:
+            given = float(arr.ravel()[0])
+            what = "rate" if names is RATE_NAMES else "interval"
+            if not (np.isfinite(given) and given > 0) and strict:
+                raise InputFormatError(
+                    f"{path}: the variable {var} = {given!r} is not a sample {what} (a positive finite "
+                    "number); correct it or give the sample rate with --rate"
+                )
+            if not (np.isfinite(given) and given > 0):
+                return None
+            return var, given
     return None
 
 
@@ -71,13 +85,15 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
         if var != time_var and arr is not None and arr.size > 1:
             candidates += _columns(var, arr)
     time = None if time_var is None else np.asarray(variables[time_var], dtype=float).reshape(-1)
+    if time is not None:
+        check_forward(time, None, path, what=f"the time vector {time_var!r}")
     lengths = [c[1].shape[0] for c in candidates]
     if not lengths:
         raise InputFormatError(f"{path}: a MATLAB file without numeric vectors: no channel to import")
     n = time.shape[0] if time is not None else max(set(lengths), key=lambda m: (lengths.count(m), m))
     notes = [f"MATLAB variables read as channels of {n} samples"]
-    rate = _scalar(variables, RATE_NAMES)
-    interval = _scalar(variables, INTERVAL_NAMES)
+    rate = _scalar(path, variables, RATE_NAMES, not rate_given)
+    interval = _scalar(path, variables, INTERVAL_NAMES, not rate_given)
     step = 1.0 / rate[1] if rate else interval[1] if interval else None
     if time is None and step is None and not rate_given:
         raise InputFormatError(

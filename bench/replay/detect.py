@@ -73,6 +73,11 @@ def detect_format(path: Path) -> str:
             f"{path}: line 1: UTF-16 text (Excel's 'Unicode text'); save it as UTF-8 (Excel: 'CSV UTF-8') "
             "or convert it, e.g. iconv -f UTF-16 -t UTF-8"
         )
+    if head.startswith(b"MATLAB 7.3 MAT-file"):  # HDF5 behind a 512-byte text header
+        raise InputFormatError(
+            f"{path}: a MATLAB 7.3 MAT file (HDF5), which bench does not read; save it as version 7 "
+            "in MATLAB (save(name, '-v7')) or Octave (save -v7), or as CSV"
+        )
     if b"\x00" in head:
         raise InputFormatError(
             f"{path}: line 1: unknown layout: binary content that is not TDMS; formats: {', '.join(FORMATS)}"

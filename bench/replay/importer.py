@@ -213,11 +213,12 @@ def _rate(
     elif step is not None:
         chosen = step
     else:
-        where = f"{seg.label}" if export.format == "tdms" else f"line {seg.first_line or 1}"
+        where = f"{seg.label}" if export.format in ("tdms", "mat") else f"line {seg.first_line or 1}"
         damaged = [w for w in export.warnings if "less data than expected" in w or "not a multiple" in w]
         cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
+        x = "no X column" if time is None else "an X column that never advances"
         raise NoTimeAxisError(
-            f"{export.path}: {where}: no time axis (no X column, no stated interval){cause}; "
+            f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
             "give the sample rate with --rate"
         )
     return chosen, warnings

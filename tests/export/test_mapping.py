@@ -203,3 +203,46 @@ def test_bench_import_of_a_foreign_mat_with_rate_and_map(bench, tmp_path: Path) 
     doc = bench.json(*args, "--rate", "1kHz")
     assert doc["sample_rate_hz"] == RATE
     assert [c["name"] for c in doc["channels"]] == ["top-x", "ay"]
+
+
+@pytest.mark.parametrize(
+    ("variables", "expected"),
+    [
+        (
+            {"t": np.arange(100.0)[::-1] / RATE},
+            r"sample 1: the time axis goes backwards \(the time vector 't'",
+        ),
+        ({"t": np.zeros(100)}, r"the file: no time axis \(an X column that never advances"),
+        ({"fs": np.nan}, r"the variable fs = nan is not a sample rate"),
+        ({"fs": np.inf}, r"the variable fs = inf is not a sample rate"),
+        ({"Fs": -1000.0}, r"the variable Fs = -1000.0 is not a sample rate"),
+        ({"dt": 0.0}, r"the variable dt = 0.0 is not a sample interval"),
+    ],
+)
+def test_a_foreign_mat_time_base_that_is_wrong_is_named(
+    tmp_path: Path, variables: dict, expected: str
+) -> None:
+    """A backwards time vector, a NaN or negative fs: one line naming it, not "no time base" or
+    "line 1: no X column"; with --rate, a bad fs is ignored as --rate overrides it."""
+    from scipy.io import savemat
+
+    savemat(tmp_path / "lab.mat", {"ax": np.arange(100.0), **variables})
+    with pytest.raises(InputFormatError, match=expected):
+        open_input(tmp_path / "lab.mat")
+    if "t" not in variables:
+        assert open_input(tmp_path / "lab.mat", rate=RATE).sample_rate == RATE
+
+
+def test_a_matlab_73_file_is_named(tmp_path: Path) -> None:
+    """MAT 7.3 is HDF5 behind a 512-byte text header: refused with what to do, not as binary junk."""
+    import h5py
+
+    path = tmp_path / "run.mat"
+    with h5py.File(path, "w", userblock_size=512) as f:
+        f["ax"] = np.arange(10.0)
+    with path.open("r+b") as f:
+        f.write(
+            b"MATLAB 7.3 MAT-file, Platform: GLNXA64, Created on: Tue Dec 15 10:00:00 2026 HDF5 schema 1.00 ."
+        )
+    with pytest.raises(InputFormatError, match=r"run.mat: a MATLAB 7.3 MAT file \(HDF5\).*-v7"):
+        open_input(path)
