@@ -59,6 +59,10 @@ def export_command(
                     param_hint="RECORD",
                 )
     warnings = []
+    if fmt == "uff":
+        from bench.export.uff import uff_losses
+
+        warnings += uff_losses(record)
     # the import derives the rate from the time column; say so when it will not give this one back
     time = record.time[: min(record.n_samples, 1_000_000)]
     texts = [f"{t:#.17g}" for t in time[:100].tolist()]

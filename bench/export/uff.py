@@ -35,11 +35,11 @@ from typing import Any
 import numpy as np
 
 from bench import __version__
-from bench.errors import InputFormatError
+from bench.errors import InputFormatError, ParameterError
 from bench.outputs import write_atomic
 from bench.records import AnalogChain, ChannelInfo, PlaneGeometry, Record
 
-__all__ = ["is_uff", "read_uff", "uff_bytes", "uff_datasets", "uff_tokens", "write_uff"]
+__all__ = ["is_uff", "read_uff", "uff_bytes", "uff_datasets", "uff_losses", "uff_tokens", "write_uff"]
 
 #: the width of a UFF text record
 LINE = 80
@@ -140,6 +140,31 @@ def _ascii_records(record: Record, k: int) -> list[str]:
     ]
 
 
+def uff_losses(record: Record) -> list[str]:
+    """What a UFF file cannot carry of the channels' names and units (ASCII, 80 and 20 characters).
+
+    Parameters
+    ----------
+    record : Record
+        The record to be written.
+
+    Returns
+    -------
+    list of str
+        One warning per channel name or unit that would come back otherwise (empty when none).
+    """
+    out = []
+    for ch in record.channels:
+        for what, text, room in (("name", ch.name, LINE), ("unit", ch.unit, 20)):
+            kept = text.encode("ascii", "replace").decode()[:room]
+            if kept != text:
+                out.append(
+                    f"channel {ch.name!r}: its {what} is written to UFF as {kept!r} "
+                    f"(ASCII, {room} characters at most)"
+                )
+    return out
+
+
 def uff_bytes(record: Record, k: int) -> bytes:
     """The dataset 58b of channel ``k``: ``-1``, record 1, eleven ASCII records, the doubles, ``-1``.
 
@@ -179,9 +204,17 @@ def write_uff(record: Record, path: str | os.PathLike[str], *, overwrite: bool =
 
     Raises
     ------
+    ParameterError
+        If a channel name or unit holds a control character (a line end would cut its record).
     OutputExistsError
         If ``path`` exists and ``overwrite`` is false.
     """
+
+    for ch in record.channels:  # a line end would end the ASCII record: the file would not read back
+        if any(ord(c) < 32 or ord(c) == 127 for c in ch.name + ch.unit):
+            raise ParameterError(
+                f"channel {ch.name!r}: its name or unit holds a control character; UFF cannot carry it"
+            )
 
     def write(tmp: Path) -> None:
         with tmp.open("wb") as f:

@@ -102,3 +102,32 @@ def test_broken_uff_files_are_one_line_errors(tmp_path: Path) -> None:
     (tmp_path / "none.uff").write_bytes(b"    -1\n   151\nmodel\n    -1\n")
     with pytest.raises(InputFormatError, match="without a dataset 58"):
         read_uff(tmp_path / "none.uff")
+
+
+def test_names_uff_cannot_carry(bench, tmp_path: Path) -> None:
+    """A line end in a name would cut its ASCII record (the file would not read back): refused before
+    any file is written. A non-ASCII or over-long name or unit is written as UFF allows, with a warning
+    naming what comes back."""
+    from dataclasses import replace
+
+    from bench.errors import ParameterError
+    from bench.records import write_record
+
+    rec = record()
+    cut = replace(rec, channels=(replace(rec.channels[0], name="top\ny"), rec.channels[1]))
+    with pytest.raises(ParameterError, match="control character"):
+        export_record(cut, tmp_path / "cut.uff", fmt="uff")
+    assert not (tmp_path / "cut.uff").exists()
+    lossy = replace(
+        rec,
+        channels=(replace(rec.channels[0], name="Beschleunigung ü"), replace(rec.channels[1], name="x" * 90)),
+    )
+    src = write_record(lossy, tmp_path / "lossy.h5")
+    doc = bench.json("export", str(src), "-o", str(tmp_path / "lossy.uff"))
+    assert doc["warnings"][:2] == [
+        "channel 'Beschleunigung ü': its name is written to UFF as 'Beschleunigung ?' "
+        "(ASCII, 80 characters at most)",
+        f"channel '{'x' * 90}': its name is written to UFF as '{'x' * 80}' (ASCII, 80 characters at most)",
+    ]
+    assert read_uff(tmp_path / "lossy.uff").channel_names == ("Beschleunigung ?", "x" * 80)
+    assert bench.json("export", str(src), "-o", str(tmp_path / "fine.mat"))["warnings"] == []
