@@ -123,7 +123,7 @@ class _Layout:
 
     @property
     def width(self) -> int:
-        return max(self.chan_cols, default=0) + 1
+        return max(self.chan_cols + self.x_cols, default=0) + 1
 
 
 def _segment(st: _State, i: int) -> int:
@@ -142,11 +142,19 @@ def _segment(st: _State, i: int) -> int:
         names.pop()
     comment_col = len(names) - 1 if names and names[-1] == "Comment" else None
     cols = [c for c in range(len(names)) if c != comment_col]
+    # X_Columns One or No: only the first column is an X column (a channel may be named X_Value);
+    # else (Multi, or not stated) an X_Value column before a channel's column
+    single = st.file_header.get("X_Columns", "").strip().lower() in ("one", "no")
+    x_cols = [
+        c
+        for c in cols
+        if names[c] == "X_Value" and (c == 0 or (not single and c + 1 in cols and names[c + 1] != "X_Value"))
+    ]
     layout = _Layout(
         rows=rows,
         names=names,
-        chan_cols=[c for c in cols if names[c] != "X_Value"],
-        x_cols=[c for c in cols if names[c] == "X_Value"],
+        chan_cols=[c for c in cols if c not in x_cols],
+        x_cols=x_cols,
         comment_col=comment_col,
         column_line=i + 1,
         header_line=start + 1,

@@ -115,3 +115,18 @@ def test_progress_reports_rows(monkeypatch: pytest.MonkeyPatch) -> None:
     seen: list[tuple[int, int]] = []
     write_csv(record(np.zeros((10, 2))), io.StringIO(), progress=lambda d, t: seen.append((d, t)))
     assert seen == [(4, 10), (8, 10), (10, 10)]
+
+
+@pytest.mark.parametrize("names", [("a", "X_Value"), ("X_Value", "b"), ("Comment", "b")])
+def test_a_channel_named_like_an_lvm_column_round_trips(tmp_path: Path, names: tuple[str, str]) -> None:
+    """In an ``X_Columns One`` file only the first column is the X column: a channel named X_Value
+    was dropped (first) or read past the row (an internal IndexError, last)."""
+    rec = record(np.column_stack([np.arange(50.0), -np.arange(50.0)]), names=names)
+    path = export_record(rec, tmp_path / "x.lvm", fmt="lvm")
+    back = import_file(path)
+    assert back.channel_names == names
+    assert_array_equal(bits(back.data), bits(rec.data))
+    # without X_Columns (or Multi), an X_Value column with no channel after it is a channel too
+    text = path.read_text(encoding="utf-8").replace("X_Columns\tOne\r\n", "")
+    path.write_text(text, encoding="utf-8", newline="")
+    assert import_file(path).channel_names == names
