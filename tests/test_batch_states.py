@@ -135,3 +135,17 @@ def test_cli_json_contract_keeps_its_keys(folder: Path, tmp_path: Path) -> None:
     )
     assert refused.exit_code == 2
     assert "state must be" in refused.stderr
+
+
+def test_a_map_of_runs_tables_only_pairs_the_runs(folder: Path, tmp_path: Path) -> None:
+    """A map holding only [runs] tables (the UFF exports need no channel table) was refused for
+    every run ('no [channels."COLUMN"] table'): every run and pair failed."""
+    path = tmp_path / "runs.toml"
+    path.write_text(STATES)
+    result = run_batch(folder, channels=path)
+    assert {r.status for r in result.runs} == {"ok"}
+    pairs = {(p.baseline, p.candidate): p.status for p in result.pairs}
+    assert pairs[("mistuned-250g.uff", "tuned-250g.uff")] == "ok"
+    assert pairs == {
+        (p.baseline, p.candidate): p.status for p in run_batch(folder, channels=_map(tmp_path)).pairs
+    }

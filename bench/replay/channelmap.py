@@ -189,7 +189,8 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
             "allowed: channels, geometry, runs"
         )
     tables = doc.get("channels", {})
-    if not isinstance(tables, dict) or not tables:
+    # a map of [runs] tables only (bench batch's pairs) maps no column: channels as written
+    if not isinstance(tables, dict) or not (tables or "runs" in doc):
         raise InputFormatError(f'{path}: line 1: no [channels."COLUMN"] table')
     seen: dict[str, int] = {}  # sensor -> line
     specs = [_spec(column, table, _table_line(lines, column), path, seen) for column, table in tables.items()]
