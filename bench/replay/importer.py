@@ -168,17 +168,18 @@ def import_file(
 
 def _read_hashed(
     path: Path, fmt: str | None, progress: Progress | None, pool: ThreadPoolExecutor
-) -> tuple[Export, Callable[[], str | None]]:
-    """The export, and its SHA-256 when ready: a text file's bytes (read once) are hashed in ``pool``
-    while they are parsed (hashlib releases the GIL); None for a TDMS file (hashed from the disk)."""
-    digest: list[Future[str]] = []
+) -> tuple[Export, Callable[[], tuple[str, int] | None]]:
+    """The export, and the SHA-256 and size of the bytes it was read from, when ready: a text file's
+    bytes (read once) are hashed in ``pool`` while they are parsed (hashlib releases the GIL), so that
+    a file growing meanwhile is described as read; None for a TDMS file (hashed from the disk)."""
+    digest: list[tuple[Future[str], int]] = []
     export = read_export(
         path,
         fmt=fmt,
         progress=progress,
-        seen=lambda raw: digest.append(pool.submit(lambda: hashlib.sha256(raw).hexdigest())),
+        seen=lambda raw: digest.append((pool.submit(lambda: hashlib.sha256(raw).hexdigest()), len(raw))),
     )
-    return export, lambda: digest[0].result() if digest else None
+    return export, lambda: (digest[0][0].result(), digest[0][1]) if digest else None
 
 
 def _rate(
@@ -255,12 +256,13 @@ def _ends_with_line_break(path: Path) -> bool:
         return f.read(1) in (b"\n", b"\r")
 
 
-def _file_facts(path: Path, sha256: str | None = None) -> dict[str, Any]:
+def _file_facts(path: Path, read: tuple[str, int] | None = None) -> dict[str, Any]:
+    """The file's name, path, and SHA-256 and size: of the bytes read when given, else of the disk."""
     return {
         "file": path.name,
         "path": str(path.resolve()),
-        "sha256": sha256 or _sha256(path),
-        "size_bytes": path.stat().st_size,
+        "sha256": read[0] if read else _sha256(path),
+        "size_bytes": read[1] if read else path.stat().st_size,
     }
 
 

@@ -59,3 +59,31 @@ def test_classic_mac_line_ends_are_read(tmp_path: Path) -> None:
     np.testing.assert_array_equal(rec.channel("a"), [float(r.split(",")[1]) for r in rows[1:]])
     assert rec.sample_rate == 1000.0
     assert "line ends CR" in rec.metadata["import"]["notes"]
+
+
+def test_a_file_growing_while_read_is_described_as_read(tmp_path, monkeypatch) -> None:
+    """The SHA-256 and the size in the record are those of the bytes the samples came from, not of
+    the file on the disk once the writer has appended more (the size was stat()ed afterwards)."""
+    import hashlib
+    from pathlib import Path
+
+    from bench.replay import import_file
+
+    path = tmp_path / "live.csv"
+    first = "time,a\n" + "".join(f"{k / 1000},{k}\n" for k in range(100))
+    path.write_text(first)
+    real = Path.read_bytes
+
+    def read_then_grow(self: Path) -> bytes:
+        raw = real(self)
+        if self == path:
+            with path.open("a") as f:
+                f.write("".join(f"{k / 1000},{k}\n" for k in range(100, 200)))
+        return raw
+
+    monkeypatch.setattr(Path, "read_bytes", read_then_grow)
+    rec = import_file(path)
+    facts = rec.metadata["import"]
+    assert rec.n_samples == 100
+    assert facts["size_bytes"] == len(first.encode())
+    assert facts["sha256"] == hashlib.sha256(first.encode()).hexdigest()
