@@ -49,7 +49,8 @@ def check_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
     Raises
     ------
     OutputExistsError
-        If ``path`` is a directory, or exists and ``overwrite`` is false.
+        If ``path`` is a directory, or exists and ``overwrite`` is false, or exists and is not a
+        regular file (``/dev/null``), or lies under a file.
 
     Examples
     --------
@@ -61,6 +62,11 @@ def check_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
         raise OutputExistsError(f"{path} is a directory; give a file name")
     if path.exists() and not overwrite:
         raise OutputExistsError(f"{path} exists; pass --overwrite to replace it")
+    if path.exists() and not path.is_file():  # /dev/null, a FIFO: never replaced by a regular file
+        raise OutputExistsError(f"{path} is not a regular file (a device, a FIFO); give a file name")
+    parent = next((p for p in path.parents if p.exists()), None)  # what mkdir would build on
+    if parent is not None and not parent.is_dir():
+        raise OutputExistsError(f"cannot write {path}: {parent} is not a directory")
     return path
 
 

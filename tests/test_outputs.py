@@ -51,6 +51,22 @@ def test_directory_refused(tmp_path: Path) -> None:
         write_text_atomic(tmp_path, "x", overwrite=True)
 
 
+def test_a_device_a_fifo_or_a_path_under_a_file_is_refused(tmp_path: Path) -> None:
+    """``-o /dev/null --overwrite`` (as root) replaced the device with a regular file, as it does a
+    FIFO (tested: a device is not made here). A path under a file failed as 'cannot write ...: File
+    exists'."""
+    fifo = tmp_path / "pipe.csv"
+    os.mkfifo(fifo)
+    with pytest.raises(OutputExistsError, match="is not a regular file"):
+        write_text_atomic(fifo, "x", overwrite=True)
+    assert fifo.is_fifo()
+    (tmp_path / "a.csv").write_text("kept")
+    for target in (tmp_path / "a.csv" / "x.csv", tmp_path / "a.csv" / "sub" / "x.csv"):
+        with pytest.raises(OutputExistsError, match=r"a.csv is not a directory"):
+            check_output(target, overwrite=False)
+    assert (tmp_path / "a.csv").read_text() == "kept"
+
+
 def test_writer_failure_cleans_up_and_keeps_old_file(tmp_path: Path) -> None:
     target = tmp_path / "out.png"
     target.write_bytes(b"old")
