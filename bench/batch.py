@@ -431,7 +431,8 @@ def run_batch(
     """
     root = Path(directory)
     channel_map = None if channels is None else Path(channels)
-    skip = [*exclude, *(p for p in (channel_map, None if pairs is None else Path(pairs)) if p is not None)]
+    sides = (channel_map, None if pairs is None else Path(pairs), None if journal is None else Path(journal))
+    skip = [*exclude, *(p for p in sides if p is not None)]  # the journal too: its JSON reads as a table
     named = load_pairs(pairs) if pairs is not None else None
     states = load_run_states(channel_map) if channel_map is not None and named is None else []
     files = find_runs(root, exclude=skip)

@@ -177,3 +177,16 @@ def test_a_resume_with_another_map_or_a_damaged_journal_processes_the_runs_again
     again = run_batch(folder, journal=journal)
     assert again.resumed == 2
     assert [r.to_dict() for r in again.runs] == [r.to_dict() for r in full.runs]
+
+
+def test_a_journal_inside_the_folder_is_not_a_run(folder: Path, tmp_path: Path) -> None:
+    """``bench batch DIR -o DIR/s.csv`` keeps its journal in DIR: a resume listed it as a failed run."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    journal = folder / "s.csv.parts.jsonl"
+    first = run_batch(folder, journal=journal)
+    again = run_batch(folder, journal=journal)
+    assert [r.file for r in again.runs] == [r.file for r in first.runs]
+    assert "s.csv.parts.jsonl" not in [r.file for r in again.runs]
+    assert again.resumed == len(first.runs)
