@@ -144,6 +144,8 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
         while lines.has(start) and not lines[start].strip():
             start += 1
     names = header[0] if header else None
+    if names and (m := re.fullmatch(r"#\s*(\D.*)", names[0])):  # numpy.savetxt's header="time,a": "# time"
+        names = [m[1].strip(), *names[1:]]
     if not lines.has(start):
         raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
     width = len(names) if names is not None else len(probe.split(lines[start]))

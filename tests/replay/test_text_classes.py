@@ -185,3 +185,18 @@ def test_class1_lvm_segments_join_only_when_their_x_continues(write, second_x, j
     record = import_file(write("segs.lvm", _two_segments(second_x)))
     assert record.n_samples == (6 if joined else 4)
     assert ("joined" in record.metadata["import"]["segment"]) is joined
+
+
+def test_numpy_savetxt_header_names_the_time_column(tmp_path) -> None:
+    """``numpy.savetxt(..., header="time,a")`` writes ``# time,a``: the time column was not found
+    ("no time axis"), since its name was ``# time``."""
+    import numpy as np
+
+    from bench.replay import import_file
+
+    t = np.arange(100) / 1000
+    np.savetxt(tmp_path / "np.csv", np.column_stack([t, np.sin(t)]), delimiter=",", header="time,a")
+    rec = import_file(tmp_path / "np.csv")
+    assert rec.channel_names == ("a",)
+    assert rec.sample_rate == 1000.0
+    assert np.array_equal(rec.data[:, 0], np.sin(t))
