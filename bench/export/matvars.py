@@ -45,6 +45,20 @@ def _numeric(value: Any) -> np.ndarray | None:
     return value
 
 
+def _kind(value: Any) -> str:
+    """What a variable is, for messages: ``struct 1x1``, ``cell 1x2``, ``complex128 1x1000``, ``char``."""
+    if not isinstance(value, np.ndarray):
+        return type(value).__name__
+    shape = "x".join(map(str, value.shape))
+    if value.dtype.names:
+        return f"struct {shape}"
+    if value.dtype.kind == "O":
+        return f"cell {shape}"
+    if value.dtype.kind in "US":
+        return "char"
+    return f"{value.dtype} {shape}"
+
+
 def _columns(name: str, value: np.ndarray) -> list[tuple[str, np.ndarray]]:
     """The channels of one variable: a vector, or the columns of a matrix (the longer side is time)."""
     rows, cols = value.shape
@@ -89,7 +103,11 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
         check_forward(time, None, path, what=f"the time vector {time_var!r}")
     lengths = [c[1].shape[0] for c in candidates]
     if not lengths:
-        raise InputFormatError(f"{path}: a MATLAB file without numeric vectors: no channel to import")
+        kinds = ", ".join(f"{k} ({_kind(v)})" for k, v in list(variables.items())[:12]) or "none"
+        kinds += ", ..." if len(variables) > 12 else ""
+        raise InputFormatError(
+            f"{path}: a MATLAB file without real numeric vectors: no channel to import (variables: {kinds})"
+        )
     n = time.shape[0] if time is not None else max(set(lengths), key=lambda m: (lengths.count(m), m))
     notes = [f"MATLAB variables read as channels of {n} samples"]
     rate = _scalar(path, variables, RATE_NAMES, not rate_given)

@@ -246,3 +246,18 @@ def test_a_matlab_73_file_is_named(tmp_path: Path) -> None:
         )
     with pytest.raises(InputFormatError, match=r"run.mat: a MATLAB 7.3 MAT file \(HDF5\).*-v7"):
         open_input(path)
+
+
+def test_a_foreign_mat_without_channels_lists_its_variables(tmp_path: Path) -> None:
+    """Structs, cells, complex data: the message says what the file holds, not only 'no channel'."""
+    from scipy.io import savemat
+
+    x = np.arange(100.0)
+    savemat(
+        tmp_path / "lab.mat", {"s": {"a": x}, "c": np.array([x, x], dtype=object), "z": x + 1j * x, "fs": 1e3}
+    )
+    expected = (
+        r"no channel to import \(variables: s \(struct 1x1\), c \(cell .*\), z \(complex128 1x100\), fs"
+    )
+    with pytest.raises(InputFormatError, match=expected):
+        open_input(tmp_path / "lab.mat")
