@@ -29,7 +29,7 @@ from bench.replay.channelmap import ChannelMap
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.timeaxis import check_forward
 
-__all__ = ["read_foreign_mat"]
+__all__ = ["foreign_mat_export", "read_foreign_mat"]
 
 TIME_NAMES: Final = ("t", "time", "t_s", "time_s")
 RATE_NAMES: Final = ("fs", "sample_rate", "sample_rate_hz", "samplerate", "rate")
@@ -114,7 +114,9 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
     interval = _scalar(path, variables, INTERVAL_NAMES, not rate_given)
     step = 1.0 / rate[1] if rate else interval[1] if interval else None
     if time is None and step is None and not rate_given:
-        raise InputFormatError(
+        from bench.replay.importer import NoTimeAxisError  # bench info still describes the file
+
+        raise NoTimeAxisError(
             f"{path}: no time base among its variables (a vector {'/'.join(TIME_NAMES)}, a scalar fs or dt); "
             "give the sample rate with --rate"
         )
@@ -141,6 +143,29 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
         raise InputFormatError(f"{path}: no variable has the {n} samples of the time vector {time_var!r}")
     seg = Segment(channels=channels, time=time, label="the file")
     return Export(path=path, format="mat", segments=(seg,), notes=tuple(notes))
+
+
+def foreign_mat_export(path: Path) -> Export:
+    """The channels of a ``.mat`` file bench did not write, as an export (``bench info`` of a file
+    without a time base: what it holds, whatever its time base).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+
+    Returns
+    -------
+    Export
+
+    Raises
+    ------
+    InputFormatError
+        If the file is not a readable MAT file or holds no numeric vector.
+    """
+    from bench.export.mat import _load
+
+    return _export(path, _load(path)[1], True)
 
 
 def read_foreign_mat(

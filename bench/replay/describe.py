@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+from pathlib import Path
 from typing import Any
 
 from bench.replay.importer import read_export
@@ -31,7 +32,14 @@ def describe_export(path: str | os.PathLike[str], *, missing: str = "") -> dict[
     InputFormatError
         If the file cannot be read at all.
     """
-    export = read_export(path)
+    from bench.export.mat import is_mat
+
+    if is_mat(path):  # another tool's .mat (bench's own always has a time base)
+        from bench.export.matvars import foreign_mat_export
+
+        export = foreign_mat_export(Path(path))
+    else:
+        export = read_export(path)
     return {
         "file": str(export.path),
         "format": export.format,

@@ -55,3 +55,18 @@ def test_imported_record_shows_its_import_facts(bench, tmp_path: Path) -> None:
     out = bench("info", str(tmp_path / "r.h5")).stdout
     assert "format    lvm" in out  # an imported record keeps its import facts
     assert read_record(tmp_path / "r.h5").metadata["import"]["format"] == "lvm"
+
+
+def test_info_describes_a_foreign_mat_without_a_time_base(bench, tmp_path) -> None:
+    """As for a text export without a time axis: described, exit 0 (it was an error, exit 2)."""
+    import numpy as np
+    from scipy.io import savemat
+
+    savemat(tmp_path / "lab.mat", {"ax": np.arange(100.0), "ay": np.ones(100)})
+    doc = bench.json("info", str(tmp_path / "lab.mat"))
+    assert doc["format"] == "mat"
+    assert [c["name"] for c in doc["segments"][0]["channels"]] == ["ax", "ay"]
+    assert "no time base" in doc["missing"]
+    bench.assert_error(
+        bench("import", str(tmp_path / "lab.mat"), "-o", str(tmp_path / "o.h5")), "no time base"
+    )
