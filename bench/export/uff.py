@@ -454,11 +454,13 @@ def read_uff(path: str | os.PathLike[str]) -> Record:
         raise InputFormatError(f"{path}: UFF file without a dataset 58 (function at a nodal DOF)")
     lengths = {len(s["data"]) for s in sets}
     incs = {float(s.get("abscissa_inc", 0.0)) for s in sets}
-    if len(lengths) > 1 or len(incs) > 1 or not next(iter(incs)) > 0:
+    if len(lengths) > 1 or len(incs) > 1:
+        what = f"length ({sorted(lengths)} samples)" if len(lengths) > 1 else f"spacing ({sorted(incs)} s)"
         raise InputFormatError(
-            f"{path}: its {len(sets)} datasets 58 differ in length or spacing, or are uneven; one record "
-            "needs one time base"
+            f"{path}: its {len(sets)} datasets 58 differ in {what}; one record needs one time base"
         )
+    if not next(iter(incs)) > 0:
+        raise InputFormatError(f"{path}: abscissa increment {next(iter(incs))!r} s: not a time record")
     first = _facts(sets[0])
     if "rate_hz" in first:
         rate = float(first["rate_hz"])

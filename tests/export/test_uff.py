@@ -131,3 +131,20 @@ def test_names_uff_cannot_carry(bench, tmp_path: Path) -> None:
     ]
     assert read_uff(tmp_path / "lossy.uff").channel_names == ("Beschleunigung ?", "x" * 80)
     assert bench.json("export", str(src), "-o", str(tmp_path / "fine.mat"))["warnings"] == []
+
+
+def test_datasets_of_another_length_spacing_or_a_negative_increment_are_named(tmp_path: Path) -> None:
+    """The message said 'its 1 datasets 58 differ in length or spacing' for one set stepping backwards."""
+    from dataclasses import replace
+
+    rec = record(rate=1000.0)
+    short = replace(rec, data=rec.data[:4, :1], channels=rec.channels[:1])
+    raw = export_record(rec, tmp_path / "a.uff", fmt="uff").read_bytes()
+    other = export_record(short, tmp_path / "b.uff", fmt="uff").read_bytes()
+    (tmp_path / "mixed.uff").write_bytes(raw + other)
+    with pytest.raises(InputFormatError, match=r"differ in length \(\[4, 8\] samples\)"):
+        read_uff(tmp_path / "mixed.uff")
+    slow = export_record(replace(short, sample_rate=500.0), tmp_path / "c.uff", fmt="uff").read_bytes()
+    (tmp_path / "rates.uff").write_bytes(other + slow)
+    with pytest.raises(InputFormatError, match=r"differ in spacing \(\[0.001, 0.002\] s\)"):
+        read_uff(tmp_path / "rates.uff")
