@@ -148,3 +148,8 @@ def test_datasets_of_another_length_spacing_or_a_negative_increment_are_named(tm
     (tmp_path / "rates.uff").write_bytes(other + slow)
     with pytest.raises(InputFormatError, match=r"differ in spacing \(\[0.001, 0.002\] s\)"):
         read_uff(tmp_path / "rates.uff")
+    back = other.replace(b"  1.00000e-03", b" -1.00000e-03", 1)
+    assert back != other
+    (tmp_path / "back.uff").write_bytes(back)
+    with pytest.raises(InputFormatError, match=r"abscissa increment -0.001 s: not a time record"):
+        read_uff(tmp_path / "back.uff")
