@@ -224,6 +224,10 @@ def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) 
     sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
     if sensitivity is not None and not sensitivity > 0:
         raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
+    if sensitivity is not None and sensor == TACHOMETER:
+        raise InputFormatError(
+            f"{where}: a tachometer takes no sensitivity (its pulses are read in any unit)"
+        )
     if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
         raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
     stated = table.get("range")
