@@ -68,6 +68,10 @@ def export_command(
     texts = [f"{t:#.17g}" for t in time[:100].tolist()]
     textual = fmt in ("csv", "lvm")  # the binary formats carry the rate exactly
     report = analyse_time(time, None, print_resolution(texts)) if textual and record.n_samples > 1 else None
+    if fmt == "csv" and record.n_samples < 2:  # no step in the time column, no other timing in a CSV
+        warnings.append(
+            f"a CSV of one sample has no time step; importing it needs --rate {record.sample_rate!r}Hz"
+        )
     if report is not None and report.rate is not None and report.rate.rate_hz != record.sample_rate:
         warnings.append(
             f"the rate {record.sample_rate!r} Hz is not a round rate; importing this file will give "

@@ -121,3 +121,18 @@ def test_format_from_the_suffix_of_output(bench, workdir: Path, washer: Path) ->
     bench.assert_error(bench("export", str(washer), "-o", "m.txt"), "cannot tell the format", ".lvm")
     bench.assert_error(bench("export", str(washer)), "--format")
     bench.assert_error(bench("export", str(washer), "--format", "csv", "-o", "x.lvm"), "says lvm")
+
+
+def test_a_one_sample_csv_says_it_needs_the_rate(bench, workdir: Path) -> None:
+    """A CSV of one sample has no time step: the import cannot give the rate back (exit 2 there), so the
+    export says so, with the --rate that restores it; the other formats carry the rate."""
+    from bench.records import ChannelInfo, Record
+
+    rec = Record(data=np.ones((1, 1)), sample_rate=1000.0, channels=(ChannelInfo("a", "V"),), source="import")
+    src = write_record(rec, workdir / "one.h5")
+    doc = bench.json("export", str(src), "-o", str(workdir / "one.csv"))
+    assert doc["warnings"] == ["a CSV of one sample has no time step; importing it needs --rate 1000.0Hz"]
+    bench.assert_error(bench("import", str(workdir / "one.csv"), "-o", str(workdir / "a.h5")), "--rate")
+    back = bench.json("import", str(workdir / "one.csv"), "--rate", "1000.0Hz", "-o", str(workdir / "b.h5"))
+    assert back["sample_rate_hz"] == 1000.0
+    assert bench.json("export", str(src), "-o", str(workdir / "one.lvm"))["warnings"] == []
