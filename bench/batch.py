@@ -237,8 +237,19 @@ def _case(record: Any) -> tuple[str | None, str | None, float | None]:
 
 
 def _one_line(err: BaseException) -> str:
-    text = str(err).strip().splitlines()
+    text = _text(str(err)).strip().splitlines()
     return text[0] if text else type(err).__name__
+
+
+def _text(value: str) -> str:
+    """``value`` with the bytes of a file name that are not UTF-8 shown as ``\\xff`` (a name read
+    with surrogate escapes cannot be written to the tables, the journal or JSON)."""
+    return value.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+
+
+def _name(path: Path, root: Path) -> str:
+    """The row's name of ``path``: relative to ``root`` (see :func:`_text`)."""
+    return _text(str(path.relative_to(root)) if path.is_relative_to(root) else str(path))
 
 
 def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunRow:
@@ -261,7 +272,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
 
-    name = str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
+    name = _name(path, root)
     try:
         record = open_input(path, channels=channels)
         orbits = record_orbits(record)
@@ -285,7 +296,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
         speed_hz=orbits.speed_hz,
         planes=planes,
         whirl_mode=None if orbits.whirl_mode is None else str(orbits.whirl_mode),
-        warnings=(*record.warnings, *orbits.settings.get("warnings", [])),
+        warnings=tuple(_text(w) for w in (*record.warnings, *orbits.settings.get("warnings", []))),
         case=case,
         absorber=absorber,
         unbalance_kg=unbalance,
@@ -439,7 +450,7 @@ def run_batch(
     done = _read_journal(Path(journal)) if journal is not None else {}
     context = _context(root, channel_map)
     keys = {p: f"{_key(p)}:{context}" for p in files}
-    names = {p: str(p.relative_to(root)) for p in files}
+    names = {p: _name(p, root) for p in files}
     kept = {p: done[names[p]][1] for p in files if names[p] in done and done[names[p]][0] == keys[p]}
     todo_files = [p for p in files if p not in kept]
 

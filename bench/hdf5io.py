@@ -41,11 +41,16 @@ def write_attrs(obj: Any, values: Mapping[str, Any]) -> None:
             obj.attrs[key] = np.uint8(value)
         elif isinstance(value, list | tuple):
             if value and all(isinstance(v, str) for v in value):
-                obj.attrs.create(key, list(value), dtype=h5py.string_dtype())
+                obj.attrs.create(key, [_utf8(v) for v in value], dtype=h5py.string_dtype())
             else:
                 obj.attrs[key] = np.asarray(value, dtype=float)
         else:
-            obj.attrs[key] = value
+            obj.attrs[key] = _utf8(value) if isinstance(value, str) else value
+
+
+def _utf8(text: str) -> str:
+    """``text`` with surrogate escapes (the bytes of a file name that are not UTF-8) as ``\\xff``."""
+    return text.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
 
 
 #: deepest group nesting read from a record's attributes (metadata holds a few levels)

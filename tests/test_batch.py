@@ -190,3 +190,31 @@ def test_a_journal_inside_the_folder_is_not_a_run(folder: Path, tmp_path: Path) 
     assert [r.file for r in again.runs] == [r.file for r in first.runs]
     assert "s.csv.parts.jsonl" not in [r.file for r in again.runs]
     assert again.resumed == len(first.runs)
+
+
+def test_file_names_that_are_not_utf8(tmp_path: Path) -> None:
+    """A file named with bytes that are not UTF-8 (an old Windows share): its import, its TDMS export and
+    the batch's tables failed as a whole ('cannot decode the input: ... surrogates not allowed')."""
+    import os
+
+    from click.testing import CliRunner
+
+    from bench.inputs import open_input
+    from bench.records import read_record
+
+    rec = simulate_record(load_case("mistuned"), config=DaqConfig(duration=1.0), seed=1)
+    folder = tmp_path / "runs"
+    odd = folder / os.fsdecode(b"run \xff1.lvm")
+    export_record(rec, odd, fmt="lvm")
+    export_record(rec, folder / "plain.lvm", fmt="lvm")
+    back = read_record(write_record(open_input(odd), tmp_path / "odd.h5"))
+    assert back.metadata["import"]["file"] == "run \\xff1.lvm"
+    export_record(open_input(odd), tmp_path / "odd.tdms", fmt="tdms")
+    out = tmp_path / "s.csv"
+    result = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out), "--json"], catch_exceptions=False)
+    assert result.exit_code == 0, result.stderr
+    assert [(r["file"], r["status"]) for r in json.loads(result.stdout)["runs"]] == [
+        ("plain.lvm", "ok"),
+        ("run \\xff1.lvm", "ok"),
+    ]
+    assert pd.read_csv(out)["file"].tolist() == ["plain.lvm", "run \\xff1.lvm"]

@@ -82,11 +82,12 @@ def write_tdms(record: Record, path: str | os.PathLike[str], *, overwrite: bool 
     """
     from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter  # type: ignore[import-untyped]
 
+    facts = record.metadata.get("import")
+    name = str(facts.get("file", "bench record")) if isinstance(facts, dict) else "bench record"
     root = RootObject(
         properties={
-            "name": record.metadata.get("import", {}).get("file", "bench record")
-            if isinstance(record.metadata.get("import"), dict)
-            else "bench record",
+            # a file name's bytes that are not UTF-8 (surrogate escapes) as \xff: TDMS text is UTF-8
+            "name": name.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace"),
             "title": f"bench record ({record.source})",
             "author": f"bench {__version__}",
         }
