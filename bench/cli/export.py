@@ -72,6 +72,11 @@ def export_command(
         warnings.append(
             f"a CSV of one sample has no time step; importing it needs --rate {record.sample_rate!r}Hz"
         )
+    if fmt == "csv" and record.n_samples > 1 and (report is None or report.rate is None):
+        warnings.append(  # far from 0 the doubles of the time column are farther apart than a step
+            f"the time column (from {record.start_time!r} s) cannot resolve steps of "
+            f"1/{record.sample_rate!r} s; importing this file needs --rate {record.sample_rate!r}Hz"
+        )
     if report is not None and report.rate is not None and report.rate.rate_hz != record.sample_rate:
         warnings.append(
             f"the rate {record.sample_rate!r} Hz is not a round rate; importing this file will give "

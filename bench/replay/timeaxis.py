@@ -287,6 +287,9 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
     nominal = float(np.median(steps))
     if not nominal > 0:
         return None
+    # the times are doubles: far from 0 (a Unix time, 1.7e9 s) their spacing (2.4e-7 s) exceeds the
+    # print resolution of a 17-digit text, and the steps scatter by that much
+    resolution = max(resolution, float(np.spacing(max(abs(float(t[0])), abs(float(t[-1]))))))
     tol = 2 * resolution + 1e-6 * nominal
     regular = np.abs(steps - nominal) <= tol
     irregular = np.flatnonzero(~regular)

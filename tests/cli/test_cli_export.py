@@ -136,3 +136,35 @@ def test_a_one_sample_csv_says_it_needs_the_rate(bench, workdir: Path) -> None:
     back = bench.json("import", str(workdir / "one.csv"), "--rate", "1000.0Hz", "-o", str(workdir / "b.h5"))
     assert back["sample_rate_hz"] == 1000.0
     assert bench.json("export", str(src), "-o", str(workdir / "one.lvm"))["warnings"] == []
+
+
+@pytest.mark.parametrize("rate", [1000.0, 2048.0, 51200 / 31])
+def test_a_record_starting_at_a_unix_time_round_trips_its_rate(bench, workdir: Path, rate: float) -> None:
+    """At 1.7e9 s the time column's doubles are 2.4e-7 s apart: its steps scattered by that much were
+    taken as a non-uniform time axis and the rate came back as 1000.07 Hz. Farther out (1e12 s), where
+    a CSV cannot resolve the steps at all, the export says the import will need --rate."""
+    from bench.records import ChannelInfo, Record
+
+    for start in (1.7e9, -1.7e9):
+        rec = Record(
+            data=np.zeros((3000, 1)), sample_rate=rate, channels=(ChannelInfo("a", "V"),), source="import",
+            start_time=start,
+        )  # fmt: skip
+        src = write_record(rec, workdir / "epoch.h5", overwrite=True)
+        for fmt in ("csv", "lvm"):
+            assert (
+                bench.json("export", str(src), "-o", str(workdir / f"e.{fmt}"), "--overwrite")["warnings"]
+                == []
+            )
+            back = bench.json("import", str(workdir / f"e.{fmt}"), "-o", str(workdir / "b.h5"), "--overwrite")
+            assert (back["sample_rate_hz"], back["warnings"]) == (rate, [])
+    far = Record(
+        data=np.zeros((3000, 1)), sample_rate=51200.0, channels=(ChannelInfo("a", "V"),), source="import",
+        start_time=1e12,
+    )  # fmt: skip
+    src = write_record(far, workdir / "far.h5")
+    doc = bench.json("export", str(src), "-o", str(workdir / "far.csv"))
+    assert doc["warnings"] == [
+        "the time column (from 1000000000000.0 s) cannot resolve steps of 1/51200.0 s; importing this file "
+        "needs --rate 51200.0Hz"
+    ]
