@@ -148,7 +148,8 @@ class BatchResult:
     backend: str = "in-process"
     #: runs taken from the journal of an interrupted batch, not processed again
     resumed: int = 0
-    #: problems of the pairing (a ``[runs]`` table of the channel map that matches no file)
+    #: files with a run's suffix that no reader recognised, and problems of the pairing (a ``[runs]``
+    #: table of the channel map that matches no file)
     warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
@@ -202,11 +203,20 @@ def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()
     InputFormatError
         If ``directory`` is not a folder.
     """
+    return [p for p in _candidates(directory, exclude) if _recognised(p)]
+
+
+#: suffixes of the files a lab folder's runs have: one of them that no reader recognises is named
+RUN_SUFFIXES = (".h5", ".hdf5", ".lvm", ".csv", ".txt", ".tdms", ".mat", ".uff", ".unv")
+
+
+def _candidates(directory: str | os.PathLike[str], exclude: Sequence[Path]) -> list[Path]:
+    """The files :func:`find_runs` looks at: not hidden, not excluded, not ``.toml`` (sorted)."""
     root = Path(directory)
     if not root.is_dir():
         raise InputFormatError(f"{root}: not a folder")
     skip = {p.resolve() for p in exclude}
-    files = sorted(
+    return sorted(
         p
         for p in root.rglob("*")
         if p.is_file()
@@ -214,7 +224,18 @@ def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()
         and p.resolve() not in skip
         and p.suffix.lower() != ".toml"
     )
-    return [p for p in files if _recognised(p)]
+
+
+def _left_out(root: Path, exclude: Sequence[Path], files: Sequence[Path]) -> list[str]:
+    """A warning naming the files with a run's suffix that no reader recognised (an empty ``run.lvm``
+    copied short is a run missing from the summary), or none."""
+    found = set(files)
+    left = [p for p in _candidates(root, exclude) if p.suffix.lower() in RUN_SUFFIXES and p not in found]
+    if not left:
+        return []
+    names = [f"{_name(p, root)}{' (empty)' if p.stat().st_size == 0 else ''}" for p in left[:20]]
+    more = f" and {len(left) - 20} more" if len(left) > 20 else ""
+    return [f"left out, not a record or an export bench recognises: {', '.join(names)}{more}"]
 
 
 def _format(record: Any) -> str:
@@ -447,6 +468,7 @@ def run_batch(
     named = load_pairs(pairs) if pairs is not None else None
     states = load_run_states(channel_map) if channel_map is not None and named is None else []
     files = find_runs(root, exclude=skip)
+    left_out = _left_out(root, skip, files)
     done = _read_journal(Path(journal)) if journal is not None else {}
     context = _context(root, channel_map)
     keys = {p: f"{_key(p)}:{context}" for p in files}
@@ -482,6 +504,7 @@ def run_batch(
     rows = [kept[p] if p in kept else fresh[p] for p in files]
     by_name = {r.file: r for r in rows}
     todo, warnings = _pairs(rows, named, states, str(channel_map))
+    warnings = [*left_out, *warnings]
     scored = tuple(_score(root, pair, by_name, channel_map) for pair in todo)
     return BatchResult(
         runs=tuple(rows), pairs=scored, backend=backend, resumed=len(kept), warnings=tuple(warnings)

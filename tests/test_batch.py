@@ -218,3 +218,29 @@ def test_file_names_that_are_not_utf8(tmp_path: Path) -> None:
         ("run \\xff1.lvm", "ok"),
     ]
     assert pd.read_csv(out)["file"].tolist() == ["plain.lvm", "run \\xff1.lvm"]
+
+
+def test_a_file_with_a_runs_suffix_that_is_not_a_run_is_named(folder: Path, tmp_path: Path) -> None:
+    """An empty ``run.lvm`` (a copy cut short) and a ``.csv`` of notes were silently missing from the
+    summary; they are named in the warnings. A file of another suffix (README) stays unnamed."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    (folder / "sub" / "run7.lvm").write_bytes(b"")
+    (folder / "notes.csv").write_text("operator: Ana\n")
+    result = run_batch(folder)
+    assert "sub/run7.lvm" not in [r.file for r in result.runs]
+    assert result.warnings[0] == (
+        "left out, not a record or an export bench recognises: notes.csv, sub/run7.lvm (empty)"
+    )
+    out = tmp_path / "s.csv"
+    doc = batch_json(["batch", str(folder), "-o", str(out)])
+    assert doc["warnings"][-1] == result.warnings[0]
+
+
+def batch_json(args: list[str]) -> dict:
+    from click.testing import CliRunner
+
+    done = CliRunner().invoke(cli, [*args, "--json"], catch_exceptions=False)
+    assert done.exit_code == 0, done.stderr
+    return json.loads(done.stdout)
