@@ -143,8 +143,10 @@ def load_run_states(path: str | os.PathLike[str]) -> list[RunState]:
         state, group = table.get("state"), table.get("group", "")
         if state not in STATES:
             raise InputFormatError(f"{where}: state must be {' or '.join(map(repr, STATES))}, got {state!r}")
-        if isinstance(group, bool) or not isinstance(group, str | int | float):
+        if isinstance(group, bool) or not isinstance(group, str | int | float) or group != group:
             raise InputFormatError(f"{where}: group must be a name or a number, got {group!r}")
+        if isinstance(group, float) and group.is_integer() and abs(group) < 2**53:
+            group = int(group)  # group = 1.0 is group = 1
         out.append(RunState(pattern=pattern, state=str(state), group=str(group), line=line))
     return out
 

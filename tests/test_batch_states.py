@@ -99,6 +99,7 @@ def test_two_baselines_in_a_group_score_against_the_first(folder: Path, tmp_path
         ),
         ('[runs."a.lvm"]\nstate = "baseline"\nspeed = 13\n', "unknown key 'speed'; allowed: state, group"),
         ('[runs."a.lvm"]\nstate = "baseline"\ngroup = true\n', "group must be a name or a number"),
+        ('[runs."a.lvm"]\nstate = "baseline"\ngroup = nan\n', "group must be a name or a number, got nan"),
         ('[runs]\n"a.lvm" = 3\n', "line 5: [runs.'a.lvm']: expected a table of state, group"),
     ],
 )
@@ -149,3 +150,15 @@ def test_a_map_of_runs_tables_only_pairs_the_runs(folder: Path, tmp_path: Path) 
     assert pairs == {
         (p.baseline, p.candidate): p.status for p in run_batch(folder, channels=_map(tmp_path)).pairs
     }
+
+
+def test_group_1_and_group_1_0_are_one_group(tmp_path: Path) -> None:
+    """TOML's 1 and 1.0 are one machine state: the candidate had 'no baseline run'."""
+    states = load_run_states(
+        _map(
+            tmp_path,
+            '[runs."a.uff"]\nstate = "baseline"\ngroup = 1\n'
+            '[runs."b.uff"]\nstate = "candidate"\ngroup = 1.0\n',
+        )
+    )
+    assert [s.group for s in states] == ["1", "1"]
