@@ -386,7 +386,14 @@ def _score(root: Path, pair: Pair, runs: Mapping[str, RunRow], channels: Path | 
     for name in (base, cand):
         run = runs.get(name)
         if run is None or run.status != "ok":
-            why = "not in the folder" if run is None else f"failed: {run.reason}"
+            there = (root / name).is_file()  # a file no reader recognises is there, but no run
+            why = (
+                f"failed: {run.reason}"
+                if run
+                else "not a run bench recognises"
+                if there
+                else "not in the folder"
+            )
             return PairRow(base, cand, state, "failed", f"{name}: {why}", warnings=notes)
     try:
         sides = []

@@ -78,17 +78,25 @@ def load_pairs(path: str | os.PathLike[str]) -> list[tuple[str, str]]:
     Raises
     ------
     InputFormatError
-        If the file is missing, not TOML, or a pair lacks ``baseline`` or ``candidate``.
+        If the file is missing, not TOML, a pair lacks ``baseline`` or ``candidate``, or a table
+        or key is unknown.
     """
     path = Path(path)
     doc = parse_side_toml(read_side_text(path, "pairs file"), where=str(path), what="pairs file")
     pairs = doc.get("pair")
     if not isinstance(pairs, list) or not pairs:
         raise InputFormatError(f'{path}: no [[pair]] tables (baseline = "...", candidate = "...")')
+    if set(doc) != {"pair"}:
+        raise InputFormatError(
+            f"{path}: unknown table or key {sorted(set(doc) - {'pair'})[0]!r}; allowed: pair"
+        )
     out = []
     for k, pair in enumerate(pairs, start=1):
         if not (isinstance(pair, dict) and isinstance(pair.get("baseline"), str)):
             raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
+        if set(pair) - {"baseline", "candidate"}:
+            bad = sorted(set(pair) - {"baseline", "candidate"})[0]
+            raise InputFormatError(f"{path}: pair {k}: unknown key {bad!r}; allowed: baseline, candidate")
         if not isinstance(pair.get("candidate"), str):
             raise InputFormatError(f"{path}: pair {k}: needs baseline and candidate (file names)")
         out.append((pair["baseline"], pair["candidate"]))

@@ -82,6 +82,23 @@ def test_pairs_file(folder: Path, tmp_path: Path) -> None:
         load_pairs(pairs)
 
 
+def test_pairs_file_keys_and_a_file_that_is_no_run(folder: Path, tmp_path: Path) -> None:
+    """An unknown key was ignored; a pair naming a file that is there but no run said 'not in the folder'."""
+    pairs = tmp_path / "pairs.toml"
+    pairs.write_text('[[pair]]\nbaseline = "a"\ncandidate = "b"\nspeed = 13\n')
+    with pytest.raises(InputFormatError, match="pair 1: unknown key 'speed'; allowed: baseline, candidate"):
+        load_pairs(pairs)
+    pairs.write_text('title = "x"\n[[pair]]\nbaseline = "a"\ncandidate = "b"\n')
+    with pytest.raises(InputFormatError, match="unknown table or key 'title'"):
+        load_pairs(pairs)
+    pairs.write_text(
+        '[[pair]]\nbaseline = "README"\ncandidate = "gone.h5"\n'
+        '[[pair]]\nbaseline = "gone.h5"\ncandidate = "x"\n'
+    )
+    reasons = [p.reason for p in run_batch(folder, pairs=pairs).pairs]
+    assert reasons == ["README: not a run bench recognises", "gone.h5: not in the folder"]
+
+
 def test_cli_json_contract_and_tables(folder: Path, tmp_path: Path) -> None:
     from click.testing import CliRunner
 
