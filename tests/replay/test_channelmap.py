@@ -101,7 +101,7 @@ def test_map_against_export_refused(
         ('[channels."a"]\nsensor = "top-x"\n[geometry]\nheight = 1\n', ["unknown key 'height'"]),
         ('[sensors]\nx = 1\n', ["line 1", "unknown table 'sensors'"]),
         ('[geometry]\ntop_z = "1 m"\n', ["no [channels"]),
-        ('[channels."a"]\nsensor = "tachometer"\nsensitivity = "100 mV/g"\n', ["line 1", "tachometer takes no"]),
+        ('[channels."a"]\nsensor = "tachometer"\nsensitivity = "1 V/g"\n', ["line 1", "tachometer takes no"]),
         ('[channels."a"\nsensor = 1\n', ["not a valid TOML", "line 1"]),
     ],
 )  # fmt: skip
