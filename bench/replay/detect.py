@@ -73,6 +73,11 @@ def detect_format(path: Path) -> str:
             f"{path}: line 1: UTF-16 text (Excel's 'Unicode text'); save it as UTF-8 (Excel: 'CSV UTF-8') "
             "or convert it, e.g. iconv -f UTF-16 -t UTF-8"
         )
+    if head.startswith(b"\x89HDF\r\n\x1a\n"):
+        raise InputFormatError(
+            f"{path}: an HDF5 file, not a lab export: a bench record needs no import (every command reads "
+            "it as it is); HDF5 files of other tools are not read"
+        )
     if head.startswith(b"MATLAB 7.3 MAT-file"):  # HDF5 behind a 512-byte text header
         raise InputFormatError(
             f"{path}: a MATLAB 7.3 MAT file (HDF5), which bench does not read; save it as version 7 "

@@ -114,3 +114,18 @@ def test_real_file_warnings_are_printed(bench, workdir: Path) -> None:
     doc = json.loads(bench("import", str(REALDATA / "nptdms_raw1.tdms"), "--json").stdout)
     assert doc["format"] == "tdms"
     assert doc["sample_rate_hz"] == 50000.0
+
+
+def test_import_of_an_hdf5_file_says_what_it_is(bench, tmp_path) -> None:
+    """`bench import run.h5` said 'unknown layout: binary content that is not TDMS'."""
+    import numpy as np
+
+    from bench.records import ChannelInfo, Record, write_record
+
+    rec = Record(
+        data=np.zeros((4, 1)), sample_rate=1000.0, channels=(ChannelInfo("a", "V"),), source="import"
+    )
+    src = write_record(rec, tmp_path / "run.h5")
+    bench.assert_error(
+        bench("import", str(src), "-o", str(tmp_path / "b.h5")), "an HDF5 file", "needs no import"
+    )
