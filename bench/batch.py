@@ -148,7 +148,8 @@ class BatchResult:
     backend: str = "in-process"
     #: runs taken from the journal of an interrupted batch, not processed again
     resumed: int = 0
-    #: problems of the pairing (a ``[runs]`` table of the channel map that matches no file)
+    #: files with a run's suffix that no reader recognised, and problems of the pairing (a ``[runs]``
+    #: table of the channel map that matches no file)
     warnings: tuple[str, ...] = ()
 
     def to_dict(self) -> dict[str, Any]:
@@ -202,11 +203,20 @@ def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()
     InputFormatError
         If ``directory`` is not a folder.
     """
+    return [p for p in _candidates(directory, exclude) if _recognised(p)]
+
+
+#: suffixes of the files a lab folder's runs have: one of them that no reader recognises is named
+RUN_SUFFIXES = (".h5", ".hdf5", ".lvm", ".csv", ".txt", ".tdms", ".mat", ".uff", ".unv")
+
+
+def _candidates(directory: str | os.PathLike[str], exclude: Sequence[Path]) -> list[Path]:
+    """The files :func:`find_runs` looks at: not hidden, not excluded, not ``.toml`` (sorted)."""
     root = Path(directory)
     if not root.is_dir():
         raise InputFormatError(f"{root}: not a folder")
     skip = {p.resolve() for p in exclude}
-    files = sorted(
+    return sorted(
         p
         for p in root.rglob("*")
         if p.is_file()
@@ -214,7 +224,18 @@ def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()
         and p.resolve() not in skip
         and p.suffix.lower() != ".toml"
     )
-    return [p for p in files if _recognised(p)]
+
+
+def _left_out(root: Path, exclude: Sequence[Path], files: Sequence[Path]) -> list[str]:
+    """A warning naming the files with a run's suffix that no reader recognised (an empty ``run.lvm``
+    copied short is a run missing from the summary), or none."""
+    found = set(files)
+    left = [p for p in _candidates(root, exclude) if p.suffix.lower() in RUN_SUFFIXES and p not in found]
+    if not left:
+        return []
+    names = [f"{_name(p, root)}{' (empty)' if p.stat().st_size == 0 else ''}" for p in left[:20]]
+    more = f" and {len(left) - 20} more" if len(left) > 20 else ""
+    return [f"left out, not a record or an export bench recognises: {', '.join(names)}{more}"]
 
 
 def _format(record: Any) -> str:
@@ -237,8 +258,19 @@ def _case(record: Any) -> tuple[str | None, str | None, float | None]:
 
 
 def _one_line(err: BaseException) -> str:
-    text = str(err).strip().splitlines()
+    text = _text(str(err)).strip().splitlines()
     return text[0] if text else type(err).__name__
+
+
+def _text(value: str) -> str:
+    """``value`` with the bytes of a file name that are not UTF-8 shown as ``\\xff`` (a name read
+    with surrogate escapes cannot be written to the tables, the journal or JSON)."""
+    return value.encode("utf-8", "surrogateescape").decode("utf-8", "backslashreplace")
+
+
+def _name(path: Path, root: Path) -> str:
+    """The row's name of ``path``: relative to ``root`` (see :func:`_text`)."""
+    return _text(str(path.relative_to(root)) if path.is_relative_to(root) else str(path))
 
 
 def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunRow:
@@ -261,7 +293,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
 
-    name = str(path.relative_to(root)) if path.is_relative_to(root) else str(path)
+    name = _name(path, root)
     try:
         record = open_input(path, channels=channels)
         orbits = record_orbits(record)
@@ -285,7 +317,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
         speed_hz=orbits.speed_hz,
         planes=planes,
         whirl_mode=None if orbits.whirl_mode is None else str(orbits.whirl_mode),
-        warnings=(*record.warnings, *orbits.settings.get("warnings", [])),
+        warnings=tuple(_text(w) for w in (*record.warnings, *orbits.settings.get("warnings", []))),
         case=case,
         absorber=absorber,
         unbalance_kg=unbalance,
@@ -298,6 +330,20 @@ def _key(path: Path) -> str:
     return f"{st.st_size}:{st.st_mtime_ns}"
 
 
+def _context(root: Path, channel_map: Path | None) -> str:
+    """What else a journal's rows depend on: the folder and the channel map's content (a resume
+    with another map, or in another folder, processes every run again)."""
+    import hashlib
+
+    digest = hashlib.sha256(str(root.resolve()).encode("utf-8", "surrogateescape"))
+    if channel_map is not None:
+        try:
+            digest.update(b"\0map\0" + channel_map.read_bytes())
+        except OSError:
+            digest.update(b"unreadable map")
+    return digest.hexdigest()[:16]
+
+
 def _read_journal(journal: Path) -> dict[str, tuple[str, RunRow]]:
     """file -> (key, row) of the runs a previous batch finished (a cut last line is ignored)."""
     import json
@@ -305,17 +351,19 @@ def _read_journal(journal: Path) -> dict[str, tuple[str, RunRow]]:
     out: dict[str, tuple[str, RunRow]] = {}
     if not journal.is_file():
         return out
-    text = journal.read_text(encoding="utf-8")
-    if text and not text.endswith("\n"):  # cut short: the next entry starts on a line of its own
-        with journal.open("a", encoding="utf-8") as f:
-            f.write("\n")
-    for line in text.splitlines():
-        try:
-            entry = json.loads(line)
+    data = journal.read_bytes()
+    if data and not data.endswith(b"\n"):  # cut short: the next entry starts on a line of its own
+        with journal.open("ab") as f:
+            f.write(b"\n")
+    for line in data.splitlines():
+        try:  # a damaged line (cut short, bytes that are not UTF-8, not an entry) is processed again
+            entry = json.loads(line.decode("utf-8"))
             row = RunRow(**{**entry["row"], "warnings": tuple(entry["row"]["warnings"])})
-        except (ValueError, KeyError, TypeError):
-            continue  # the line being written when the batch stopped
-        out[row.file] = (str(entry["key"]), row)
+            key = entry["key"]
+        except (ValueError, KeyError, TypeError, AttributeError):
+            continue
+        if isinstance(key, str) and isinstance(row.file, str):
+            out[row.file] = (key, row)
     return out
 
 
@@ -338,7 +386,14 @@ def _score(root: Path, pair: Pair, runs: Mapping[str, RunRow], channels: Path | 
     for name in (base, cand):
         run = runs.get(name)
         if run is None or run.status != "ok":
-            why = "not in the folder" if run is None else f"failed: {run.reason}"
+            there = (root / name).is_file()  # a file no reader recognises is there, but no run
+            why = (
+                f"failed: {run.reason}"
+                if run
+                else "not a run bench recognises"
+                if there
+                else "not in the folder"
+            )
             return PairRow(base, cand, state, "failed", f"{name}: {why}", warnings=notes)
     try:
         sides = []
@@ -398,8 +453,9 @@ def run_batch(
         ``progress(done_files, total_files)`` after each file.
     journal : path-like, optional
         A JSON-lines file of finished runs: runs found there for the same file version (size and
-        modification time) are not processed again, and every new run is appended as it finishes, so
-        that an interrupted batch resumes. The caller removes it once the tables are written.
+        modification time), folder and channel map content are not processed again, and every new
+        run is appended as it finishes, so that an interrupted batch resumes. The caller removes it
+        once the tables are written.
 
     Returns
     -------
@@ -414,13 +470,16 @@ def run_batch(
     """
     root = Path(directory)
     channel_map = None if channels is None else Path(channels)
-    skip = [*exclude, *(p for p in (channel_map, None if pairs is None else Path(pairs)) if p is not None)]
+    sides = (channel_map, None if pairs is None else Path(pairs), None if journal is None else Path(journal))
+    skip = [*exclude, *(p for p in sides if p is not None)]  # the journal too: its JSON reads as a table
     named = load_pairs(pairs) if pairs is not None else None
     states = load_run_states(channel_map) if channel_map is not None and named is None else []
     files = find_runs(root, exclude=skip)
+    left_out = _left_out(root, skip, files)
     done = _read_journal(Path(journal)) if journal is not None else {}
-    keys = {p: _key(p) for p in files}
-    names = {p: str(p.relative_to(root)) for p in files}
+    context = _context(root, channel_map)
+    keys = {p: f"{_key(p)}:{context}" for p in files}
+    names = {p: _name(p, root) for p in files}
     kept = {p: done[names[p]][1] for p in files if names[p] in done and done[names[p]][0] == keys[p]}
     todo_files = [p for p in files if p not in kept]
 
@@ -452,6 +511,7 @@ def run_batch(
     rows = [kept[p] if p in kept else fresh[p] for p in files]
     by_name = {r.file: r for r in rows}
     todo, warnings = _pairs(rows, named, states, str(channel_map))
+    warnings = [*left_out, *warnings]
     scored = tuple(_score(root, pair, by_name, channel_map) for pair in todo)
     return BatchResult(
         runs=tuple(rows), pairs=scored, backend=backend, resumed=len(kept), warnings=tuple(warnings)

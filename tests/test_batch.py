@@ -82,6 +82,23 @@ def test_pairs_file(folder: Path, tmp_path: Path) -> None:
         load_pairs(pairs)
 
 
+def test_pairs_file_keys_and_a_file_that_is_no_run(folder: Path, tmp_path: Path) -> None:
+    """An unknown key was ignored; a pair naming a file that is there but no run said 'not in the folder'."""
+    pairs = tmp_path / "pairs.toml"
+    pairs.write_text('[[pair]]\nbaseline = "a"\ncandidate = "b"\nspeed = 13\n')
+    with pytest.raises(InputFormatError, match="pair 1: unknown key 'speed'; allowed: baseline, candidate"):
+        load_pairs(pairs)
+    pairs.write_text('title = "x"\n[[pair]]\nbaseline = "a"\ncandidate = "b"\n')
+    with pytest.raises(InputFormatError, match="unknown table or key 'title'"):
+        load_pairs(pairs)
+    pairs.write_text(
+        '[[pair]]\nbaseline = "README"\ncandidate = "gone.h5"\n'
+        '[[pair]]\nbaseline = "gone.h5"\ncandidate = "x"\n'
+    )
+    reasons = [p.reason for p in run_batch(folder, pairs=pairs).pairs]
+    assert reasons == ["README: not a run bench recognises", "gone.h5: not in the folder"]
+
+
 def test_cli_json_contract_and_tables(folder: Path, tmp_path: Path) -> None:
     from click.testing import CliRunner
 
@@ -149,3 +166,98 @@ def test_cli_resume(folder: Path, tmp_path: Path) -> None:
     assert ok.exit_code == 0, ok.stderr
     assert "5 resumed" in ok.stdout
     assert not (tmp_path / "s.csv.parts.jsonl").exists()
+
+
+def test_a_resume_with_another_map_or_a_damaged_journal_processes_the_runs_again(
+    folder: Path, tmp_path: Path
+) -> None:
+    """A journal's rows hold only for the channel map they were made with; a line of bytes that are
+    not UTF-8 (a crash mid-write, a damaged disk) is one run processed again, not a failed resume."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    journal = tmp_path / "s.csv.parts.jsonl"
+    first_map = tmp_path / "a.toml"
+    first_map.write_text('[channels."#0"]\nunit = "m/s^2"\n')
+    first = run_batch(folder, journal=journal, channels=first_map)
+    assert run_batch(folder, journal=journal, channels=first_map).resumed == len(first.runs)
+    other_map = tmp_path / "b.toml"
+    other_map.write_text("")
+    assert run_batch(folder, journal=journal, channels=other_map).resumed == 0
+    assert run_batch(folder, journal=journal).resumed == 0
+    first_map.write_text('[channels."#1"]\nunit = "m/s^2"\n')  # the map corrected in place
+    assert run_batch(folder, journal=journal, channels=first_map).resumed == 0
+    journal.write_bytes(b"")
+    full = run_batch(folder, journal=journal)
+    lines = journal.read_bytes().splitlines(keepends=True)
+    journal.write_bytes(b"".join(lines[:2]) + b'{"key": "\xff\xfe' + lines[2][12:] + b'{"row": {}}\n[1]\n')
+    again = run_batch(folder, journal=journal)
+    assert again.resumed == 2
+    assert [r.to_dict() for r in again.runs] == [r.to_dict() for r in full.runs]
+
+
+def test_a_journal_inside_the_folder_is_not_a_run(folder: Path, tmp_path: Path) -> None:
+    """``bench batch DIR -o DIR/s.csv`` keeps its journal in DIR: a resume listed it as a failed run."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    journal = folder / "s.csv.parts.jsonl"
+    first = run_batch(folder, journal=journal)
+    again = run_batch(folder, journal=journal)
+    assert [r.file for r in again.runs] == [r.file for r in first.runs]
+    assert "s.csv.parts.jsonl" not in [r.file for r in again.runs]
+    assert again.resumed == len(first.runs)
+
+
+def test_file_names_that_are_not_utf8(tmp_path: Path) -> None:
+    """A file named with bytes that are not UTF-8 (an old Windows share): its import, its TDMS export and
+    the batch's tables failed as a whole ('cannot decode the input: ... surrogates not allowed')."""
+    import os
+
+    from click.testing import CliRunner
+
+    from bench.inputs import open_input
+    from bench.records import read_record
+
+    rec = simulate_record(load_case("mistuned"), config=DaqConfig(duration=1.0), seed=1)
+    folder = tmp_path / "runs"
+    odd = folder / os.fsdecode(b"run \xff1.lvm")
+    export_record(rec, odd, fmt="lvm")
+    export_record(rec, folder / "plain.lvm", fmt="lvm")
+    back = read_record(write_record(open_input(odd), tmp_path / "odd.h5"))
+    assert back.metadata["import"]["file"] == "run \\xff1.lvm"
+    export_record(open_input(odd), tmp_path / "odd.tdms", fmt="tdms")
+    out = tmp_path / "s.csv"
+    result = CliRunner().invoke(cli, ["batch", str(folder), "-o", str(out), "--json"], catch_exceptions=False)
+    assert result.exit_code == 0, result.stderr
+    assert [(r["file"], r["status"]) for r in json.loads(result.stdout)["runs"]] == [
+        ("plain.lvm", "ok"),
+        ("run \\xff1.lvm", "ok"),
+    ]
+    assert pd.read_csv(out)["file"].tolist() == ["plain.lvm", "run \\xff1.lvm"]
+
+
+def test_a_file_with_a_runs_suffix_that_is_not_a_run_is_named(folder: Path, tmp_path: Path) -> None:
+    """An empty ``run.lvm`` (a copy cut short) and a ``.csv`` of notes were silently missing from the
+    summary; they are named in the warnings. A file of another suffix (README) stays unnamed."""
+    import shutil
+
+    folder = Path(shutil.copytree(folder, tmp_path / "runs"))
+    (folder / "sub" / "run7.lvm").write_bytes(b"")
+    (folder / "notes.csv").write_text("operator: Ana\n")
+    result = run_batch(folder)
+    assert "sub/run7.lvm" not in [r.file for r in result.runs]
+    assert result.warnings[0] == (
+        "left out, not a record or an export bench recognises: notes.csv, sub/run7.lvm (empty)"
+    )
+    out = tmp_path / "s.csv"
+    doc = batch_json(["batch", str(folder), "-o", str(out)])
+    assert doc["warnings"][-1] == result.warnings[0]
+
+
+def batch_json(args: list[str]) -> dict:
+    from click.testing import CliRunner
+
+    done = CliRunner().invoke(cli, [*args, "--json"], catch_exceptions=False)
+    assert done.exit_code == 0, done.stderr
+    return json.loads(done.stdout)

@@ -59,11 +59,24 @@ def export_command(
                     param_hint="RECORD",
                 )
     warnings = []
+    if fmt == "uff":
+        from bench.export.uff import uff_losses
+
+        warnings += uff_losses(record)
     # the import derives the rate from the time column; say so when it will not give this one back
     time = record.time[: min(record.n_samples, 1_000_000)]
     texts = [f"{t:#.17g}" for t in time[:100].tolist()]
     textual = fmt in ("csv", "lvm")  # the binary formats carry the rate exactly
     report = analyse_time(time, None, print_resolution(texts)) if textual and record.n_samples > 1 else None
+    if fmt == "csv" and record.n_samples < 2:  # no step in the time column, no other timing in a CSV
+        warnings.append(
+            f"a CSV of one sample has no time step; importing it needs --rate {record.sample_rate!r}Hz"
+        )
+    if fmt == "csv" and record.n_samples > 1 and (report is None or report.rate is None):
+        warnings.append(  # far from 0 the doubles of the time column are farther apart than a step
+            f"the time column (from {record.start_time!r} s) cannot resolve steps of "
+            f"1/{record.sample_rate!r} s; importing this file needs --rate {record.sample_rate!r}Hz"
+        )
     if report is not None and report.rate is not None and report.rate.rate_hz != record.sample_rate:
         warnings.append(
             f"the rate {record.sample_rate!r} Hz is not a round rate; importing this file will give "

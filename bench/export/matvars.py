@@ -27,8 +27,9 @@ from bench.errors import InputFormatError
 from bench.records import Record
 from bench.replay.channelmap import ChannelMap
 from bench.replay.export import Channel, Export, Segment
+from bench.replay.timeaxis import check_forward
 
-__all__ = ["read_foreign_mat"]
+__all__ = ["foreign_mat_export", "read_foreign_mat"]
 
 TIME_NAMES: Final = ("t", "time", "t_s", "time_s")
 RATE_NAMES: Final = ("fs", "sample_rate", "sample_rate_hz", "samplerate", "rate")
@@ -44,6 +45,20 @@ def _numeric(value: Any) -> np.ndarray | None:
     return value
 
 
+def _kind(value: Any) -> str:
+    """What a variable is, for messages: ``struct 1x1``, ``cell 1x2``, ``complex128 1x1000``, ``char``."""
+    if not isinstance(value, np.ndarray):
+        return type(value).__name__
+    shape = "x".join(map(str, value.shape))
+    if value.dtype.names:
+        return f"struct {shape}"
+    if value.dtype.kind == "O":
+        return f"cell {shape}"
+    if value.dtype.kind in "US":
+        return "char"
+    return f"{value.dtype} {shape}"
+
+
 def _columns(name: str, value: np.ndarray) -> list[tuple[str, np.ndarray]]:
     """The channels of one variable: a vector, or the columns of a matrix (the longer side is time)."""
     rows, cols = value.shape
@@ -53,11 +68,24 @@ def _columns(name: str, value: np.ndarray) -> list[tuple[str, np.ndarray]]:
     return [(f"{name}(:,{k + 1})", matrix[:, k]) for k in range(matrix.shape[1])]
 
 
-def _scalar(mat: Mapping[str, Any], names: tuple[str, ...]) -> tuple[str, float] | None:
+def _scalar(
+    path: Path, mat: Mapping[str, Any], names: tuple[str, ...], strict: bool
+) -> tuple[str, float] | None:
+    """The first scalar variable named in ``names``; one that is not a positive finite number is an
+    error when ``strict`` (a NaN ``fs`` is not "no time base"), else ignored (``--rate`` given)."""
     for var, value in mat.items():
         arr = _numeric(value)
-        if var.lower() in names and arr is not None and arr.size == 1 and float(arr.ravel()[0]) > 0:
-            return var, float(arr.ravel()[0])
+        if var.lower() in names and arr is not None and arr.size == 1:
+            given = float(arr.ravel()[0])
+            what = "rate" if names is RATE_NAMES else "interval"
+            if not (np.isfinite(given) and given > 0) and strict:
+                raise InputFormatError(
+                    f"{path}: the variable {var} = {given!r} is not a sample {what} (a positive finite "
+                    "number); correct it or give the sample rate with --rate"
+                )
+            if not (np.isfinite(given) and given > 0):
+                return None
+            return var, given
     return None
 
 
@@ -71,16 +99,24 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
         if var != time_var and arr is not None and arr.size > 1:
             candidates += _columns(var, arr)
     time = None if time_var is None else np.asarray(variables[time_var], dtype=float).reshape(-1)
+    if time is not None:
+        check_forward(time, None, path, what=f"the time vector {time_var!r}")
     lengths = [c[1].shape[0] for c in candidates]
     if not lengths:
-        raise InputFormatError(f"{path}: a MATLAB file without numeric vectors: no channel to import")
+        kinds = ", ".join(f"{k} ({_kind(v)})" for k, v in list(variables.items())[:12]) or "none"
+        kinds += ", ..." if len(variables) > 12 else ""
+        raise InputFormatError(
+            f"{path}: a MATLAB file without real numeric vectors: no channel to import (variables: {kinds})"
+        )
     n = time.shape[0] if time is not None else max(set(lengths), key=lambda m: (lengths.count(m), m))
     notes = [f"MATLAB variables read as channels of {n} samples"]
-    rate = _scalar(variables, RATE_NAMES)
-    interval = _scalar(variables, INTERVAL_NAMES)
+    rate = _scalar(path, variables, RATE_NAMES, not rate_given)
+    interval = _scalar(path, variables, INTERVAL_NAMES, not rate_given)
     step = 1.0 / rate[1] if rate else interval[1] if interval else None
     if time is None and step is None and not rate_given:
-        raise InputFormatError(
+        from bench.replay.importer import NoTimeAxisError  # bench info still describes the file
+
+        raise NoTimeAxisError(
             f"{path}: no time base among its variables (a vector {'/'.join(TIME_NAMES)}, a scalar fs or dt); "
             "give the sample rate with --rate"
         )
@@ -107,6 +143,29 @@ def _export(path: Path, mat: Mapping[str, Any], rate_given: bool) -> Export:
         raise InputFormatError(f"{path}: no variable has the {n} samples of the time vector {time_var!r}")
     seg = Segment(channels=channels, time=time, label="the file")
     return Export(path=path, format="mat", segments=(seg,), notes=tuple(notes))
+
+
+def foreign_mat_export(path: Path) -> Export:
+    """The channels of a ``.mat`` file bench did not write, as an export (``bench info`` of a file
+    without a time base: what it holds, whatever its time base).
+
+    Parameters
+    ----------
+    path : pathlib.Path
+        The file.
+
+    Returns
+    -------
+    Export
+
+    Raises
+    ------
+    InputFormatError
+        If the file is not a readable MAT file or holds no numeric vector.
+    """
+    from bench.export.mat import _load
+
+    return _export(path, _load(path)[1], True)
 
 
 def read_foreign_mat(

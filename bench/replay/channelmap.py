@@ -189,7 +189,8 @@ def load_channel_map(path: str | os.PathLike[str]) -> ChannelMap:
             "allowed: channels, geometry, runs"
         )
     tables = doc.get("channels", {})
-    if not isinstance(tables, dict) or not tables:
+    # a map of [runs] tables only (bench batch's pairs) maps no column: channels as written
+    if not isinstance(tables, dict) or not (tables or "runs" in doc):
         raise InputFormatError(f'{path}: line 1: no [channels."COLUMN"] table')
     seen: dict[str, int] = {}  # sensor -> line
     specs = [_spec(column, table, _table_line(lines, column), path, seen) for column, table in tables.items()]
@@ -223,6 +224,10 @@ def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) 
     sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
     if sensitivity is not None and not sensitivity > 0:
         raise InputFormatError(f"{where}: sensitivity must be > 0, got {raw!r} (use sign = -1 to flip)")
+    if sensitivity is not None and sensor == TACHOMETER:
+        raise InputFormatError(
+            f"{where}: a tachometer takes no sensitivity (its pulses are read in any unit)"
+        )
     if sensitivity is not None and unit in COLUMN_ACCELERATION_UNITS:
         raise InputFormatError(f"{where}: a sensitivity is for volt columns, but unit is {unit!r}")
     stated = table.get("range")

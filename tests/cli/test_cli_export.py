@@ -121,3 +121,50 @@ def test_format_from_the_suffix_of_output(bench, workdir: Path, washer: Path) ->
     bench.assert_error(bench("export", str(washer), "-o", "m.txt"), "cannot tell the format", ".lvm")
     bench.assert_error(bench("export", str(washer)), "--format")
     bench.assert_error(bench("export", str(washer), "--format", "csv", "-o", "x.lvm"), "says lvm")
+
+
+def test_a_one_sample_csv_says_it_needs_the_rate(bench, workdir: Path) -> None:
+    """A CSV of one sample has no time step: the import cannot give the rate back (exit 2 there), so the
+    export says so, with the --rate that restores it; the other formats carry the rate."""
+    from bench.records import ChannelInfo, Record
+
+    rec = Record(data=np.ones((1, 1)), sample_rate=1000.0, channels=(ChannelInfo("a", "V"),), source="import")
+    src = write_record(rec, workdir / "one.h5")
+    doc = bench.json("export", str(src), "-o", str(workdir / "one.csv"))
+    assert doc["warnings"] == ["a CSV of one sample has no time step; importing it needs --rate 1000.0Hz"]
+    bench.assert_error(bench("import", str(workdir / "one.csv"), "-o", str(workdir / "a.h5")), "--rate")
+    back = bench.json("import", str(workdir / "one.csv"), "--rate", "1000.0Hz", "-o", str(workdir / "b.h5"))
+    assert back["sample_rate_hz"] == 1000.0
+    assert bench.json("export", str(src), "-o", str(workdir / "one.lvm"))["warnings"] == []
+
+
+@pytest.mark.parametrize("rate", [1000.0, 2048.0, 51200 / 31])
+def test_a_record_starting_at_a_unix_time_round_trips_its_rate(bench, workdir: Path, rate: float) -> None:
+    """At 1.7e9 s the time column's doubles are 2.4e-7 s apart: its steps scattered by that much were
+    taken as a non-uniform time axis and the rate came back as 1000.07 Hz. Farther out (1e12 s), where
+    a CSV cannot resolve the steps at all, the export says the import will need --rate."""
+    from bench.records import ChannelInfo, Record
+
+    for start in (1.7e9, -1.7e9):
+        rec = Record(
+            data=np.zeros((3000, 1)), sample_rate=rate, channels=(ChannelInfo("a", "V"),), source="import",
+            start_time=start,
+        )  # fmt: skip
+        src = write_record(rec, workdir / "epoch.h5", overwrite=True)
+        for fmt in ("csv", "lvm"):
+            assert (
+                bench.json("export", str(src), "-o", str(workdir / f"e.{fmt}"), "--overwrite")["warnings"]
+                == []
+            )
+            back = bench.json("import", str(workdir / f"e.{fmt}"), "-o", str(workdir / "b.h5"), "--overwrite")
+            assert (back["sample_rate_hz"], back["warnings"]) == (rate, [])
+    far = Record(
+        data=np.zeros((3000, 1)), sample_rate=51200.0, channels=(ChannelInfo("a", "V"),), source="import",
+        start_time=1e12,
+    )  # fmt: skip
+    src = write_record(far, workdir / "far.h5")
+    doc = bench.json("export", str(src), "-o", str(workdir / "far.csv"))
+    assert doc["warnings"] == [
+        "the time column (from 1000000000000.0 s) cannot resolve steps of 1/51200.0 s; importing this file "
+        "needs --rate 51200.0Hz"
+    ]

@@ -102,3 +102,54 @@ def test_broken_uff_files_are_one_line_errors(tmp_path: Path) -> None:
     (tmp_path / "none.uff").write_bytes(b"    -1\n   151\nmodel\n    -1\n")
     with pytest.raises(InputFormatError, match="without a dataset 58"):
         read_uff(tmp_path / "none.uff")
+
+
+def test_names_uff_cannot_carry(bench, tmp_path: Path) -> None:
+    """A line end in a name would cut its ASCII record (the file would not read back): refused before
+    any file is written. A non-ASCII or over-long name or unit is written as UFF allows, with a warning
+    naming what comes back."""
+    from dataclasses import replace
+
+    from bench.errors import ParameterError
+    from bench.records import write_record
+
+    rec = record()
+    cut = replace(rec, channels=(replace(rec.channels[0], name="top\ny"), rec.channels[1]))
+    with pytest.raises(ParameterError, match="control character"):
+        export_record(cut, tmp_path / "cut.uff", fmt="uff")
+    assert not (tmp_path / "cut.uff").exists()
+    lossy = replace(
+        rec,
+        channels=(replace(rec.channels[0], name="Beschleunigung ü"), replace(rec.channels[1], name="x" * 90)),
+    )
+    src = write_record(lossy, tmp_path / "lossy.h5")
+    doc = bench.json("export", str(src), "-o", str(tmp_path / "lossy.uff"))
+    assert doc["warnings"][:2] == [
+        "channel 'Beschleunigung ü': its name is written to UFF as 'Beschleunigung ?' "
+        "(ASCII, 80 characters at most)",
+        f"channel '{'x' * 90}': its name is written to UFF as '{'x' * 80}' (ASCII, 80 characters at most)",
+    ]
+    assert read_uff(tmp_path / "lossy.uff").channel_names == ("Beschleunigung ?", "x" * 80)
+    assert bench.json("export", str(src), "-o", str(tmp_path / "fine.mat"))["warnings"] == []
+
+
+def test_datasets_of_another_length_spacing_or_a_negative_increment_are_named(tmp_path: Path) -> None:
+    """The message said 'its 1 datasets 58 differ in length or spacing' for one set stepping backwards."""
+    from dataclasses import replace
+
+    rec = record(rate=1000.0)
+    short = replace(rec, data=rec.data[:4, :1], channels=rec.channels[:1])
+    raw = export_record(rec, tmp_path / "a.uff", fmt="uff").read_bytes()
+    other = export_record(short, tmp_path / "b.uff", fmt="uff").read_bytes()
+    (tmp_path / "mixed.uff").write_bytes(raw + other)
+    with pytest.raises(InputFormatError, match=r"differ in length \(\[4, 8\] samples\)"):
+        read_uff(tmp_path / "mixed.uff")
+    slow = export_record(replace(short, sample_rate=500.0), tmp_path / "c.uff", fmt="uff").read_bytes()
+    (tmp_path / "rates.uff").write_bytes(other + slow)
+    with pytest.raises(InputFormatError, match=r"differ in spacing \(\[0.001, 0.002\] s\)"):
+        read_uff(tmp_path / "rates.uff")
+    back = other.replace(b"  1.00000e-03", b" -1.00000e-03", 1)
+    assert back != other
+    (tmp_path / "back.uff").write_bytes(back)
+    with pytest.raises(InputFormatError, match=r"abscissa increment -0.001 s: not a time record"):
+        read_uff(tmp_path / "back.uff")
