@@ -108,11 +108,11 @@ def track_command(
     record = open_input(input_path, channels=channel_map, fmt=fmt)
     track = track_record(record, revolutions=revolutions, tachometer=tachometer, source=str(input_path))
     warnings = list(track.settings.get("warnings", []))
-    emit_warnings(warnings)
     if plot_path is not None:
         _plot(track, record, case, input_path, plot_path, speeds, overwrite=overwrite)
     if csv_path is not None:
         _write_csv(track, csv_path, overwrite=overwrite)
+    emit_warnings(warnings)  # after the outputs: a refused --snapshots or output is the only line
     if as_json:
         echo_json(
             {

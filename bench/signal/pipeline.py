@@ -52,7 +52,7 @@ from bench.signal.orbits import (
     smax_pk,
     whirl_mode,
 )
-from bench.signal.planes import PLANES, PlaneSelection, calibrated_acceleration, select_planes
+from bench.signal.planes import PLANES, PlaneSelection, calibrated_acceleration, select_planes, tilt_warning
 from bench.signal.speed import DEFAULT_BAND, SpeedEstimate
 
 __all__ = [
@@ -71,6 +71,7 @@ __all__ = [
     "plane_orbits",
     "record_orbits",
     "select_planes",
+    "tilt_warning",
     "two_plane_whirl",
     "window_warnings",
 ]
@@ -320,7 +321,8 @@ def record_orbits(
         method=method, highpass=highpass, fc=fc, order=order, taper=taper, window=window, harmonics=harmonics,
         correction=correction, tilt=tilt, selection=selection, thresholds=thresholds,
         estimate=estimate, record=record,
-        warnings=window_warnings(record.n_samples, fs, window, highpass=fc, taper=taper, speed=estimate),
+        warnings=window_warnings(record.n_samples, fs, window, highpass=fc, taper=taper, speed=estimate)
+        + ([w] if correct_tilt and (w := tilt_warning(selection)) else []),
     )  # fmt: skip
     return Orbits(
         speed_hz=f1,

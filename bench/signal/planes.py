@@ -18,7 +18,14 @@ from bench.errors import InputFormatError
 from bench.records import Record
 from bench.signal import calibrate
 
-__all__ = ["PLANES", "PlaneSelection", "calibrated_acceleration", "clipping_warnings", "select_planes"]
+__all__ = [
+    "PLANES",
+    "PlaneSelection",
+    "calibrated_acceleration",
+    "clipping_warnings",
+    "select_planes",
+    "tilt_warning",
+]
 
 #: measurement planes and their channels
 PLANES = ("bottom", "top")
@@ -155,3 +162,30 @@ def clipping_warnings(record: Record, selection: PlaneSelection) -> list[str]:
         f"clipped samples in {', '.join(clipped)}: the 1X and the orbit are wrong where a channel clips; "
         "record again with a larger input range"
     ]
+
+
+def tilt_warning(selection: PlaneSelection) -> str | None:
+    """Why the gravity-tilt correction cannot be applied to these planes, or None when it can.
+
+    A horizontal accelerometer on a tilting tank also senses ``g`` times the tilt, which the pipeline removes
+    from the difference of the two planes' motions over their spacing; with one plane, or with heights that
+    are unknown or equal, it cannot.
+
+    Parameters
+    ----------
+    selection : PlaneSelection
+        The planes found (:func:`select_planes`).
+    """
+    if len(selection.planes) < 2:
+        only = next(iter(selection.planes))
+        return (
+            f"gravity tilt not corrected: the record has only the {only} plane (the correction needs both "
+            "planes and their heights); the 1X carries g / (L (2 pi f)^2) of the planes' relative motion, "
+            "more at low speeds"
+        )
+    if selection.spacing is None:
+        return (
+            "gravity tilt not corrected: the planes' heights are unknown or equal (give positions, or "
+            "[geometry] bottom_z/top_z in the channel map)"
+        )
+    return None

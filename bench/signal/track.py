@@ -54,7 +54,7 @@ from bench.signal.pipeline import (
     chain_correction,
     select_planes,
 )
-from bench.signal.planes import clipping_warnings
+from bench.signal.planes import clipping_warnings, tilt_warning
 from bench.signal.revfit import fit_windows
 from bench.signal.speed_track import (
     DEFAULT_BAND,
@@ -504,6 +504,8 @@ def track_record(
         "warnings": [],
     }
     settings["warnings"].extend(clipping_warnings(record, selection))
+    if correct_tilt and (tilt := tilt_warning(selection)):
+        settings["warnings"].append(tilt)
     passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))
     if not passage:
         settings["warnings"].append(

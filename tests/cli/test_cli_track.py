@@ -32,7 +32,9 @@ def test_json_contract(bench, chirp_file: Path) -> None:
         peak = doc["peak"][plane]
         assert set(peak) == {"semi_major_mm", "speed_hz", "time_s"}
         assert peak["semi_major_mm"] == pytest.approx(max(entry["semi_major_mm"]))
-    assert doc["warnings"] == []
+    # a synthetic chirp states no plane heights: the gravity tilt cannot be removed, and that is said
+    (warning,) = doc["warnings"]
+    assert warning.startswith("gravity tilt not corrected: the planes' heights are unknown")
     assert doc["settings"]["bandwidth_orders"] == pytest.approx(1.5 / 8)
 
 

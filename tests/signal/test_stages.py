@@ -255,3 +255,17 @@ def test_non_finite_samples_are_one_clear_error() -> None:
         InputFormatError, match=r"bottom-y has 1 empty or non-finite samples \(the first at sample 700"
     ):
         record_orbits(rec, source="gap.lvm")
+
+
+def test_the_gravity_tilt_left_in_is_said():
+    from bench.cases import load_case, with_unbalance
+    from bench.simulate import simulate_record
+
+    rec = simulate_record(with_unbalance(load_case("mistuned"), 0.25), seed=1)
+    assert not [w for w in record_orbits(rec).settings["warnings"] if "gravity tilt" in w]
+    bottom = Record(
+        data=rec.data[:, :2], channels=rec.channels[:2], sample_rate=rec.sample_rate, source="import"
+    )
+    (warning,) = [w for w in record_orbits(bottom).settings["warnings"] if "gravity tilt" in w]
+    assert "only the bottom plane" in warning
+    assert not [w for w in record_orbits(bottom, correct_tilt=False).settings["warnings"] if "tilt" in w]
