@@ -215,6 +215,8 @@ class PlaneOrbit:
             value = getattr(self, key)
             if value is not None and value.shape != self.cx.shape:
                 raise ValueError(f"{key} must have the shape of cx {self.cx.shape}")
+        if self.direct.ndim != 2 or self.direct.shape[1] != 2:
+            raise ValueError("direct must have shape (n_kept, 2)")
 
     @property
     def semi_axes_stderr(self) -> tuple[float, float] | None:
@@ -224,8 +226,6 @@ class PlaneOrbit:
         return ellipse_stderr(
             complex(self.cx[0]), complex(self.cy[0]), float(self.cx_stderr[0]), float(self.cy_stderr[0])
         )
-        if self.direct.ndim != 2 or self.direct.shape[1] != 2:
-            raise ValueError("direct must have shape (n_kept, 2)")
 
     @property
     def semi_major(self) -> float:

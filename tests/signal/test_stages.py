@@ -269,3 +269,17 @@ def test_the_gravity_tilt_left_in_is_said():
     (warning,) = [w for w in record_orbits(bottom).settings["warnings"] if "gravity tilt" in w]
     assert "only the bottom plane" in warning
     assert not [w for w in record_orbits(bottom, correct_tilt=False).settings["warnings"] if "tilt" in w]
+
+
+def test_a_plane_orbit_checks_the_shape_of_its_direct_orbit():
+    from bench.signal.orbits import PlaneOrbit, ellipse
+
+    c = np.array([1e-3 + 0j, 0j, 0j])
+    el = ellipse(complex(c[0]), complex(1j * c[0]))
+
+    def orbit(direct: np.ndarray) -> PlaneOrbit:
+        return PlaneOrbit("bottom", c, 1j * c, el, 1e-3, 2e-3, 2e-3, 0.0, direct)
+
+    orbit(np.zeros((10, 2)))
+    with pytest.raises(ValueError, match="direct must have shape"):
+        orbit(np.zeros(10))
