@@ -20,7 +20,7 @@ from bench.cli.options import (
 from bench.outputs import check_output
 from bench.replay.detect import FORMATS
 
-#: files this large get a progress bar (they are read in chunks: bench.replay.text.STREAM_BYTES)
+#: files this large get a progress bar (read whole, then parsed)
 PROGRESS_BYTES = 8 * 1024 * 1024
 
 

@@ -1,19 +1,10 @@
-"""The numeric block of a text export, parsed by pandas' C parser; line by line only when it fails.
+"""The numeric block of a text export: pandas' C parser first, the reader's own line reading if it refuses.
 
 A reader hands :func:`scan_rows` the line where its table starts (and, when it knows it, where it
-ends) and its own line-by-line reading of a block (:class:`LineReader`). A block of at least
-:data:`PARSE_BYTES` bytes goes first to
-:func:`parse_numbers`: ``pandas.read_csv`` with its C engine, every column float64 (no type
-inference), no quoting, no header, no index, and only the empty cell and the plain NaN spellings as
-NaN. Since pandas 3.1 every float conversion of that parser is correctly rounded (fast_float), so
-each sample is Python's :func:`float` of its cell bit for bit. What pandas would read differently
-from :func:`float` never reaches it or is refused after it: a block with ``true``/``false`` (pandas
-reads them as 1/0), rows that pandas pads with NaN (fewer cells) or cuts (a first row too long), a
-row of empty cells only (a blank line: the reader decides what it means); and it refuses some cells
-that :func:`float` reads (``-nan``, underscores, non-ASCII digits, a point in a decimal-comma file,
-quoted cells) and rows of more cells (``tests/replay/test_numbers.py``). Then, and only then, the
-reader's own code reads the block line by line: it reads those cells as :func:`float` does, skips
-what its layout allows, and names the offending line in every error.
+ends) and its own reading of a line (:class:`LineReader`). ``docs/replay.md`` ("The numeric block")
+states the rules: what pandas is told, the cells and rows it would read otherwise than :func:`float`
+(refused here, so that the reader reads those lines itself and names the offending line), and the
+block sizes below.
 """
 
 from __future__ import annotations
@@ -32,50 +23,34 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.replay.text import Lines
 
-__all__ = ["NAN_WORDS", "PARSE_BYTES", "LineReader", "Rows", "parse_numbers", "scan_rows"]
+__all__ = ["PARSE_BYTES", "LineReader", "Rows", "parse_numbers", "scan_rows"]
 
-#: the cells pandas is told are NaN: the empty cell and spellings whose :func:`float` is the
-#: positive quiet NaN (``-nan``, whose sign bit is set, is left to the reader's own code)
-NAN_WORDS = ("", "nan", "NaN", "NAN", "+nan", "+NaN", "+NAN")
-#: smaller blocks are read by the reader's own code (as fast as the parser there, and no pandas import)
+#: smaller blocks are read by the reader's own code (as fast there, and no pandas import)
 PARSE_BYTES = 256 << 10
 #: a large block the parser refused is parsed again in pieces of about this size
 PIECE_BYTES = 1 << 20
 #: blocks of more bytes are parsed in two halves at once (pandas' parser releases the GIL)
 SPLIT_BYTES = 8 << 20
-#: letters of ``true``/``false`` (any case), which pandas would read as 1.0/0.0: never in a number
-_BOOL_LETTERS = (b"u", b"U", b"l", b"L")
-#: what pandas is told is NaN: :data:`NAN_WORDS`, and ``true``/``false`` in every case, which it
-#: would otherwise read as 1/0 (a NaN then sends the block to the check for those words)
-_NA_WORDS = NAN_WORDS + tuple(
-    "".join(c.upper() if m >> k & 1 else c for k, c in enumerate(word))
-    for word in ("true", "false")
-    for m in range(1 << len(word))
+#: what pandas is told is NaN: the empty cell, the spellings whose float() is the positive quiet NaN
+#: (``-nan`` has the sign bit: left to the reader), and true/false in every case, which it would read as
+#: 1/0 (a NaN sends the block to the search for their letters)
+_NA_WORDS = (
+    *("", "nan", "NaN", "NAN", "+nan", "+NaN", "+NAN"),
+    *(
+        "".join(c.upper() if m >> k & 1 else c for k, c in enumerate(w))
+        for w in ("true", "false")
+        for m in range(1 << len(w))
+    ),
 )
 
 
 def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str = ".") -> NDArray | None:
-    """The values of a block of lines of plain numbers, shape (n_rows, width), or None.
+    """The values of the lines ``raw`` (each ending in LF, CRLF or CR), shape (n_rows, width), or None.
 
-    Each value is :func:`float` of its cell (a decimal comma read as a point), NaN for an empty
-    cell. None when the block is left to the reader: a row of another number of cells, a cell that
-    is not a number to pandas, a ``true``/``false``, or a row of empty cells only (a blank line).
-    The result is column-major (each channel's samples are contiguous).
-
-    Parameters
-    ----------
-    raw : bytes or memoryview
-        The block's lines, each ending in LF, CRLF or CR.
-    sep : str
-        The cell separator (one character).
-    width : int
-        Cells per line.
-    decimal : {".", ","}, optional
-        The decimal mark.
-
-    Returns
-    -------
-    numpy.ndarray or None
+    Each value is :func:`float` of its cell (a ``decimal`` comma read as a point), NaN for an empty
+    cell; the result is column-major. None leaves the block to the reader: a row of another number of
+    cells than ``width`` (split by ``sep``), a cell pandas does not read as a number, a ``true``/``false``,
+    or a row of empty cells only.
 
     Examples
     --------
@@ -91,11 +66,11 @@ def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str
     parts = _halves(memoryview(raw))
     try:
         with warnings.catch_warnings():
-            warnings.simplefilter("error", pd.errors.ParserWarning)  # also checked: see _first_row_fits
+            warnings.simplefilter("error", pd.errors.ParserWarning)  # a cut row: see _first_row_fits
             with ThreadPoolExecutor(1) as pool:
                 later = [pool.submit(_columns, part, sep, width, decimal) for part in parts[1:]]
                 pieces = [_columns(parts[0], sep, width, decimal), *(f.result() for f in later)]
-    except (ValueError, pd.errors.ParserWarning):  # refused: the reader reads the lines itself
+    except (ValueError, pd.errors.ParserWarning):
         return None
     out = np.empty((sum(p[0].size for p in pieces), width), order="F")
     for k in range(width):
@@ -106,7 +81,7 @@ def parse_numbers(raw: bytes | memoryview, *, sep: str, width: int, decimal: str
 
 
 def _halves(raw: memoryview) -> list[memoryview]:
-    """A large block cut in two at a line end near its middle (parsed in two threads), else itself."""
+    """A block of :data:`SPLIT_BYTES` or more cut in two at a line end near its middle, else itself."""
     mid = len(raw) // 2
     if len(raw) < SPLIT_BYTES:
         return [raw]
@@ -116,17 +91,11 @@ def _halves(raw: memoryview) -> list[memoryview]:
 
 
 def _columns(raw: memoryview, sep: str, width: int, decimal: str) -> list[NDArray]:
-    """The float64 columns pandas' C parser reads from the lines ``raw`` (see :func:`parse_numbers`).
-
-    Raises
-    ------
-    ValueError
-        If pandas refuses the block, or it has another number of columns.
-    """
+    """The float64 columns pandas reads from ``raw``; ValueError when it refuses them."""
     import pandas as pd
 
     if not _first_row_fits(raw, sep, width):
-        raise ValueError("a first row of more cells")  # pandas would cut it (with a mere warning)
+        raise ValueError("a first row of more cells")  # pandas would cut it, with a mere warning
     frame = pd.read_csv(
         _Reader(raw),
         sep=sep,
@@ -163,13 +132,7 @@ class _Reader:
         self._raw, self._at = memoryview(raw), 0
 
     def read(self, size: int = -1) -> bytes:
-        """The next ``size`` bytes (all that is left when ``size`` < 0).
-
-        Parameters
-        ----------
-        size : int, optional
-            Bytes asked for.
-        """
+        """The next ``size`` bytes (all that is left when ``size`` < 0)."""
         a = self._at
         self._at = len(self._raw) if size is None or size < 0 else min(len(self._raw), a + size)
         return self._raw[a : self._at].tobytes()
@@ -179,9 +142,9 @@ class _Reader:
 
 
 def _booleans(raw: bytes | memoryview) -> bool:
-    """Whether the block may hold ``true``/``false`` (told NaN to pandas, which reads them as 1/0)."""
+    """Whether the block may hold ``true``/``false``: any of their letters u, l (never in a number)."""
     data = bytes(raw)  # a copy, only for a block with NaN (a memoryview is searched byte by byte)
-    return any(letter in data for letter in _BOOL_LETTERS)
+    return any(letter in data for letter in (b"u", b"U", b"l", b"L"))
 
 
 def _padded(raw: bytes | memoryview, out: NDArray, sep: str) -> bool:
@@ -203,11 +166,9 @@ def _padded(raw: bytes | memoryview, out: NDArray, sep: str) -> bool:
 
 @dataclass(frozen=True)
 class Rows:
-    """What :func:`scan_rows` read: values, the file line of each row, where it stopped."""
+    """What :func:`scan_rows` read: values (n_rows, width), the file line of each row, where it stopped."""
 
-    #: shape (n_rows, width)
     values: NDArray
-    #: 1-based file line of each row, shape (n_rows,)
     lines: NDArray
     #: index of the line after the block (len(lines) at the end of the file)
     stop: int
@@ -217,28 +178,21 @@ class Rows:
 class LineReader:
     """A reader's own line-by-line reading of a block, when the parser refused it.
 
-    Called as ``reader(first_index, lines) -> (values (k, width), line numbers (k,), stop index or
-    None)``: a line that ``stop`` accepts ends the block there; blank lines are skipped; each other
-    line is split into cells, shown to ``inspect`` (which may take a comment cell out), stripped of
-    empty cells beyond ``width``, and read with ``number``. A row of another width, or a cell that
-    ``number`` refuses, is one error naming the file, the line and the column.
+    ``reader(first_index, lines) -> (values (k, width), line numbers (k,), stop index or None)``: a
+    line that ``stop`` accepts ends the block there; blank lines are skipped; each other line is
+    ``split`` into cells, shown to ``inspect`` (which may take a comment cell out), stripped of empty
+    cells beyond ``width``, and read with ``number`` (ValueError for text). A row of another width, or
+    a cell that ``number`` refuses, is one error naming the ``path``, the line and the column
+    (``label(column)``; ``expected`` says what the width is).
     """
 
-    #: the file, for messages
     path: Path
-    #: cells per row
     width: int
-    #: ``split(line) -> cells``
     split: Callable[[str], list[str]]
-    #: ``number(cell) -> value``, raising ValueError for text
     number: Callable[[str], float]
-    #: ``label(column) -> name`` for messages
     label: Callable[[int], str]
-    #: what the width is, for the ragged-row message (``" (the column line, line 22)"``)
     expected: str = ""
-    #: ``stop(line)``: the line ends the block
     stop: Callable[[str], bool] | None = None
-    #: ``inspect(line_number, cells) -> cells``: sees every row before it is read
     inspect: Callable[[int, list[str]], list[str]] | None = None
 
     def __call__(self, base: int, chunk: list[str]) -> tuple[NDArray, NDArray, int | None]:
@@ -265,22 +219,16 @@ class LineReader:
             raise InputFormatError(
                 f"{where}: ragged row: {len(cells)} cells, expected {self.width}{self.expected}"
             )
-        try:
-            return [self.number(c) for c in cells]
-        except ValueError:
-            col = next(c for c, cell in enumerate(cells) if not _reads(self.number, cell))
-            text = cells[col].strip()
-            raise InputFormatError(
-                f"{where}: column {col + 1} ({self.label(col)!r}): text {text!r} in a numeric cell"
-            ) from None
-
-
-def _reads(number: Callable[[str], float], cell: str) -> bool:
-    try:
-        number(cell)
-    except ValueError:
-        return False
-    return True
+        values = []
+        for col, cell in enumerate(cells):
+            try:
+                values.append(self.number(cell))
+            except ValueError:
+                name = self.label(col)
+                raise InputFormatError(
+                    f"{where}: column {col + 1} ({name!r}): text {cell.strip()!r} in a numeric cell"
+                ) from None
+        return values
 
 
 def scan_rows(
@@ -293,32 +241,12 @@ def scan_rows(
     slow: LineReader,
     stop: int | None = None,
 ) -> Rows:
-    """Read the table from line index ``start`` to ``stop``: :func:`parse_numbers`, else ``slow``.
+    """The table of ``lines`` from line index ``start`` to ``stop``: :func:`parse_numbers`, else ``slow``.
 
-    A block of fewer than :data:`PARSE_BYTES` bytes goes to ``slow`` directly: for a few thousand
-    lines the reader's own reading takes milliseconds, less than importing pandas.
-
-    Parameters
-    ----------
-    lines : Lines
-        The file's lines.
-    start : int
-        0-based index of the first data line.
-    sep : str
-        The cell separator.
-    width : int
-        Cells per line.
-    decimal : {".", ","}
-        The decimal mark.
-    slow : LineReader
-        The reader's own reading of the lines, used when the parser refuses them.
-    stop : int or None, optional
-        0-based index of the line after the block, when the reader knows it; None for the end of
-        the file (``slow`` may still end the block earlier).
-
-    Returns
-    -------
-    Rows
+    ``sep``, ``width`` and ``decimal`` are the block's separator, cells per line and decimal mark;
+    ``stop`` is the index of the line after the block when the reader knows it (None: the end of the
+    file, or where ``slow`` ends it). A block of fewer than :data:`PARSE_BYTES` goes to ``slow``
+    directly: a few thousand lines take milliseconds, less than importing pandas.
     """
     if not lines.has(start) or (stop is not None and start >= stop):
         return Rows(np.zeros((0, width)), np.zeros(0, dtype=np.int64), start)
@@ -336,7 +264,7 @@ def _pieces(
     lines: Lines, start: int, end: int, size: int, *, sep: str, width: int, decimal: str, slow: LineReader
 ) -> Rows:
     """A block the parser refused (or did not try: ``size`` bytes): a large one parsed again in pieces
-    of about :data:`PIECE_BYTES`, only the refused pieces read by ``slow`` (see :func:`scan_rows`)."""
+    of about :data:`PIECE_BYTES`, only the refused pieces read by ``slow``."""
     step = end - start if size < PARSE_BYTES else max(1000, (end - start) * PIECE_BYTES // size)
     parts: list[tuple[NDArray, NDArray]] = []
     for a in range(start, end, step):
