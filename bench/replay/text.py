@@ -1,14 +1,10 @@
 """Text of lab exports: decoding, lines, number cells, time stamps and unit labels.
 
 The rules every text reader shares, written once: a file is decoded as UTF-8 (a BOM is dropped and
-noted), else as cp1252 (LabVIEW writes the Windows code page), else Latin-1; lines end in LF or CRLF
-and are numbered from 1 in every message. A number cell is read with Python's :func:`float` of its
-text (after turning a decimal comma into a point), so a sample equals its decimal text bit for bit;
-an empty cell is a missing sample (NaN). Time stamps in NI's several spellings become ISO 8601
-strings in the local time they were written in.
-
-The file is read as bytes and its lines are decoded when a reader asks for them
-(:class:`Lines`); a numeric block goes to the parser as bytes (:mod:`bench.replay.table`).
+noted), else as cp1252 (LabVIEW writes the Windows code page), else Latin-1; a line ends at LF, CRLF
+or a lone CR, and lines are numbered from 1 in every message. A number cell is :func:`float` of its
+text (a decimal comma read as a point), so a sample equals its decimal text bit for bit; an empty
+cell is a missing sample (NaN). NI's time stamps become ISO 8601 in the local time they were written in.
 """
 
 from __future__ import annotations
@@ -50,13 +46,12 @@ _INDEX_BLOCK = 1 << 16  # bytes indexed first; then as many as are already index
 
 
 class Lines(Sequence[str]):
-    """The lines of a text export held as bytes, decoded on access (no end-of-line characters).
+    """The lines of a text export held as bytes, decoded on access (without their line ends).
 
-    A line ends at LF, CRLF or a lone CR (classic Mac OS files, or one header line ended by a CR alone
-    in an LF file), as the CSV parser sees it, so a block of lines handed to it as bytes
-    (:meth:`raw`) parses into one row per line. Line starts are indexed when first asked for, a block
-    of bytes at a time, and the lines are counted only when :func:`len` is asked: reading a file's
-    head and handing the rest to the parser indexes only the head.
+    A line ends at LF, CRLF or a lone CR, as pandas' parser sees it, so a block of lines handed to it
+    as bytes (:meth:`raw`) parses into one row per line. Line starts are indexed when first asked for,
+    a block of bytes at a time, and the lines are counted only when :func:`len` is asked: a reader that
+    reads the head and hands the rest to the parser indexes only the head.
     """
 
     def __init__(self, data: bytes, encoding: str) -> None:
@@ -101,52 +96,29 @@ class Lines(Sequence[str]):
             block = self._view[a : b + 1]  # one more byte: a CR ending the block may start a CRLF
             lf = np.flatnonzero(block[: b - a] == 10)
             cr = np.flatnonzero(block[: b - a] == 13)
-            after = np.append(block, 0)[cr + 1]  # the byte after each CR (0 past the end)
-            lone = cr[after != 10]
+            lone = cr[np.append(block, 0)[cr + 1] != 10]  # CRs not followed by LF (0 past the end)
             new = np.union1d(lf, lone) + (a + 1)
             self._starts = np.concatenate([self._starts, new[new < size]])
             self._scanned = b
 
     def has(self, i: int) -> bool:
-        """Whether line ``i`` exists (the file is indexed up to it, not counted).
-
-        Parameters
-        ----------
-        i : int
-            0-based line index.
-        """
+        """Whether line ``i`` (0-based) exists; the file is indexed up to it, not counted."""
         self._index(i)
         return 0 <= i < self._starts.size
 
     def offset(self, i: int) -> int:
-        """Byte offset where line ``i`` starts (the end of the text past the last line).
-
-        Parameters
-        ----------
-        i : int
-            0-based line index.
-        """
+        """Byte offset where line ``i`` (0-based) starts; the end of the text past the last line."""
         return int(self._starts[i]) if self.has(i) else len(self.data)
 
     def raw(self, i: int, j: int | None = None) -> memoryview:
-        """The bytes of lines ``i`` to ``j - 1`` (to the end when ``j`` is None), with their ends.
-
-        Parameters
-        ----------
-        i : int
-            0-based index of the first line.
-        j : int or None, optional
-            0-based index of the line after the last one; None for the end of the text.
-        """
+        """The bytes of lines ``i`` to ``j - 1`` (to the end when ``j`` is None), with their ends."""
         end = len(self.data) if j is None else self.offset(j)
         return memoryview(self.data)[self.offset(i) : end]
 
     def _line(self, i: int) -> str:
-        a, b = self.offset(i), self.offset(i + 1)
-        line = self.data[a:b].decode(self.encoding)
-        if line.endswith("\n"):
-            line = line[:-1]
-        return line[:-1] if line.endswith("\r") else line
+        line = self.data[self.offset(i) : self.offset(i + 1)].decode(self.encoding)
+        line = line.removesuffix("\n")
+        return line.removesuffix("\r")
 
     @overload
     def __getitem__(self, index: int) -> str: ...
@@ -168,41 +140,27 @@ class Lines(Sequence[str]):
 
 @dataclass
 class TextFile:
-    """A decoded text export: its lines (no end-of-line characters) and how it was read."""
+    """A decoded text export: its lines and how it was read."""
 
     #: the file
     path: Path
-    #: lines without their line ends, in file order (line number = index + 1)
+    #: lines in file order (line number = index + 1)
     lines: Lines
     #: codec used: "utf-8", "cp1252" or "latin-1"
     encoding: str
     #: "LF", "CRLF", "CR", "mixed ..." or "none" (a single line without end)
     newline: str
-    #: a UTF-8 byte-order mark was present (and dropped)
-    bom: bool = False
     #: observations for the record's metadata
     notes: list[str] = field(default_factory=list)
 
 
 def decode(raw: bytes) -> tuple[str, str, bool]:
-    """Decode bytes of a text export: (text, encoding, had_bom).
+    """The text of the bytes ``raw`` of a text export, its encoding and whether a BOM was dropped.
 
     UTF-8 (after dropping a byte-order mark), else cp1252, else latin-1 (which never fails).
-
-    Parameters
-    ----------
-    raw : bytes
-        The file's content.
-
-    Returns
-    -------
-    text : str
-    encoding : {"utf-8", "cp1252", "latin-1"}
-    had_bom : bool
     """
     bom = raw.startswith(BOM)
-    if bom:
-        raw = raw[len(BOM) :]
+    raw = raw.removeprefix(BOM)
     encoding = _encoding(raw)
     return raw.decode(encoding), encoding, bom
 
@@ -220,24 +178,10 @@ def _encoding(raw: bytes) -> str:
 
 
 def read_text(path: Path, seen: Callable[[bytes], None] | None = None) -> TextFile:
-    """Read a text export, keeping line numbers (the file is only read; lines are decoded on access).
+    """Read the text export ``path``, keeping line numbers (lines are decoded on access).
 
-    Parameters
-    ----------
-    path : pathlib.Path
-        The export.
-    seen : callable or None, optional
-        ``seen(content)``, called with the file's bytes as soon as they are read (the import hashes
-        them meanwhile).
-
-    Returns
-    -------
-    TextFile
-
-    Raises
-    ------
-    InputFormatError
-        If the file cannot be read or holds NUL bytes in its first 64 KiB.
+    ``seen(content)`` is called with the file's bytes as soon as they are read (the import hashes them
+    meanwhile). Raises InputFormatError if the file cannot be read or has NUL bytes in its first 64 KiB.
     """
     try:
         raw = path.read_bytes()
@@ -248,21 +192,16 @@ def read_text(path: Path, seen: Callable[[bytes], None] | None = None) -> TextFi
     if b"\x00" in raw[:65536]:
         raise InputFormatError(f"{path}: line 1: binary content (NUL bytes), not a text export")
     bom = raw.startswith(BOM)
-    if bom:
-        raw = raw[len(BOM) :]
-    encoding = _encoding(raw)
-    lines = Lines(raw, encoding)
-    if lines.has_cr:
-        lf, crlf, lone_cr = lines.ends
-        kinds = [k for k, n in (("LF", lf), ("CRLF", crlf), ("CR", lone_cr)) if n]
-    else:  # the common case, decided without counting the lines
-        kinds, lf, crlf, lone_cr = (["LF"] if b"\n" in raw else []), 1, 0, 0
+    raw = raw.removeprefix(BOM)
+    lines = Lines(raw, _encoding(raw))
+    lf, crlf, lone_cr = lines.ends if lines.has_cr else (int(b"\n" in raw), 0, 0)  # LF only: not counted
+    kinds = [k for k, n in (("LF", lf), ("CRLF", crlf), ("CR", lone_cr)) if n]
     newline = "none" if not kinds else (kinds[0] if len(kinds) == 1 else "mixed " + "/".join(kinds))
-    out = TextFile(path=path, lines=lines, encoding=encoding, newline=newline, bom=bom)
+    out = TextFile(path=path, lines=lines, encoding=lines.encoding, newline=newline)
     if bom:
         out.notes.append("UTF-8 byte-order mark dropped")
-    if encoding != "utf-8":
-        out.notes.append(f"text decoded as {encoding} (not valid UTF-8)")
+    if lines.encoding != "utf-8":
+        out.notes.append(f"text decoded as {lines.encoding} (not valid UTF-8)")
     if lone_cr and (lf or crlf):
         first = raw.find(b"\r")
         while raw[first + 1 : first + 2] == b"\n":
@@ -280,9 +219,9 @@ _POINT_DECIMAL = re.compile(r"^[+-]?\d*\.\d+(?:[eE][+-]?\d+)?$")
 
 
 def sniff_decimal(cells: list[str], declared: str | None = None) -> str:
-    """The decimal separator of number cells: ``","`` if any cell is ``d,d``, ``"."`` if any is ``d.d``.
+    """The decimal mark of number ``cells``: ``","`` if any is ``d,d`` (and none ``d.d``), and vice versa.
 
-    Cells that show neither (integers, ``NaN``) leave the ``declared`` separator (default ``"."``).
+    Cells that show neither (integers, ``NaN``), or both, leave the ``declared`` mark (default ``"."``).
 
     Examples
     --------
@@ -291,20 +230,15 @@ def sniff_decimal(cells: list[str], declared: str | None = None) -> str:
     """
     comma = any(_COMMA_DECIMAL.match(c) for c in cells)
     point = any(_POINT_DECIMAL.match(c) for c in cells)
-    if comma and not point:
-        return ","
-    if point and not comma:
-        return "."
+    if comma != point:
+        return "," if comma else "."
     return declared or "."
 
 
 def cell_number(cell: str, decimal: str = ".") -> float:
-    """The value of one number cell: ``float()`` of its text, decimal comma allowed; empty is NaN.
+    """The value of one number ``cell``: :func:`float` of its text, ``decimal`` comma allowed; empty is NaN.
 
-    Raises
-    ------
-    ValueError
-        If the text is not a number (the caller names the file, line and column).
+    Raises ValueError if the text is not a number (the caller names the file, line and column).
 
     Examples
     --------
@@ -314,27 +248,14 @@ def cell_number(cell: str, decimal: str = ".") -> float:
     cell = cell.strip()
     if not cell:
         return NAN
-    if decimal == ",":
-        cell = cell.replace(",", ".")
-    return float(cell)
+    return float(cell.replace(",", ".") if decimal == "," else cell)
 
 
 def split_quoted(line: str, delimiter: str, where: str = "") -> list[str]:
-    """The cells of a CSV line whose cells may be quoted (``"a;b"`` is one cell).
+    """The cells of a CSV ``line`` split by ``delimiter``, cells possibly quoted (``"a;b"`` is one cell).
 
-    Parameters
-    ----------
-    line : str
-        One line, without its line end.
-    delimiter : str
-        The cell separator.
-    where : str, optional
-        ``"file: line N"``, to begin the message with.
-
-    Raises
-    ------
-    InputFormatError
-        On a lone carriage return or a broken quote (issue 16, found by fuzzing).
+    A lone carriage return or a broken quote is an InputFormatError, its message begun by ``where``
+    (``"file: line N"``).
     """
     try:
         return next(csv.reader([line], delimiter=delimiter))
@@ -349,13 +270,13 @@ _TIME = re.compile(r"(\d{1,2}):(\d{2})(?::(\d{2})(?:[.,](\d+))?)?(?:\s*([AaPp][M
 
 
 def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
-    """An NI date and time of day as ISO 8601 (local time, no offset): ``(iso, unset)``.
+    """An NI ``date`` and ``time`` of day as ISO 8601 (local time, no offset): ``(iso, unset)``.
 
     Accepts ``YYYY/MM/DD``, ``M/D/YYYY`` and ``MM/DD/YY`` dates and ``HH:MM:SS[.,fraction]`` times
     with an optional ``AM``/``PM``, in either order and in one string or two. ``unset`` is true for
     a stamp within a day of LabVIEW's epoch (1904-01-01 UTC shown in a local zone, e.g.
-    ``1903/12/31 19:00:00`` or ``12/31/03 16:00:00``): a t0 nobody set. Returns ``("", False)`` when
-    no date is found. Fractions are rounded to the microsecond (the text is kept elsewhere).
+    ``1903/12/31 19:00:00`` or ``12/31/03 16:00:00``): a t0 nobody set. ``("", False)`` when no date
+    is found. Fractions are rounded (not truncated) to the microsecond.
 
     Examples
     --------
@@ -367,24 +288,17 @@ def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
     ('1903-12-31T16:00:00', True)
     """
     text = f"{date} {time}".strip()
-    m = _DATE_YMD.search(text)
-    if m:
+    if m := _DATE_YMD.search(text):
         year, month, day = int(m[1]), int(m[2]), int(m[3])
-    else:
-        m = _DATE_MDY.search(text)
-        if not m:
-            return "", False
+    elif m := _DATE_MDY.search(text):
         month, day, year = int(m[1]), int(m[2]), int(m[3])
-        if len(m[3]) == 2:
-            # two-digit years: 12/31/03 is LabVIEW's 1904 epoch seen from the Americas
+        if len(m[3]) == 2:  # two-digit years: 12/31/03 is LabVIEW's 1904 epoch seen from the Americas
             year += 1900 if (year == 3 and (month, day) == (12, 31)) else 2000
-    rest = text[: m.start()] + " " + text[m.end() :]
+    else:
+        return "", False
     hour = minute = second = micro = 0
-    t = _TIME.search(rest)
-    if t:
-        hour, minute = int(t[1]), int(t[2])
-        second = int(t[3] or 0)
-        # rounded, not truncated: 09:51:40,7271895 is .727190 (issue 12, class 12)
+    if t := _TIME.search(text[: m.start()] + " " + text[m.end() :]):
+        hour, minute, second = int(t[1]), int(t[2]), int(t[3] or 0)
         micro = int((Decimal("0." + (t[4] or "0")) * 1_000_000).to_integral_value(ROUND_HALF_EVEN))
         if t[5]:
             hour = hour % 12 + (12 if t[5].lower() == "pm" else 0)
@@ -394,16 +308,14 @@ def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
         stamp = datetime(year, month, day, hour, minute, min(second, 59)) + timedelta(microseconds=micro)
     except ValueError:
         return "", False
-    iso = stamp.isoformat()
-    unset = (year, month, day) in ((1903, 12, 31), (1904, 1, 1))
-    return iso, unset
+    return stamp.isoformat(), (year, month, day) in ((1903, 12, 31), (1904, 1, 1))
 
 
 _UNIT_IN_LABEL = re.compile(r"[(\[]\s*([^()\[\]]+?)\s*[)\]]\s*$")
 
 
 def canonical_unit(label: str) -> str:
-    """The unit bench uses for a file's unit label: ``"V"``, ``"g"``, ``"m/s^2"``, else the label.
+    """The unit bench uses for a file's unit ``label``: ``"V"``, ``"g"``, ``"m/s^2"``, else the label.
 
     A unit in parentheses or brackets at the end is taken (``"Acceleration (g)"`` -> ``"g"``);
     an empty label stays empty (unknown).
@@ -417,7 +329,4 @@ def canonical_unit(label: str) -> str:
     m = _UNIT_IN_LABEL.search(text)
     if m and m[1].strip().lower() in UNIT_LABELS:
         text = m[1].strip()
-    alias = UNIT_LABELS.get(text.lower())
-    if alias is None:
-        return text
-    return alias
+    return UNIT_LABELS.get(text.lower(), text)
