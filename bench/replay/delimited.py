@@ -113,13 +113,7 @@ class _Layout:
     name_line: int  # 1-based line of the names row (0: none)
 
     def split(self, line: str) -> list[str]:
-        """The cells of a line.
-
-        Parameters
-        ----------
-        line : str
-            One line of the file, without its line end.
-        """
+        """The cells of one ``line`` of the file (without its line end)."""
         return split_quoted(line, self.delimiter) if self.quoted else line.split(self.delimiter)
 
 
@@ -172,25 +166,11 @@ def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> LineR
 
 
 def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
-    """Read a delimited text export (see the module docstring for what is accepted).
+    """Read the delimited text export ``tf`` (from :func:`~bench.replay.text.read_text`).
 
-    Parameters
-    ----------
-    tf : TextFile
-        The decoded file, from :func:`~bench.replay.text.read_text`.
-    delimiter : str or None, optional
-        The cell separator; None to take it from an Excel ``sep=`` line or sniff tab, ``;``, ``,`` or
-        runs of spaces.
-
-    Returns
-    -------
-    Export
-
-    Raises
-    ------
-    InputFormatError
-        Naming file, line and cause: no delimiter found, ragged rows, text in a numeric cell, a time
-        column that goes backwards, no data rows.
+    The ``delimiter`` is taken from an Excel ``sep=`` line, or sniffed (tab, ``;``, ``,``, runs of
+    spaces), when None. An InputFormatError names the file, the line and the cause: no delimiter
+    found, a ragged row, text in a numeric cell, a time column that goes backwards, no data rows.
     """
     lines, notes, offset = tf.lines, list(tf.notes), 0
     if lines and lines[0].lower().startswith("sep=") and len(lines[0].strip()) == 5:
@@ -221,8 +201,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
             f"'.' is taken as a thousands separator ({len(ambiguous)} such cells in the first rows read; "
             "a decimal point would have meant otherwise)"
         )
-    seg = _segment(tf, lay, rows, notes)
-    seg = replace(seg, warnings=tuple(warnings))
+    seg = replace(_segment(tf, lay, rows, notes), warnings=tuple(warnings))
     notes.append(f"line ends {tf.newline}")
     return Export(path=tf.path, format="delimited", segments=(seg,), notes=tuple(notes))
 
