@@ -15,7 +15,13 @@ Timed, best of ``--repeat``, in the same run:
 * **pandas**: ``pandas.read_csv(path)`` with default options, to a float64 array (since pandas 3.1
   it reads a large local file in parallel threads from a memory map);
 * **pyarrow**: ``pyarrow.csv.read_csv(path)`` with default options (multi-threaded), to a float64
-  array.
+  array;
+* **SHA-256**: reading the file and hashing it, alone (what the import adds to the parse, for the
+  record's provenance).
+
+The last line is the bound this puts on the import: pandas spreads its parse over every core, so
+(on a machine where it keeps them all busy) the import, which must parse and hash, reaches at most
+pandas' CPU time / (CPU time of bench read + CPU time of SHA-256) of pandas' speed.
 
 Each is timed (wall clock, best of ``--repeat``) and its process CPU time (all threads) is printed
 beside it: on a shared machine the CPU time says what a reader costs when the wall time is noisy.
@@ -26,6 +32,8 @@ no slower than pandas (ratio >= 1).
 from __future__ import annotations
 
 import argparse
+import hashlib
+import os
 import resource
 import tempfile
 import time
@@ -78,6 +86,7 @@ def main() -> None:
         t_import, c_import, rec = best(lambda: import_file(path), args.repeat)
         t_pandas, c_pandas, frame = best(lambda: pd.read_csv(path), args.repeat)
         t_arrow, c_arrow, table = best(lambda: csv.read_csv(path), args.repeat)
+        t_hash, c_hash, _ = best(lambda: hashlib.sha256(path.read_bytes()).hexdigest(), args.repeat)
 
         assert export is not None
         bench_ok = exact(rec.data, data)  # type: ignore[attr-defined]
@@ -89,6 +98,7 @@ def main() -> None:
             ("bench import", t_import, c_import, f"  (bit-exact: {bench_ok})"),
             ("pandas", t_pandas, c_pandas, f"  (bit-exact: {pandas_ok})"),
             ("pyarrow", t_arrow, c_arrow, f"  (bit-exact: {arrow_ok})"),
+            ("SHA-256", t_hash, c_hash, "  (read and hash only)"),
         ]
         for name, wall, cpu, ok in rows:
             print(f"{name:13s} {wall:6.3f} s  {mb / wall:6.0f} MB/s  CPU {cpu:.3f} s{ok}")
@@ -96,6 +106,11 @@ def main() -> None:
         print(f"ratio bench import / pandas speed: {t_pandas / t_import:.2f} (target >= 1); "
               f"bench read / pandas: {t_pandas / t_read:.2f}; "
               f"bench import / pyarrow: {t_arrow / t_import:.2f}")  # fmt: skip
+        cores = len(os.sched_getaffinity(0))
+        need = c_read + c_hash  # CPU the import cannot do without: the parse and the hash
+        print(f"bound: pandas keeps all {cores} cores busy ({c_pandas:.3f} s CPU in {t_pandas:.3f} s); the "
+              f"import needs the parse and the SHA-256, {c_read:.3f} + {c_hash:.3f} = {need:.3f} s CPU, so "
+              f"it reaches at most {c_pandas / need:.2f}x pandas (CPU ratio)")  # fmt: skip
 
 
 if __name__ == "__main__":
