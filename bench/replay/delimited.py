@@ -104,7 +104,6 @@ class _Layout:
     """How a delimited file is laid out: its cells, decimal mark, header rows and first data line."""
 
     delimiter: str
-    quoted: bool
     decimal: str
     names: list[str] | None
     units: list[str] | None
@@ -113,16 +112,15 @@ class _Layout:
     name_line: int  # 1-based line of the names row (0: none)
 
     def split(self, line: str) -> list[str]:
-        """The cells of one ``line`` of the file (without its line end)."""
-        return split_quoted(line, self.delimiter) if self.quoted else line.split(self.delimiter)
+        """The cells of one ``line`` of the file (without its line end); quoted cells on any line."""
+        return split_quoted(line, self.delimiter) if '"' in line else line.split(self.delimiter)
 
 
 def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     """Sniff quoting, the decimal mark and up to two header rows (names, units) from the file's head."""
     lines = tf.lines
     head = lines[offset : offset + 200]
-    quoted = any('"' in line for line in head[:50])
-    probe = _Layout(delimiter, quoted, ".", None, None, 0, 0, 0)
+    probe = _Layout(delimiter, ".", None, None, 0, 0, 0)
     first = [offset + k for k, line in enumerate(head) if line.strip()][:60]
     comma = delimiter != "," and any(_COMMA_NUMBER.match(c) for i in first for c in probe.split(lines[i]))
     decimal = "," if comma else "."
@@ -144,7 +142,7 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
         raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
     width = len(names) if names is not None else len(probe.split(lines[start]))
     units = header[1] if len(header) > 1 else None
-    return _Layout(delimiter, quoted, decimal, names, units, start, width, first[0] + 1 if names else 0)
+    return _Layout(delimiter, decimal, names, units, start, width, first[0] + 1 if names else 0)
 
 
 def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> LineReader:

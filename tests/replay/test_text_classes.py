@@ -200,3 +200,13 @@ def test_numpy_savetxt_header_names_the_time_column(tmp_path) -> None:
     assert rec.channel_names == ("a",)
     assert rec.sample_rate == 1000.0
     assert np.array_equal(rec.data[:, 0], np.sin(t))
+
+
+def test_a_quoted_number_far_into_an_unquoted_csv_is_read(tmp_path) -> None:
+    """Quotes are looked for on every line, not only in the first 50 (a quoted cell at line 300)."""
+    rows = [f"{k / 1000!r},{k * 0.5!r}" for k in range(400)]
+    rows[300] = f'{300 / 1000!r},"{300 * 0.5!r}"'
+    path = tmp_path / "late_quote.csv"
+    path.write_text("time,a\n" + "\n".join(rows) + "\n")
+    rec = import_file(path)
+    assert rec.data[:, 0].tolist() == [k * 0.5 for k in range(400)]
