@@ -129,20 +129,42 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     while (
         len(header) < 2
         and lines.has(start)
-        and not _is_numeric_row(cells := probe.split(lines[start]), decimal)
+        and not _is_numeric_row(cells := probe.split(_uncomment(lines[start])), decimal)
     ):
         header.append([c.strip() for c in cells])
         start += 1
         while lines.has(start) and not lines[start].strip():
             start += 1
     names = header[0] if header else None
-    if names and (m := re.fullmatch(r"#\s*(\D.*)", names[0])):  # numpy.savetxt's header="time,a": "# time"
-        names = [m[1].strip(), *names[1:]]
     if not lines.has(start):
         raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
     width = len(names) if names is not None else len(probe.split(lines[start]))
     units = header[1] if len(header) > 1 else None
     return _Layout(delimiter, decimal, names, units, start, width, first[0] + 1 if names else 0)
+
+
+def _uncomment(line: str) -> str:
+    """A header line without the ``#`` that begins it (``# time a b``: numpy.savetxt's names)."""
+    return re.sub(r"^\s*#\s*", "", line)
+
+
+def _comments(
+    tf: TextFile, offset: int, body: int, delimiter: str, notes: list[str]
+) -> tuple[int, list[str]]:
+    """The lines ``offset`` to ``body - 1``, which begin with ``#``, as comments; but the last one names
+    the columns when the line after it is a row of numbers of as many cells (numpy.savetxt's header).
+    Returns the index of the first line of the table (its names row) and the comments."""
+    if body == offset:
+        return offset, []
+    names = [c.strip() for c in _uncomment(tf.lines[body - 1]).split(delimiter)]
+    row = tf.lines[body].split(delimiter) if tf.lines.has(body) else []
+    numeric = _is_numeric_row(row, ".") or _is_numeric_row(row, ",")
+    if len(names) == len(row) > 1 and numeric and not _is_numeric_row(names, "."):
+        body -= 1
+    comments = [f"line {i + 1}: {_uncomment(tf.lines[i]).replace(chr(9), ' ')}" for i in range(offset, body)]
+    if comments:
+        notes.append(f"lines {offset + 1}-{body} begin with '#': comments, kept in the metadata")
+    return body, comments
 
 
 def _slow(tf: TextFile, lay: _Layout, ambiguous: list[tuple[int, str]]) -> LineReader:
@@ -175,15 +197,19 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
         delimiter = lines[0].strip()[4]
         notes.append(f"Excel 'sep={delimiter}' line")
         offset = 1
-    head = lines[offset : offset + 200]
+    body = offset
+    while lines.has(body) and lines[body].lstrip().startswith("#"):  # numpy.savetxt's header, notes
+        body += 1
+    head = lines[body : body + 200]
     delimiter = delimiter or sniff_delimiter(head)
     if delimiter is None and whitespace_columns(head[2:] or head):
         return read_delimited(_spaces_to_tabs(tf), delimiter="\t")
     if delimiter is None:
         raise InputFormatError(
-            f"{tf.path}: line {offset + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the "
+            f"{tf.path}: line {body + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the "
             "lines into the same number of columns; save it from the software as CSV or LVM"
         )
+    offset, comments = _comments(tf, offset, body, delimiter, notes)
     lay = _layout(tf, delimiter, offset)
     ambiguous: list[tuple[int, str]] = []  # (line, cell): '1.234' in a decimal-comma file
     rows = scan_rows(
@@ -199,7 +225,7 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
             f"'.' is taken as a thousands separator ({len(ambiguous)} such cells in the first rows read; "
             "a decimal point would have meant otherwise)"
         )
-    seg = replace(_segment(tf, lay, rows, notes), warnings=tuple(warnings))
+    seg = replace(_segment(tf, lay, rows, notes), warnings=tuple(warnings), comments=tuple(comments))
     notes.append(f"line ends {tf.newline}")
     return Export(path=tf.path, format="delimited", segments=(seg,), notes=tuple(notes))
 

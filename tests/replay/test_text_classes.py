@@ -210,3 +210,45 @@ def test_a_quoted_number_far_into_an_unquoted_csv_is_read(tmp_path) -> None:
     path.write_text("time,a\n" + "\n".join(rows) + "\n")
     rec = import_file(path)
     assert rec.data[:, 0].tolist() == [k * 0.5 for k in range(400)]
+
+
+def _savetxt(path: Path, header: str, **kw) -> np.ndarray:
+    t = np.arange(400) / 1000.0
+    table = np.column_stack([t, np.sin(50 * t), np.cos(50 * t) * 1e-3])
+    np.savetxt(path, table, header=header, **kw)
+    return table
+
+
+@pytest.mark.parametrize(
+    ("header", "kw", "comments"),
+    [
+        ("time a b", {}, []),  # numpy.savetxt's default: '# time a b' over space-separated rows
+        ("time,a,b", {"delimiter": ","}, []),
+        (
+            "recorded on rig 3\noperator: ana\ntime a b",
+            {},
+            ["line 1: recorded on rig 3", "line 2: operator: ana"],
+        ),
+        ("rig 3", {"delimiter": ";"}, ["line 1: rig 3"]),  # a comment, no names
+    ],
+)
+def test_hash_header_lines_are_names_or_comments(tmp_path, header, kw, comments) -> None:
+    """Lines beginning with '#' before the table (numpy.savetxt's header, a script's notes) are
+    comments kept in the metadata, and the last one names the columns when it has as many cells."""
+    path = tmp_path / "saved.txt"
+    table = _savetxt(path, header, **kw)
+    rec = import_file(path, rate=None)
+    names = ["a", "b"] if "time" in header else ["#0", "#1"]
+    assert [c.name for c in rec.channels] == names
+    assert_array_equal(rec.data.view(np.uint64), np.ascontiguousarray(table[:, 1:]).view(np.uint64))
+    assert rec.sample_rate == 1000.0
+    assert rec.metadata["import"]["comments"] == comments
+
+
+def test_a_commented_out_row_and_comments_before_a_names_row(tmp_path) -> None:
+    path = tmp_path / "c.csv"
+    path.write_text("# 0,9,9\n# bench rig\ntime,a,b\n0,1,2\n0.001,3,4\n0.002,5,6\n")
+    rec = import_file(path)
+    assert [c.name for c in rec.channels] == ["a", "b"]
+    assert rec.metadata["import"]["comments"] == ["line 1: 0,9,9", "line 2: bench rig"]
+    assert rec.data[:, 1].tolist() == [2.0, 4.0, 6.0]
