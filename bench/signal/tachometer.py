@@ -14,6 +14,12 @@ sample of quantization), the edge times are first smoothed against the revolutio
 cubic of the count against time over :data:`SMOOTHING_EDGES` edges (:func:`smooth_edges`), which keeps
 a smooth speed change, a start from rest included.
 
+A keyphasor with ``p`` marks on the shaft (``pulses_per_rev = p`` in the channel map) gives ``p``
+pulses a revolution: every ``p``-th edge is kept, the first one found being the angle's origin. An
+undeclared one would double the speed without a word, so :func:`pulses_warning` compares the
+vibration's order-locked content: at a speed twice the shaft's the 1X of the unbalance sits at order
+1/2 of the pulse train, which a real once-per-revolution train never shows.
+
 Uncertainty: the edge jitter ``sigma_t`` is estimated from the third differences of the edge times
 (``var(d^3 t) = 20 sigma_t^2`` for white jitter; a smooth speed change adds little), and each
 revolution's speed ``1 / T`` has the standard error ``f^2 sqrt(2) sigma_t``.
@@ -30,6 +36,7 @@ import numpy as np
 from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
+from bench.records import Record
 from bench.signal.speed_track import SpeedTrack
 
 __all__ = [
@@ -38,6 +45,8 @@ __all__ = [
     "MIN_PULSES",
     "TACHOMETER",
     "pulse_edges",
+    "pulses_warning",
+    "record_pulses_per_rev",
     "smooth_edges",
     "tachometer_speed",
 ]
@@ -55,6 +64,11 @@ MIN_PULSES = 4
 #: largest ratio of one revolution's duration to the one before (or its inverse) [-]: a missing pulse
 #: gives 2, an extra one less than 1/1.6 or, after it, more than 1.6; speeds do not change that fast
 MAX_RATIO = 1.6
+#: an order of the pulse train this many times stronger than order 1 says the pulses per revolution are
+#: wrong (:func:`pulses_warning`) [-]
+ORDER_RATIO = 3.0
+#: samples :func:`pulses_warning` demodulates at most (a longer record is taken every k-th sample) [-]
+ORDER_SAMPLES = 200_000
 
 
 def _levels(x: NDArray) -> tuple[float, float]:
@@ -166,9 +180,14 @@ def smooth_edges(edges: NDArray, width: int = SMOOTHING_EDGES) -> NDArray:
 
 
 def tachometer_speed(
-    signal: NDArray, sample_rate: float, *, delay: float = 0.0, source: str = "tachometer"
+    signal: NDArray,
+    sample_rate: float,
+    *,
+    delay: float = 0.0,
+    source: str = "tachometer",
+    pulses_per_rev: int = 1,
 ) -> SpeedTrack:
-    """Speed and absolute shaft angle at every sample from a once-per-revolution pulse train.
+    """Speed and absolute shaft angle at every sample from a pulse train of ``pulses_per_rev`` a revolution.
 
     Parameters
     ----------
@@ -180,6 +199,8 @@ def tachometer_speed(
         The channel's delay after the nominal scan instant [s] (multiplexer), taken off the edges.
     source : str, optional
         Name of the channel or input for messages.
+    pulses_per_rev : int, optional
+        Marks on the shaft [-]: every ``pulses_per_rev``-th edge is kept, from the first.
 
     Returns
     -------
@@ -203,7 +224,9 @@ def tachometer_speed(
             f"{'s' if bad.size != 1 else ''}, the first at {bad[0] / sample_rate:g} s; fix the channel or "
             "track without it (--no-tachometer)"
         )
-    edges = pulse_edges(x, sample_rate) - delay
+    if not (isinstance(pulses_per_rev, int | np.integer) and pulses_per_rev >= 1):
+        raise InputFormatError(f"{source}: pulses_per_rev must be an integer >= 1, got {pulses_per_rev!r}")
+    edges = (pulse_edges(x, sample_rate) - delay)[:: int(pulses_per_rev)]
     if edges.size < MIN_PULSES:
         raise InputFormatError(
             f"{source}: the tachometer channel has {edges.size} pulse{'s' if edges.size != 1 else ''}; "
@@ -235,4 +258,56 @@ def tachometer_speed(
         sample_speed_hz=speed,
         angle=angle,
         source="tachometer",
+    )
+
+
+def record_pulses_per_rev(record: Record) -> int:
+    """The pulses a revolution of the ``record``'s tachometer channel: its ``pulses_per_rev`` (from the
+    channel map, kept in the channel's ``extra``), else 1."""
+    c = record.channel_names.index(TACHOMETER)
+    value = record.channels[c].extra.get("pulses_per_rev", 1)
+    return int(value) if isinstance(value, int | float) and value == int(value) else value
+
+
+def pulses_warning(angle: NDArray, acceleration: NDArray, pulses_per_rev: int = 1) -> str | None:
+    """A warning when the vibration says the tachometer gives another number of pulses a revolution.
+
+    The mean-free ``acceleration`` (n, channels) is demodulated at orders 1/4, 1/3, 1/2, 1, 2, 3 and
+    4 of the tachometer's ``angle`` [rad] (NaN outside its first and last edges): the unbalance's 1X is
+    order-locked to the shaft, so when order ``1/p`` (or ``p``) is more than :data:`ORDER_RATIO`
+    times order 1, the train has ``p`` times more (or fewer) pulses a revolution than the
+    ``pulses_per_rev`` assumed, and the speed is ``p`` times too high (or low).
+
+    Examples
+    --------
+    >>> t = np.arange(20_000) / 1000.0
+    >>> shaft = 2 * np.pi * 13.0 * t
+    >>> acc = np.cos(shaft)[:, None]
+    >>> pulses_warning(shaft, acc) is None, pulses_warning(2 * shaft, acc)[:44]
+    (True, 'the vibration is strongest at order 1/2 of t')
+    """
+    inside = np.isfinite(angle)
+    if np.count_nonzero(inside) < 16:
+        return None
+    rows = np.flatnonzero(inside)
+    rows = rows[:: -(-rows.size // ORDER_SAMPLES)]  # the means need no more samples (an hour: 3.6 million)
+    acc = acceleration[rows] - acceleration[rows].mean(axis=0)
+    # orders 1/4, 1/3, 1/2, 1, 2, 3, 4: powers of one phasor at order 1/12, by multiplication
+    u = {1: np.exp(-1j * angle[rows] / 12)}
+    for n, (a, b) in {2: (1, 1), 3: (2, 1), 4: (3, 1), 6: (3, 3), 12: (6, 6), 24: (12, 12)}.items():
+        u[n] = u[a] * u[b]
+    u[36], u[48] = u[24] * u[12], u[24] * u[24]
+    orders = (1 / 4, 1 / 3, 1 / 2, 1.0, 2.0, 3.0, 4.0)
+    power = [float(np.sum(np.abs(u[round(12 * m)] @ acc) ** 2)) for m in orders]
+    k = int(np.argmax(power))
+    m = orders[k]
+    implied = pulses_per_rev * round(1 / m) if m < 1 else pulses_per_rev / m
+    if m == 1.0 or power[k] <= ORDER_RATIO**2 * power[3] or implied != int(implied):
+        return None  # order 2 of a once-per-revolution train: a 2X, not a pulse count
+    name = f"1/{round(1 / m)}" if m < 1 else f"{m:g}"
+    return (
+        f"the vibration is strongest at order {name} of the tachometer's revolution "
+        f"({np.sqrt(power[k] / max(power[3], 1e-300)):.1f} times order 1): the channel may give "
+        f"{implied:g} pulses a revolution, not {pulses_per_rev}, and the speeds be {1 / m:g} times the "
+        f"shaft's; set pulses_per_rev = {implied:g} for the tachometer in the channel map"
     )

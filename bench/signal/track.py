@@ -65,7 +65,7 @@ from bench.signal.speed_track import (
     speed_ridge,
     track_speed,
 )
-from bench.signal.tachometer import TACHOMETER, tachometer_speed
+from bench.signal.tachometer import TACHOMETER, pulses_warning, record_pulses_per_rev, tachometer_speed
 from bench.units import G_N
 
 __all__ = [
@@ -356,7 +356,11 @@ def _speed(
             check_acceleration(acc, record.sample_rate, revolutions)
             c = record.channel_names.index(TACHOMETER)
             return tachometer_speed(
-                record.data[:, c], record.sample_rate, delay=record.channels[c].delay, source=source
+                record.data[:, c],
+                record.sample_rate,
+                delay=record.channels[c].delay,
+                source=source,
+                pulses_per_rev=record_pulses_per_rev(record),
             )
         if revolutions < 2:
             raise ParameterError(f"revolutions must be >= 2 without a tachometer, got {revolutions!r}")
@@ -504,6 +508,8 @@ def track_record(
         "warnings": [],
     }
     settings["warnings"].extend(clipping_warnings(record, selection))
+    if by_tacho and (wrong := pulses_warning(speed.angle, acc, record_pulses_per_rev(record))):
+        settings["warnings"].append(wrong)
     if correct_tilt and (tilt := tilt_warning(selection)):
         settings["warnings"].append(tilt)
     passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -220,3 +221,44 @@ def test_a_glitch_does_not_set_the_pulse_levels() -> None:
     pulses = np.where(turns - np.floor(turns) < 0.1, 5.0, 0.0)
     pulses[5000] = 50.0
     assert pulse_edges(pulses, FS).size in (49, 50)
+
+
+def _with_marks(record: Record, marks: int, declared: int | None) -> Record:
+    """``record`` with a keyphasor of ``marks`` pulses a revolution, the map declaring ``declared``."""
+    theta = chirp_theta(record.time)
+    rec = with_tachometer(record, keyphasor(marks * theta))
+    if declared is None:
+        return rec
+    tacho = replace(rec.channels[-1], extra={"pulses_per_rev": declared})
+    return replace(rec, channels=(*rec.channels[:-1], tacho))
+
+
+@pytest.mark.parametrize(("marks", "declared", "factor"), [(2, None, 2.0), (3, None, 3.0), (1, 2, 0.5)])
+def test_a_wrong_pulse_count_is_warned_about(marks: int, declared: int | None, factor: float) -> None:
+    """Two marks on the shaft read as one double the speed: the vibration's 1X then sits at order 1/2
+    of the pulse train, which the track says (it used to pass without a word)."""
+    record, _ = chirp_record()
+    track = track_record(_with_marks(record, marks, declared))
+    t = track.time
+    inner = (t > 2.0) & (t < 18.0)
+    np.testing.assert_allclose(track.speed_hz[inner], factor * (5.0 + 0.5 * t[inner]), rtol=1e-3)
+    said = [w for w in track.settings["warnings"] if "pulses a revolution" in w]
+    assert len(said) == 1, track.settings["warnings"]
+    expected = marks if declared is None else 1
+    assert f"set pulses_per_rev = {expected}" in said[0]
+
+
+@pytest.mark.parametrize("marks", [1, 2, 3])
+def test_a_declared_pulse_count_gives_the_shaft_speed(marks: int) -> None:
+    record, _ = chirp_record()
+    track = track_record(_with_marks(record, marks, marks if marks > 1 else None))
+    t = track.time
+    inner = (t > 2.0) & (t < 18.0)
+    np.testing.assert_allclose(track.speed_hz[inner], 5.0 + 0.5 * t[inner], rtol=1e-5)
+    assert not [w for w in track.settings["warnings"] if "pulses a revolution" in w]
+
+
+def test_a_pulse_count_that_is_not_a_positive_integer_is_refused() -> None:
+    record, _ = chirp_record()
+    with pytest.raises(InputFormatError, match="pulses_per_rev must be an integer >= 1"):
+        track_record(_with_marks(record, 1, 0))
