@@ -138,8 +138,11 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     names = header[0] if header else None
     if not lines.has(start):
         raise InputFormatError(f"{tf.path}: line {len(lines)}: no data rows")
-    width = len(names) if names is not None else len(probe.split(lines[start]))
     units = header[1] if len(header) > 1 else None
+    row = probe.split(lines[start])
+    if names and len(names) > 1 and not names[-1] and len(row) == len(names) and not row[-1].strip():
+        names, units = names[:-1], units and units[:-1]  # a separator ending every line: no column
+    width = len(names) if names is not None else len(row)
     return _Layout(delimiter, decimal, names, units, start, width, first[0] + 1 if names else 0)
 
 
@@ -256,7 +259,7 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segmen
         )
     channels = [
         Channel(
-            name=names[c] or f"#{c}",
+            name=names[c] or f"#{c - time_col}",
             values=table[:, c],
             unit_label=labels[c] if c < len(labels) else "",
             index=c - (1 if time_col else 0),
