@@ -38,7 +38,9 @@ _NAME_UNIT = re.compile(r"^(.*?)\s*[(\[]\s*([^()\[\]]+?)\s*[)\]]\s*$")
 
 
 def sniff_delimiter(lines: list[str]) -> str | None:
-    """The delimiter that splits the sample lines into the same number (> 1) of cells, else None.
+    """The delimiter that splits the sample ``lines`` into the same number (> 1) of cells, else None.
+
+    The last line is not counted when there are 50 or fewer (a file cut short ends in a partial row).
 
     Examples
     --------
@@ -46,6 +48,8 @@ def sniff_delimiter(lines: list[str]) -> str | None:
     (';', '\\t', None)
     """
     sample = [line for line in lines[:50] if line.strip()]
+    if len(lines) <= 50 and len(sample) > 2:
+        sample.pop()  # the file's last line: it may be cut short, and be named by the reader instead
     for delimiter in ("\t", ";", ","):
         counts = {line.count(delimiter) for line in sample}
         if sample and min(counts) > 0 and len(counts) <= 2:
