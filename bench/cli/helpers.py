@@ -184,3 +184,9 @@ def save_figure(fig: Figure, path: str | os.PathLike[str], *, overwrite: bool) -
         Whether an existing file may be replaced.
     """
     write_atomic(path, lambda tmp: fig.savefig(tmp, dpi=150), overwrite=overwrite)
+
+
+def start_clock(fmt: str) -> str:
+    """How an import's wall-clock start reads, by the export's format ``fmt``: TDMS stores UTC
+    (``wf_start_time``), text exports the local time they were written in."""
+    return "UTC" if fmt == "tdms" else "local time as written"

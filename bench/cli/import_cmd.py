@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from bench.cli.helpers import echo, echo_json, format_table
+from bench.cli.helpers import echo, echo_json, format_table, start_clock
 from bench.cli.options import (
     Quantity,
     json_option,
@@ -138,7 +138,7 @@ def _print_summary(
         f"from t = {record.start_time:.6g} s"
     )
     if record.start_datetime:
-        echo(f"start     {record.start_datetime} (local time as written)")
+        echo(f"start     {record.start_datetime} ({start_clock(meta['format'])})")
     echo()
     rows = [
         [

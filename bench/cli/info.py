@@ -6,7 +6,7 @@ from typing import Any
 
 import click
 
-from bench.cli.helpers import echo, echo_json, format_table
+from bench.cli.helpers import echo, echo_json, format_table, start_clock
 from bench.cli.options import json_option, verbosity_option
 from bench.units import G_N
 
@@ -69,6 +69,13 @@ def _describe_export(path: str, missing: str, as_json: bool) -> None:
     for seg in facts["segments"]:
         names = ", ".join(f"{c['name']} ({c['unit'] or '?'})" for c in seg["channels"])
         echo(f"{seg['label']}: {seg['rows']} rows, {len(seg['channels'])} channels: {names}")
+    for warning in facts["warnings"]:
+        echo(f"warning: {warning}")
+
+
+def _from_line(line: int) -> str:
+    """`` from line N`` for a text export; nothing for a binary one (line 0)."""
+    return f" from line {line}" if line else ""
 
 
 def _import_lines(rec: Any, imported: dict[str, Any]) -> None:
@@ -78,12 +85,12 @@ def _import_lines(rec: Any, imported: dict[str, Any]) -> None:
     echo(f"format    {imported.get('format', '')}: {imported.get('format_description', '')}")
     echo(
         f"segment   {imported.get('segment', '')} ({imported.get('segments_in_file', 1)} in the file, "
-        f"{imported.get('rows', rec.n_samples)} rows from line {imported.get('first_line', 0)})"
+        f"{imported.get('rows', rec.n_samples)} rows{_from_line(imported.get('first_line', 0))})"
     )
     echo(f"rate      {rec.sample_rate:.10g} Hz from {rate.get('derived_from', '?')}: {rate.get('rule', '')}")
     start = f"start     t = {rec.start_time:.10g} s"
     if rec.start_datetime:
-        start += f", {rec.start_datetime} (local time as written)"
+        start += f", {rec.start_datetime} ({start_clock(imported.get('format', ''))})"
     echo(start)
     units = ", ".join(f"{ch.name} [{ch.unit or '?'}]" for ch in rec.channels)
     echo(f"units     {units}")
