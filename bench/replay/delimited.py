@@ -34,6 +34,8 @@ TIME_NAMES = frozenset(
 )
 _THOUSANDS = re.compile(r"^[+-]?[1-9]\d{0,2}(\.\d{3})+(,\d*)?([eE][+-]?\d+)?$")
 _COMMA_NUMBER = re.compile(r"^\s*[+-]?\d+,\d+(?:[eE][+-]?\d+)?\s*$")
+#: time units of a time column, in seconds each
+_TIME_SCALES = {"s": 1.0, "sec": 1.0, "ms": 1e-3, "us": 1e-6, "\u00b5s": 1e-6, "\u03bcs": 1e-6, "min": 60.0}
 _NAME_UNIT = re.compile(r"^(.*?)\s*[(\[]\s*([^()\[\]]+?)\s*[)\]]\s*$")
 
 
@@ -261,6 +263,10 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segmen
         resolution = print_resolution(
             [lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in rows.lines[:100]]
         )
+        scale = _TIME_SCALES.get(labels[0].strip().lower(), 1.0) if labels else 1.0
+        if scale != 1.0:  # the time in ms, us or min: the rate and start are worked in seconds
+            time, resolution = time * scale, resolution * scale
+            seg_notes.append(f"the time column is in {labels[0]}: read as {scale:g} s per unit")
     channels = [
         Channel(
             name=names[c] or f"#{c - time_col}",
@@ -285,7 +291,8 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segmen
 def _unit_in_name(name: str) -> str:
     """``"bottom-x (V)"`` -> ``"V"``: a known unit in brackets at the end of a name, else ""."""
     m = _NAME_UNIT.match(name)
-    return m[2] if m and canonical_unit(m[2]) in (*COLUMN_UNITS, "s") else ""
+    known = m and (canonical_unit(m[2]) in COLUMN_UNITS or m[2].strip().lower() in _TIME_SCALES)
+    return m[2] if m and known else ""
 
 
 def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) -> bool:
@@ -295,6 +302,7 @@ def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) 
     if names is not None:
         m = _NAME_UNIT.match(names[0])
         base = (m[1] if m else names[0]).strip().lower()
-        return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or labels[0].lower() in TIME_LABELS
+        unit = labels[0].strip().lower()
+        return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or unit in (*TIME_LABELS, *_TIME_SCALES)
     col = table[:, 0]
     return bool(col.size >= 3 and np.all(np.diff(col) > 0))

@@ -252,3 +252,17 @@ def test_a_commented_out_row_and_comments_before_a_names_row(tmp_path) -> None:
     assert [c.name for c in rec.channels] == ["a", "b"]
     assert rec.metadata["import"]["comments"] == ["line 1: 0,9,9", "line 2: bench rig"]
     assert rec.data[:, 1].tolist() == [2.0, 4.0, 6.0]
+
+
+@pytest.mark.parametrize(("header", "step", "rate"), [("time (ms),a", 1, 1000.0), ("t;a\nus;g", 500, 2000.0)])
+def test_a_time_column_in_another_unit_is_read_in_seconds(
+    tmp_path, header: str, step: int, rate: float
+) -> None:
+    """'time (ms)' used to be read as seconds: a 1 kHz record became 1 Hz without a word."""
+    sep = ";" if ";" in header else ","
+    path = tmp_path / "units.csv"
+    path.write_text(header + "\n" + "".join(f"{k * step}{sep}{k * 0.5}\n" for k in range(2000)))
+    rec = import_file(path)
+    assert rec.sample_rate == rate
+    assert rec.data[:, 0].tolist() == [k * 0.5 for k in range(2000)]
+    assert any("the time column is in" in n for n in rec.metadata["import"]["notes"])
