@@ -105,6 +105,11 @@ def _is_numeric_row(cells: list[str], decimal: str) -> bool:
     return any(c.strip() for c in cells)
 
 
+def _any_number(cells: list[str], decimal: str) -> bool:
+    """Whether a cell of ``cells`` is a number (with the ``decimal`` mark)."""
+    return any(c.strip() and _is_numeric_row([c], decimal) for c in cells)
+
+
 @dataclass(frozen=True)
 class _Layout:
     """How a delimited file is laid out: its cells, decimal mark, header rows and first data line."""
@@ -136,6 +141,7 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
         len(header) < 2
         and lines.has(start)
         and not _is_numeric_row(cells := probe.split(_uncomment(lines[start])), decimal)
+        and not (header and _any_number(cells, decimal))  # a units row holds no number: a bad data row
     ):
         header.append([c.strip() for c in cells])
         start += 1
