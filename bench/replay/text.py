@@ -266,13 +266,15 @@ def split_quoted(line: str, delimiter: str, where: str = "") -> list[str]:
 
 _DATE_YMD = re.compile(r"(\d{4})[/-](\d{1,2})[/-](\d{1,2})")
 _DATE_MDY = re.compile(r"(\d{1,2})/(\d{1,2})/(\d{2,4})")
+_DATE_DMY = re.compile(r"(\d{1,2})\.(\d{1,2})\.(\d{4}|\d{2}(?!\d))")  # 07.02.2024: Windows, de/pt-BR
 _TIME = re.compile(r"(\d{1,2}):(\d{2})(?::(\d{2})(?:[.,](\d+))?)?(?:\s*([AaPp][Mm]))?")
 
 
 def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
     """An NI ``date`` and ``time`` of day as ISO 8601 (local time, no offset): ``(iso, unset)``.
 
-    Accepts ``YYYY/MM/DD``, ``M/D/YYYY`` and ``MM/DD/YY`` dates and ``HH:MM:SS[.,fraction]`` times
+    Accepts ``YYYY/MM/DD``, ``M/D/YYYY``, ``MM/DD/YY`` and ``DD.MM.YYYY`` (a German or Brazilian
+    Windows) dates and ``HH:MM:SS[.,fraction]`` times
     with an optional ``AM``/``PM``, in either order and in one string or two. ``unset`` is true for
     a stamp within a day of LabVIEW's epoch (1904-01-01 UTC shown in a local zone, e.g.
     ``1903/12/31 19:00:00`` or ``12/31/03 16:00:00``): a t0 nobody set. ``("", False)`` when no date
@@ -284,6 +286,8 @@ def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
     ('2013-02-19T09:51:40.727189', False)
     >>> parse_stamp("5:10:50.318083868749 PM 12/10/2014")
     ('2014-12-10T17:10:50.318084', False)
+    >>> parse_stamp("07.02.2024 15:58:30,500000")
+    ('2024-02-07T15:58:30.500000', False)
     >>> parse_stamp("12/31/03", "16:00:00")
     ('1903-12-31T16:00:00', True)
     """
@@ -294,6 +298,9 @@ def parse_stamp(date: str, time: str = "") -> tuple[str, bool]:
         month, day, year = int(m[1]), int(m[2]), int(m[3])
         if len(m[3]) == 2:  # two-digit years: 12/31/03 is LabVIEW's 1904 epoch seen from the Americas
             year += 1900 if (year == 3 and (month, day) == (12, 31)) else 2000
+    elif m := _DATE_DMY.search(text):
+        day, month, year = int(m[1]), int(m[2]), int(m[3])
+        year += 2000 if len(m[3]) == 2 else 0
     else:
         return "", False
     hour = minute = second = micro = 0
