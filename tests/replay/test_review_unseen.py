@@ -158,6 +158,17 @@ def test_lvm_crlf_with_escaped_tabs_in_the_comment_column(tmp_path: Path) -> Non
     assert record.sample_rate == 1000.0
 
 
+@pytest.mark.xfail(
+    strict=True, reason="an LVM cut at a line end (Samples 10, 6 rows, last segment) is only a note"
+)
+def test_lvm_with_fewer_rows_than_samples_at_the_end_is_warned(tmp_path: Path) -> None:
+    head = _lvm_head().replace("Multi_Headings\tNo", "Multi_Headings\tYes")  # every segment its header
+    rows = "".join(f"{k / 1000:.6f}\t{k * 0.5}\n" for k in range(6))
+    record = import_file(_write(tmp_path / "cut.lvm", head + _lvm_segment(("a",), samples=10) + rows))
+    assert record.n_samples == 6
+    assert any("Samples" in w and "10" in w for w in record.warnings)  # the file may have been cut
+
+
 def test_multi_x_channel_of_another_rate_is_its_own_segment(tmp_path: Path) -> None:
     path = _multi_lvm(tmp_path, "0.002000")
     result = _bench("import", path, "-o", tmp_path / "m.h5")
@@ -431,6 +442,26 @@ def test_nan_time_cell_is_named_not_called_a_gap(tmp_path: Path) -> None:
     assert record.sample_rate == 1000.0
     assert any("line 52" in w for w in record.warnings)
     assert record.metadata["import"]["time_axis"]["n_gaps"] == 0  # no sample is missing
+
+
+@pytest.mark.xfail(
+    strict=True, reason="a 'time (ms)' column is read as seconds: 1 Hz instead of 1000 Hz, no word"
+)
+def test_time_column_in_milliseconds_is_not_read_as_seconds(tmp_path: Path) -> None:
+    rows = "".join(f"{k},{k * 0.5}\n" for k in range(10))
+    record = import_file(_write(tmp_path / "ms.csv", "time (ms),a\n" + rows))
+    assert record.sample_rate == 1000.0 or any("ms" in w for w in record.warnings)
+
+
+@pytest.mark.xfail(
+    strict=True, reason="Unix times printed to 1 us at 1024 Hz: a false 'time axis not uniform'"
+)
+def test_unix_time_column_at_1024_hz_is_uniform(tmp_path: Path) -> None:
+    """docs/replay.md: the print resolution is at least the spacing of doubles at the times."""
+    rows = "".join(f"{1.7e9 + k / 1024:.6f},{k}\n" for k in range(2048))
+    record = import_file(_write(tmp_path / "unix.csv", "time,a\n" + rows))
+    assert record.sample_rate == 1024.0
+    assert not any("not uniform" in w for w in record.warnings)  # the steps scatter by the printing only
 
 
 def test_inf_in_time_column_is_refused_naming_the_line(tmp_path: Path) -> None:
