@@ -326,6 +326,30 @@ def test_unnamed_column_counts_channels_only(tmp_path: Path) -> None:
     assert record.channel_names == ("a", "#1", "b")  # docs/replay.md: the time column is not counted
 
 
+@pytest.mark.xfail(
+    strict=True, reason="a 1st data row with one non-number cell is taken as a units row: lost"
+)
+@pytest.mark.parametrize(
+    ("name", "text"),
+    [
+        ("ptbr.csv", "tempo;a\n0,000;12.34\n0,001;2,5\n0,002;3,5\n0,003;4,5\n"),  # '.' not a grouping
+        ("marker.csv", "time,a,b\n0,1,x\n0.001,2,3\n0.002,3,4\n0.003,4,5\n"),
+        ("excel.csv", "time,a\n0,#N/A\n0.001,2\n0.002,3\n0.003,4\n"),
+    ],
+    ids=["ptbr-12.34", "text-marker", "excel-na"],
+)
+def test_first_data_row_with_a_bad_cell_is_not_a_units_row(tmp_path: Path, name: str, text: str) -> None:
+    """The same cell on line 3 is refused ('text in a numeric cell'); on line 2 the row vanished."""
+    path = _write(tmp_path / name, text)
+    result = _bench("import", path, "-o", tmp_path / "u.h5")
+    if result.exit_code == 0:
+        record = import_file(path)
+        assert record.n_samples == 4
+        assert record.start_time == 0.0
+    else:
+        _refused(result, name, "line 2")
+
+
 # --- locales ------------------------------------------------------------------------------------------
 
 
@@ -486,6 +510,16 @@ def test_existing_output_and_the_input_itself_are_refused(
     (tmp_path / "link.h5").symlink_to(path)
     _refused(_bench("import", path, "-o", tmp_path / "link.h5", "--overwrite"), "input itself")
     assert path.read_bytes() == before
+
+
+@pytest.mark.xfail(
+    strict=True, reason="bench import -o run.csv writes an HDF5 file named .csv (bench record refuses)"
+)
+def test_output_that_is_not_h5_is_refused(tmp_path: Path) -> None:
+    path = _write(tmp_path / "x.csv", "time,a\n0,1\n0.001,2\n0.002,3\n")
+    other = _write(tmp_path / "other.csv", "time,b\n0,5\n")  # another export beside it
+    _refused(_bench("import", path, "-o", other, "--overwrite"), ".h5")
+    assert other.read_text() == "time,b\n0,5\n"
 
 
 def test_map_naming_an_absent_column_names_map_line_and_file(tmp_path: Path) -> None:
