@@ -10,6 +10,7 @@ Behaviour that is wrong today is marked ``xfail(strict=True)`` with a one-line r
 
 from __future__ import annotations
 
+import warnings
 from pathlib import Path
 from typing import Any
 
@@ -591,6 +592,21 @@ def test_tdms_numeric_text_with_an_empty_entry_is_read_with_nan(tmp_path: Path) 
     groups = {"g": {"num": (np.array(["1.5", "", "3"]), {"wf_increment": 0.001})}}
     record = import_file(_tdms(tmp_path / "s.tdms", groups))
     _same_bits(record.data[:, 0], ["1.5", "nan", "3"])
+
+
+@pytest.mark.xfail(
+    strict=True, reason="a complex TDMS channel keeps its real part only, with a Python warning"
+)
+def test_tdms_complex_channel_is_not_cut_to_its_real_part(tmp_path: Path) -> None:
+    timed = {"wf_increment": 0.001}
+    groups = {"g": {"spectrum": (np.array([1 + 2j, 3 - 1j, 0.5j]), timed), "a": (np.arange(3.0), timed)}}
+    path = _tdms(tmp_path / "cx.tdms", groups)
+    with warnings.catch_warnings(record=True) as caught:  # as outside pytest: warnings are not errors
+        warnings.simplefilter("always")
+        record = import_file(path)
+    assert not caught, [str(w.message) for w in caught]
+    assert record.channel_names == ("a",)  # skipped, as a text channel is
+    assert any("'spectrum'" in w for w in record.warnings)
 
 
 @pytest.mark.xfail(strict=True, reason="TDMS of text channels only: 'without any channel data', none named")
