@@ -209,6 +209,29 @@ def test_multi_x_shorter_channel_of_the_same_rate_gives_no_false_warning(tmp_pat
     assert not any("X columns differ" in w for w in record.warnings)  # they agree where b has values
 
 
+@pytest.mark.xfail(
+    strict=True, reason="loop blocks with a short last block are cut to block 1: 4 of 18 samples kept"
+)
+def test_lvm_loop_blocks_with_a_short_last_block_are_not_cut_to_the_first(tmp_path: Path) -> None:
+    blocks = [4, 4, 4, 4, 2]  # a LabVIEW loop appending 4 samples a turn; the last turn cut short
+    rows = "".join(f"{k * 0.001:.6f}\t{b * 10 + k}\n" for b, n in enumerate(blocks) for k in range(n))
+    record = import_file(_write(tmp_path / "loop.lvm", _lvm_head() + _lvm_segment(("a",), samples=4) + rows))
+    assert record.n_samples >= 16  # the regular blocks are one series, as without the short block
+    assert record.sample_rate == 1000.0
+
+
+@pytest.mark.xfail(strict=True, reason="a delimited time column restarting at 0 (a loop) is 'goes backwards'")
+def test_spreadsheet_file_appended_by_a_loop_is_not_going_backwards(tmp_path: Path) -> None:
+    """Write To Spreadsheet File, append on, in a loop: each block's time restarts at 0 (rule 4)."""
+    rows = "".join(f"{k * 0.001:.3f}\t{b * 10 + k:.3f}\n" for b in range(3) for k in range(4))
+    path = _write(tmp_path / "loop.txt", "Time\tVoltage\n" + rows)
+    result = _bench("import", path, "-o", tmp_path / "l.h5")
+    assert result.exit_code == 0, result.output
+    record = import_file(path)
+    assert_array_equal(record.data[:, 0], [b * 10 + k for b in range(3) for k in range(4)])
+    assert record.sample_rate == 1000.0
+
+
 # --- numbers, bit for bit ---------------------------------------------------------------------------
 
 HOSTILE = [
