@@ -16,6 +16,7 @@ from typing import Any
 
 import numpy as np
 import pytest
+import replay_support
 from click.testing import CliRunner, Result
 from numpy.testing import assert_array_equal
 
@@ -308,6 +309,32 @@ def test_mixed_crlf_and_lf_lines_are_read(tmp_path: Path) -> None:
     record = import_file(path)
     assert_array_equal(record.data[:, 0], [1, 2, 3])
     assert record.sample_rate == 1000.0
+
+
+@pytest.mark.xfail(
+    strict=True, reason="CR-only line ends: detection splits at LF only ('unknown layout', ...)"
+)
+@pytest.mark.parametrize(
+    "name",
+    [
+        "ladisk_with_empty_fields.lvm",  # first line 'LabVIEW Measurement' without a trailing tab
+        "jrbrodie77_vibedata.csv",  # SignalExpress CSV
+        "jrbrodie77_warehouse_table1_up-down_nofan_010715.txt",  # SignalExpress text
+    ],
+)
+def test_real_files_with_classic_mac_line_ends_read_as_with_lf(tmp_path: Path, name: str) -> None:
+    """docs/replay.md: 'Classic Mac OS line ends (CR only) are read'; the same real file with LF is."""
+    real = replay_support.REALDATA / name
+    if not real.is_file():
+        pytest.skip(f"real NI exports not available: {real} is absent")
+    raw = real.read_bytes().replace(b"\r\n", b"\n")
+    (tmp_path / f"lf-{name}").write_bytes(raw)
+    lf = import_file(tmp_path / f"lf-{name}")
+    path = tmp_path / f"cr-{name}"
+    path.write_bytes(raw.replace(b"\n", b"\r"))
+    result = _bench("import", path, "-o", tmp_path / "cr.h5")
+    assert result.exit_code == 0, result.output
+    assert_array_equal(import_file(path).data.view(np.uint64), lf.data.view(np.uint64))
 
 
 def test_one_row_asks_for_rate_and_info_still_describes_it(tmp_path: Path) -> None:
