@@ -211,13 +211,18 @@ def test_multi_x_shorter_channel_of_the_same_rate_gives_no_false_warning(tmp_pat
 
 
 @pytest.mark.xfail(
-    strict=True, reason="loop blocks with a short last block are cut to block 1: 4 of 18 samples kept"
+    strict=True,
+    reason="loop blocks, short last block: cut to block 1 (4 of 18 kept), or 'goes backwards' (1 row)",
 )
-def test_lvm_loop_blocks_with_a_short_last_block_are_not_cut_to_the_first(tmp_path: Path) -> None:
-    blocks = [4, 4, 4, 4, 2]  # a LabVIEW loop appending 4 samples a turn; the last turn cut short
+@pytest.mark.parametrize("blocks", [[4, 4, 4, 4, 2], [4, 4, 1]], ids=["last-2-rows", "last-1-row"])
+def test_lvm_loop_blocks_with_a_short_last_block(tmp_path: Path, blocks: list[int]) -> None:
+    """A LabVIEW loop appending 4 samples a turn, the last turn cut short: rule 4 (never 'backwards')."""
     rows = "".join(f"{k * 0.001:.6f}\t{b * 10 + k}\n" for b, n in enumerate(blocks) for k in range(n))
-    record = import_file(_write(tmp_path / "loop.lvm", _lvm_head() + _lvm_segment(("a",), samples=4) + rows))
-    assert record.n_samples >= 16  # the regular blocks are one series, as without the short block
+    path = _write(tmp_path / "loop.lvm", _lvm_head() + _lvm_segment(("a",), samples=4) + rows)
+    result = _bench("import", path, "-o", tmp_path / "l.h5")
+    assert result.exit_code == 0, result.output
+    record = import_file(path)
+    assert record.n_samples >= 4 * (len(blocks) - 1)  # the regular blocks are one series
     assert record.sample_rate == 1000.0
 
 
