@@ -298,9 +298,6 @@ def test_last_row_cut_mid_cell_names_its_line(tmp_path: Path) -> None:
     _refused(_bench("import", path, "-o", tmp_path / "c.h5"), "cut.csv", "line 4")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a small file cut after a row's first cell is 'unknown layout' at line 1"
-)
 def test_last_row_cut_after_its_first_cell_names_its_line(tmp_path: Path) -> None:
     rows = "".join(f"{k / 1000},{k},{-k}\n" for k in range(50))
     path = _write(tmp_path / "cut.csv", "time,a,b\n" + rows + "0.05")  # a download stopped mid-row
@@ -367,24 +364,17 @@ def test_files_without_data_are_refused_in_one_line(
     _refused(_bench("import", path, "-o", tmp_path / "o.h5"), name, *words)
 
 
-@pytest.mark.xfail(strict=True, reason="a trailing delimiter on every row makes a phantom empty channel")
 def test_trailing_delimiter_on_every_row_is_no_channel(tmp_path: Path) -> None:
     record = import_file(_write(tmp_path / "trail.csv", "time,a,b,\n0,1,2,\n0.001,3,4,\n0.002,5,6,\n"))
     assert record.channel_names == ("a", "b")
     assert not any("holds no samples" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="an unnamed column under a names row is '#<column>', counting the time"
-)
 def test_unnamed_column_counts_channels_only(tmp_path: Path) -> None:
     record = import_file(_write(tmp_path / "gap.csv", "time,a,,b\n0,1,9,2\n0.001,3,9,4\n0.002,5,9,6\n"))
     assert record.channel_names == ("a", "#1", "b")  # docs/replay.md: the time column is not counted
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a 1st data row with one non-number cell is taken as a units row: lost"
-)
 @pytest.mark.parametrize(
     ("name", "text"),
     [
@@ -451,9 +441,6 @@ def test_nicsv_semicolon_decimal_comma_refusal_is_one_line(tmp_path: Path) -> No
         _refused(result, "ni_de.csv", "line 5")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a German start stamp '07.02.2024 15:58:30,500000' is dropped silently"
-)
 def test_signalexpress_text_german_start_stamp(tmp_path: Path) -> None:
     text = (
         "channel names:\nSchritt - Voltage - Dev1_ai0\nstart times:\n07.02.2024 15:58:30,500000\n"
@@ -524,9 +511,6 @@ def test_nan_time_cell_is_named_not_called_a_gap(tmp_path: Path) -> None:
     assert record.metadata["import"]["time_axis"]["n_gaps"] == 0  # no sample is missing
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a 'time (ms)' column is read as seconds: 1 Hz instead of 1000 Hz, no word"
-)
 def test_time_column_in_milliseconds_is_not_read_as_seconds(tmp_path: Path) -> None:
     rows = "".join(f"{k},{k * 0.5}\n" for k in range(10))
     record = import_file(_write(tmp_path / "ms.csv", "time (ms),a\n" + rows))
@@ -670,9 +654,6 @@ def test_tdms_of_text_channels_only_names_them(tmp_path: Path) -> None:
     _refused(_bench("import", path, "-o", tmp_path / "l.h5"), "labels.tdms", "'label'")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bench info without a time axis prints no warnings (skipped text channel)"
-)
 def test_info_without_time_axis_lists_skipped_text_channels(tmp_path: Path) -> None:
     groups = {"g": {"a": (np.arange(4.0), {"wf_increment": 1.0}), "note": (np.array(list("wxyz")), {})}}
     path = _tdms(tmp_path / "w1.tdms", groups)
@@ -682,7 +663,6 @@ def test_info_without_time_axis_lists_skipped_text_channels(tmp_path: Path) -> N
     assert "'note'" in info.output
 
 
-@pytest.mark.xfail(strict=True, reason="a TDMS start (UTC) is printed as 'local time as written'")
 def test_tdms_start_is_not_called_local_time(tmp_path: Path) -> None:
     timed = {"wf_increment": 0.001, "wf_start_time": T0}
     path = _tdms(tmp_path / "utc.tdms", {"g": {"a": (np.arange(4.0), timed)}})
@@ -694,7 +674,6 @@ def test_tdms_start_is_not_called_local_time(tmp_path: Path) -> None:
         assert "local time" not in output
 
 
-@pytest.mark.xfail(strict=True, reason="bench info of a TDMS record says '4 rows from line 0'")
 def test_info_of_a_tdms_record_names_no_line(tmp_path: Path) -> None:
     path = _tdms(tmp_path / "b.tdms", {"g": {"a": (np.arange(4.0), {"wf_increment": 0.001})}})
     info = _bench("info", path)
