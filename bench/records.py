@@ -324,6 +324,22 @@ def format_tables() -> str:
     return "\n".join(lines).rstrip() + "\n"
 
 
+#: the suffixes of a record file
+RECORD_SUFFIXES = (".h5", ".hdf5")
+
+
+def check_record_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
+    """Refuse a record's output ``path`` early (see :func:`bench.outputs.check_output` for ``overwrite``),
+    and one without an HDF5 suffix: ``-o other.csv --overwrite`` would put a record over an export."""
+    from bench.errors import ParameterError
+    from bench.outputs import check_output
+
+    target = check_output(path, overwrite=overwrite)
+    if target.suffix.lower() not in RECORD_SUFFIXES:
+        raise ParameterError(f"-o {target}: a record is an HDF5 file; use the suffix .h5")
+    return target
+
+
 def write_record(record: Record, path: str | os.PathLike[str], *, overwrite: bool = False) -> Path:
     """Write ``record`` to an HDF5 file atomically (layout: ``docs/record-format.md``).
 

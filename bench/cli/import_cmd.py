@@ -17,7 +17,6 @@ from bench.cli.options import (
     verbosity,
     verbosity_option,
 )
-from bench.outputs import check_output
 from bench.replay.detect import FORMATS
 
 #: files this large get a progress bar (read whole, then parsed)
@@ -61,14 +60,14 @@ def import_command(
     """Read a lab export (LVM, SignalExpress, NI CSV, TDMS, UFF, bench's .mat) into a record, unchanged."""
     from bench.export import read_bench_file
     from bench.export.notes import restore
-    from bench.records import write_record
+    from bench.records import check_record_output, write_record
     from bench.replay import import_file
 
     source = Path(input_path)
     target = Path(output) if output is not None else Path(source.stem + ".h5")
     if target.resolve() == source.resolve():
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE.h5", param_hint="-o")
-    check_output(target, overwrite=overwrite)
+    check_record_output(target, overwrite=overwrite)
     size = source.stat().st_size if source.is_file() else 0
     # bench's .mat and UFF 58 are read by bench.export
     own = (

@@ -20,7 +20,7 @@ from bench.cli.options import (
     yield_option,
 )
 from bench.daq.usb6009 import MuxMode
-from bench.errors import ParameterError, UnitError
+from bench.errors import UnitError
 
 #: fewer revolutions than this in a record and its 1X cannot be told from the noise [-]
 MIN_RECORD_REVOLUTIONS = 5
@@ -184,16 +184,13 @@ def record_command(
     """
     from bench.analog import AnalogChain
     from bench.cases import with_unbalance
-    from bench.outputs import check_output
-    from bench.records import write_record
+    from bench.records import check_record_output, write_record
     from bench.simulate import DaqConfig, default_output_name, simulate_record
 
     params = with_unbalance(load_params(case, overrides), unbalance)
     if spin is not None:
         params = params.with_overrides(spin_hz=spin)
-    target = check_output(output or default_output_name(params), overwrite=overwrite)
-    if target.suffix.lower() not in (".h5", ".hdf5"):
-        raise ParameterError(f"-o {target}: a record is an HDF5 file; use the suffix .h5")
+    target = check_record_output(output or default_output_name(params), overwrite=overwrite)
     config = DaqConfig(
         sample_rate=rate,
         duration=duration,

@@ -552,9 +552,6 @@ def test_existing_output_and_the_input_itself_are_refused(
     assert path.read_bytes() == before
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bench import -o run.csv writes an HDF5 file named .csv (bench record refuses)"
-)
 def test_output_that_is_not_h5_is_refused(tmp_path: Path) -> None:
     path = _write(tmp_path / "x.csv", "time,a\n0,1\n0.001,2\n0.002,3\n")
     other = _write(tmp_path / "other.csv", "time,b\n0,5\n")  # another export beside it
