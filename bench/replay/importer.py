@@ -13,9 +13,9 @@ from __future__ import annotations
 
 import hashlib
 import os
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
-from dataclasses import dataclass
+from dataclasses import replace
 from pathlib import Path
 from typing import Any
 
@@ -24,12 +24,11 @@ from numpy.typing import NDArray
 
 from bench.errors import BenchError, InputFormatError
 from bench.inputs import regular_file
-from bench.records import PlaneGeometry, Record
+from bench.records import ChannelInfo, PlaneGeometry, Record
 from bench.replay.channelmap import ChannelMap, load_channel_map
 from bench.replay.channels import channels_of
 from bench.replay.detect import FORMATS, detect_format
 from bench.replay.export import Export, Segment
-from bench.replay.provenance import apply_x0_delays
 from bench.replay.segments import choose_segment
 from bench.replay.text import parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
@@ -43,6 +42,10 @@ Progress = Callable[[int, int], None]
 INTERVAL_NAMES = {"signalexpress-text": "dt", "nicsv": "Interval", "tdms": "wf_increment"}
 #: comment cells kept in the metadata (the count is always kept)
 MAX_COMMENTS = 200
+
+
+class NoTimeAxisError(InputFormatError):
+    """The export has no usable time axis: ``--rate`` is needed (``bench info`` still describes it)."""
 
 
 def read_export(
@@ -98,13 +101,12 @@ def read_export(
         raise InputFormatError(f"{path}: line 1: empty file")
     if name in ("lvm", "lvm-noheader"):
         return read_lvm(tf, fmt=name)
-    if name == "signalexpress-csv":
-        return read_signalexpress_csv(tf)
-    if name == "signalexpress-text":
-        return read_signalexpress_text(tf)
-    if name == "nicsv":
-        return read_nicsv(tf)
-    return read_delimited(tf)
+    readers = {
+        "signalexpress-csv": read_signalexpress_csv,
+        "signalexpress-text": read_signalexpress_text,
+        "nicsv": read_nicsv,
+    }
+    return readers.get(name, read_delimited)(tf)
 
 
 def import_file(
@@ -147,16 +149,16 @@ def import_file(
     path = regular_file(path)  # a FIFO would block the reader
     try:
         with ThreadPoolExecutor(1) as pool:
-            export, sha256 = _read_hashed(path, fmt, progress, pool)
+            export, facts = _read_hashed(path, fmt, progress, pool)
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-            return _to_record(  # the digest is waited for when the record's checks are done
+            return to_record(
                 export,
-                lambda: _file_facts(export.path, sha256()),
                 channel_map=cmap,
                 rate=rate,
                 segment=segment,
+                file_facts=facts,  # the digest is waited for when the record's checks are done
             )
     except BenchError:
         raise
@@ -168,10 +170,10 @@ def import_file(
 
 def _read_hashed(
     path: Path, fmt: str | None, progress: Progress | None, pool: ThreadPoolExecutor
-) -> tuple[Export, Callable[[], tuple[str, int] | None]]:
-    """The export, and the SHA-256 and size of the bytes it was read from, when ready: a text file's
-    bytes (read once) are hashed in ``pool`` while they are parsed (hashlib releases the GIL), so that
-    a file growing meanwhile is described as read; None for a TDMS file (hashed from the disk)."""
+) -> tuple[Export, Callable[[], dict[str, Any]]]:
+    """The export, and its file facts when ready: a text file's bytes (read once) are hashed in ``pool``
+    while they are parsed (hashlib releases the GIL), so that a file growing meanwhile is described as
+    read; a TDMS file is hashed from the disk."""
     digest: list[tuple[Future[str], int]] = []
     export = read_export(
         path,
@@ -179,91 +181,16 @@ def _read_hashed(
         progress=progress,
         seen=lambda raw: digest.append((pool.submit(lambda: hashlib.sha256(raw).hexdigest()), len(raw))),
     )
-    return export, lambda: (digest[0][0].result(), digest[0][1]) if digest else None
-
-
-def _rate(
-    export: Export, seg: Segment, time: NDArray | None, report: TimeAxisReport | None, rate: float | None
-) -> tuple[RateEstimate, list[str]]:
-    warnings: list[str] = []
-    live = [ch for ch in seg.channels if ch.delta_x and ch.n_finite] or [
-        ch for ch in seg.channels if ch.delta_x
-    ]
-    step = None
-    if live and live[0].delta_x and live[0].delta_x > 0:
-        name = INTERVAL_NAMES.get(export.format, "Delta_X")
-        step = rate_from_step(live[0].delta_x, live[0].delta_x_text, name)
-    from_x = report.rate if report is not None else None
-    if time is not None and from_x is None and rate is None:
-        warnings.append("the X column never advances: it gives no rate")
-    if rate is None and from_x is None and step is not None and _default_interval(step, seg, time):
-        where = seg.label if export.format == "tdms" else f"line {seg.first_line or 1}"
-        raise NoTimeAxisError(
-            f"{export.path}: {where}: {step.source} 1 with no other timing is LabVIEW's 'no timing' "
-            "default, not a real 1 Hz; give the sample rate with --rate"
-        )
-    if rate is not None:
-        chosen = RateEstimate(rate, "--rate", rate, 0.0, False, f"{rate:.10g} Hz given by --rate")
-        for other in (from_x, step):
-            if other is not None and abs(other.estimate_hz - rate) > max(other.rel_tol, 1e-6) * rate:
-                warnings.append(f"--rate {rate:.10g} Hz overrides the file: {other.text}")
-    elif from_x is not None:
-        chosen = from_x
-        if step is not None and abs(step.estimate_hz - chosen.rate_hz) > step.rel_tol * chosen.rate_hz:
-            warnings.append(f"{step.source} disagrees with the X column: {step.text}; the X column is used")
-    elif step is not None:
-        chosen = step
-    else:
-        where = f"{seg.label}" if export.format in ("tdms", "mat") else f"line {seg.first_line or 1}"
-        damaged = [w for w in export.warnings if "less data than expected" in w or "not a multiple" in w]
-        cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
-        x = "no X column" if time is None else "an X column that never advances"
-        raise NoTimeAxisError(
-            f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
-            "give the sample rate with --rate"
-        )
-    return chosen, warnings
-
-
-class NoTimeAxisError(InputFormatError):
-    """The export has no usable time axis: ``--rate`` is needed (``bench info`` still describes it)."""
-
-
-def _default_interval(step: RateEstimate, seg: Segment, time: NDArray | None) -> bool:
-    """An interval of exactly 1 s with nothing else timing the samples (an X column that never
-    advances, or no start time): LabVIEW's unset default."""
-    unset = time is not None or not any(ch.start_datetime for ch in seg.channels)
-    return step.estimate_hz == 1.0 and unset
-
-
-def _sha256(path: Path) -> str:
-    """SHA-256 of a file, read in blocks (hashlib releases the GIL while it hashes; no map, so a file
-    that shrinks meanwhile cannot raise SIGBUS)."""
-    h = hashlib.sha256()
-    with path.open("rb") as f:
-        while block := f.read(1 << 20):
-            h.update(block)
-    return h.hexdigest()
-
-
-def _ends_with_line_break(path: Path) -> bool:
-    """True when the file's last byte is LF or CR (an export written to the end)."""
-    with path.open("rb") as f:
-        f.seek(0, os.SEEK_END)
-        if f.tell() == 0:
-            return True
-        f.seek(-1, os.SEEK_END)
-        return f.read(1) in (b"\n", b"\r")
+    return export, lambda: _file_facts(export.path, (digest[0][0].result(), digest[0][1]) if digest else None)
 
 
 def _file_facts(path: Path, read: tuple[str, int] | None = None) -> dict[str, Any]:
-    """The file's name, path, and SHA-256 and size: of the bytes read when given, else of the disk."""
-    return {
-        "file": path.name,
-        "path": str(path.resolve()),
-        "sha256": read[0] if read else _sha256(path),
-        "size_bytes": read[1] if read else path.stat().st_size,
-    }
+    """The file's name, path, and SHA-256 and size: of the bytes read when given, else of the disk
+    (read in blocks, not mapped, so that a file that shrinks meanwhile cannot raise SIGBUS)."""
+    if read is None:
+        with path.open("rb") as f:
+            read = (hashlib.file_digest(f, "sha256").hexdigest(), path.stat().st_size)
+    return {"file": path.name, "path": str(path.resolve()), "sha256": read[0], "size_bytes": read[1]}
 
 
 def to_record(
@@ -272,6 +199,7 @@ def to_record(
     channel_map: ChannelMap | None = None,
     rate: float | None = None,
     segment: int | None = None,
+    file_facts: Callable[[], dict[str, Any]] | None = None,
 ) -> Record:
     """Turn a read export into a record (see :func:`import_file` for the parameters and errors).
 
@@ -286,45 +214,23 @@ def to_record(
         Sample rate [Hz]; overrides the file's time axis (required when the file has none).
     segment : int or None, optional
         1-based segment to import; by default as in :func:`import_file`.
+    file_facts : callable or None, optional
+        ``file_facts()``: the metadata's ``file``, ``path``, ``sha256`` and ``size_bytes``, called once
+        the record's checks are done; by default those of the file on disk.
 
     Returns
     -------
     Record
         Samples as in the file, in each channel's unit.
     """
-    return _to_record(
-        export, lambda: _file_facts(export.path), channel_map=channel_map, rate=rate, segment=segment
-    )
-
-
-@dataclass(frozen=True)
-class _TimeBase:
-    """The segment's time axis and the rate chosen for it."""
-
-    time: NDArray | None
-    report: TimeAxisReport | None
-    rate: RateEstimate
-    warnings: list[str]
-
-
-def _to_record(
-    export: Export,
-    facts: Callable[[], dict[str, Any]],
-    *,
-    channel_map: ChannelMap | None,
-    rate: float | None,
-    segment: int | None,
-) -> Record:
     k, seg, chosen_warnings = choose_segment(export, channel_map, segment)
-    notes = [*export.notes, *seg.notes]
-    warnings = [*export.warnings, *seg.warnings, *chosen_warnings, *_cut_short(export)]
-    base = _time_base(export, seg, rate)
+    cut_short = _cut_short(export)
+    time, report, chosen, time_warnings = _time_base(export, seg, rate)
     chans = channels_of(export, seg, channel_map)
-    start_time, start_dt, start_notes = _start(seg, base.time)
-    notes += [*chans.notes, *start_notes]
-    warnings += [*base.warnings, *chans.warnings]
+    start_time, start_dt, start_notes = _start(seg, time)
+    infos, x0_notes, x0_warnings = _x0_delays(chans.infos, [ch.x0 for ch in seg.channels], chosen.rate_hz)
     meta: dict[str, Any] = {
-        **facts(),
+        **(file_facts() if file_facts is not None else _file_facts(export.path)),
         "format": export.format,
         "format_description": FORMATS.get(export.format, ""),
         "segment": seg.label,
@@ -332,51 +238,57 @@ def _to_record(
         "segments_in_file": len(export.segments),
         "rows": seg.n_rows,
         "first_line": seg.first_line,
-        "rate": base.rate.to_dict(),
-        "time_axis": _axis_facts(base),
+        "rate": chosen.to_dict(),
+        "time_axis": _axis_facts(time, report, chosen),
         "header": dict(seg.file_header or export.header),
         "segment_header": dict(seg.header),
         "comments": list(seg.comments[:MAX_COMMENTS]),
         "n_comments": len(seg.comments),
         "channel_map": "" if channel_map is None else str(channel_map.path),
-        "notes": notes,
-        "warnings": warnings,
+        "notes": [*export.notes, *seg.notes, *chans.notes, *start_notes, *x0_notes],
+        "warnings": [
+            *export.warnings,
+            *seg.warnings,
+            *chosen_warnings,
+            *cut_short,
+            *time_warnings,
+            *chans.warnings,
+            *x0_warnings,
+        ],
     }
-    infos, x0_notes, x0_warnings = apply_x0_delays(
-        chans.infos, [ch.x0 for ch in seg.channels], base.rate.rate_hz
-    )
-    notes += x0_notes
-    warnings += x0_warnings
-    metadata: dict[str, Any] = {"import": meta}
-    fields: dict[str, Any] = {}
-    if channel_map is not None and channel_map.geometry:
-        g = channel_map.geometry
-        fields["geometry"] = PlaneGeometry(bottom_z=g.get("bottom_z_m"), top_z=g.get("top_z_m"))
+    g = {} if channel_map is None else channel_map.geometry
     return Record(
         data=chans.data,
         channels=tuple(infos),
-        sample_rate=base.rate.rate_hz,
+        sample_rate=chosen.rate_hz,
         source="import",
         start_time=start_time,
         start_datetime=start_dt,
         codes=chans.codes,
-        metadata=metadata,
-        **fields,
+        metadata={"import": meta},
+        geometry=PlaneGeometry(bottom_z=g.get("bottom_z_m"), top_z=g.get("top_z_m")) if g else None,
     )
 
 
 def _cut_short(export: Export) -> list[str]:
-    """A warning when a text export does not end with a line break."""
-    if export.format in ("tdms", "mat") or _ends_with_line_break(export.path):  # mat: bench.export.matvars
+    """A warning when a text export's last byte is not a line break (LF or CR)."""
+    if export.format in ("tdms", "mat"):  # mat: bench.export.matvars
         return []
+    with export.path.open("rb") as f:
+        f.seek(max(f.seek(0, os.SEEK_END) - 1, 0))
+        if f.read(1) in (b"", b"\n", b"\r"):  # b"": an empty file
+            return []
     return [
         "the file does not end with a line break: it may have been cut short, and the last row "
         "may be incomplete (check its last values)"
     ]
 
 
-def _time_base(export: Export, seg: Segment, rate: float | None) -> _TimeBase:
-    """The segment's X values (its own, or the first channel's) and the chosen rate."""
+def _time_base(
+    export: Export, seg: Segment, rate: float | None
+) -> tuple[NDArray | None, TimeAxisReport | None, RateEstimate, list[str]]:
+    """The segment's X values (its own, or the first channel's), how they run, the rate (``--rate``,
+    else the X column, else the stated interval) and the warnings about them."""
     warnings: list[str] = []
     time = seg.time
     if time is None:
@@ -386,14 +298,59 @@ def _time_base(export: Export, seg: Segment, rate: float | None) -> _TimeBase:
             if any(not np.array_equal(t, time, equal_nan=True) for t in times[1:]):
                 warnings.append("the channels' X columns differ; the first one sets the rate")
     report = analyse_time(time, seg.lines, seg.time_resolution) if time is not None else None
-    chosen, rate_warnings = _rate(export, seg, time, report, rate)
-    warnings += rate_warnings
+    from_x = report.rate if report is not None else None
+    stated = [ch for ch in seg.channels if ch.delta_x]
+    live = [ch for ch in stated if ch.n_finite] or stated
+    step = None
+    if live and live[0].delta_x and live[0].delta_x > 0:
+        name = INTERVAL_NAMES.get(export.format, "Delta_X")
+        step = rate_from_step(live[0].delta_x, live[0].delta_x_text, name)
+    if time is not None and from_x is None and rate is None:
+        warnings.append("the X column never advances: it gives no rate")
+    # an interval of exactly 1 s with nothing else timing the samples (an X column that never
+    # advances, or no start time) is LabVIEW's unset default
+    untimed = time is not None or not any(ch.start_datetime for ch in seg.channels)
+    if rate is None and from_x is None and step is not None and step.estimate_hz == 1.0 and untimed:
+        where = seg.label if export.format == "tdms" else f"line {seg.first_line or 1}"
+        raise NoTimeAxisError(
+            f"{export.path}: {where}: {step.derived_from} 1 with no other timing is LabVIEW's 'no timing' "
+            "default, not a real 1 Hz; give the sample rate with --rate"
+        )
+    if rate is not None:
+        chosen = RateEstimate(rate, "--rate", rate, 0.0, False, f"{rate:.10g} Hz given by --rate")
+        for other in (from_x, step):
+            if (
+                other is not None
+                and abs(other.estimate_hz - rate) > max(other.relative_uncertainty, 1e-6) * rate
+            ):
+                warnings.append(f"--rate {rate:.10g} Hz overrides the file: {other.rule}")
+    elif from_x is not None:
+        chosen = from_x
+        if (
+            step is not None
+            and abs(step.estimate_hz - chosen.rate_hz) > step.relative_uncertainty * chosen.rate_hz
+        ):
+            warnings.append(
+                f"{step.derived_from} disagrees with the X column: {step.rule}; the X column is used"
+            )
+    elif step is not None:
+        chosen = step
+    else:
+        where = seg.label if export.format in ("tdms", "mat") else f"line {seg.first_line or 1}"
+        damaged = [w for w in export.warnings if "less data than expected" in w or "not a multiple" in w]
+        cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
+        x = "no X column" if time is None else "an X column that never advances"
+        raise NoTimeAxisError(
+            f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
+            "give the sample rate with --rate"
+        )
     if report is not None and (w := report.warning()):
         warnings.append(w)
-    return _TimeBase(time=time, report=report, rate=chosen, warnings=warnings)
+    return time, report, chosen, warnings
 
 
 def _finite_time(time: NDArray | None) -> NDArray | None:
+    """The time values without NaN cells (None stays None)."""
     return time if time is None or not np.isnan(time.max(initial=0.0)) else time[~np.isnan(time)]
 
 
@@ -414,17 +371,42 @@ def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
     return start_time, start_dt, notes
 
 
-def _axis_facts(base: _TimeBase) -> dict[str, Any]:
+def _axis_facts(time: NDArray | None, report: TimeAxisReport | None, rate: RateEstimate) -> dict[str, Any]:
     """How the time axis was read, and how far its values are from the nominal instants."""
-    axis: dict[str, Any] = {"source": base.rate.source}  # the source actually used
-    finite_t = _finite_time(base.time)
-    if base.report is not None:
-        axis.update(base.report.to_dict())
-        if base.report.uniform and finite_t is not None:
+    axis: dict[str, Any] = {"source": rate.derived_from}  # the source actually used
+    finite_t = _finite_time(time)
+    if report is not None:
+        axis.update(report.to_dict())
+        if report.uniform and finite_t is not None:
             # |t - (t0 + i / rate)|, worked in one array
             deviation = np.arange(finite_t.size, dtype=np.float64)
-            deviation /= base.rate.rate_hz
+            deviation /= rate.rate_hz
             deviation += finite_t[0]
             np.subtract(finite_t, deviation, out=deviation)
             axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(deviation, out=deviation)))
     return axis
+
+
+def _x0_delays(
+    infos: Sequence[ChannelInfo], x0: Sequence[float | None], sample_rate: float
+) -> tuple[list[ChannelInfo], list[str], list[str]]:
+    """Channels of one scan whose ``X0`` [s] differ by less than a sample period (``sample_rate`` [Hz])
+    were sampled one after another by a multiplexed converter: ``X0 - min(X0)`` becomes each one's
+    ``delay``; larger skews are only warned about. The channels, notes and warnings."""
+    values = [v for v in x0 if v is not None and np.isfinite(v)]
+    if len(values) < 2 or len(set(values)) == 1 or len(values) != len(infos):
+        return list(infos), [], []
+    base = min(values)
+    skew = [float(v) - base for v in x0 if v is not None]
+    if max(skew) >= 1.0 / sample_rate:
+        return (
+            list(infos),
+            [],
+            [
+                f"the channels start at different times (per-channel X0 up to {max(skew):.6g} s apart, a "
+                "sample or more): not corrected; the orbit phases between channels carry this offset"
+            ],
+        )
+    out = [replace(ch, delay=d) for ch, d in zip(infos, skew, strict=True)]
+    note = f"per-channel X0 differ by up to {max(skew) * 1e6:.3g} us: taken as each channel's sampling delay"
+    return out, [note], []

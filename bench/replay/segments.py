@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.channelmap import ChannelMap
-from bench.replay.export import Channel, Export, Segment
+from bench.replay.export import Export, Segment
 
 __all__ = ["choose_segment"]
 
@@ -53,6 +53,7 @@ def _continuous(a: Segment, b: Segment) -> bool:
 
 
 def _join(parts: list[Segment]) -> Segment:
+    """The parts end to end, as one segment."""
     if len(parts) == 1:
         return parts[0]
     first = parts[0]
@@ -60,16 +61,15 @@ def _join(parts: list[Segment]) -> Segment:
         replace(
             ch,
             values=np.concatenate([p.channels[k].values for p in parts]),
-            time=None if ch.time is None else np.concatenate([_time(p.channels[k]) for p in parts]),
+            time=_cat([p.channels[k].time for p in parts]),
         )
         for k, ch in enumerate(first.channels)
     )
-    lines = None if first.lines is None else np.concatenate([_lines(p) for p in parts])
     return replace(
         first,
         channels=channels,
-        time=None if first.time is None else np.concatenate([_shared(p) for p in parts]),
-        lines=lines,
+        time=_cat([p.time for p in parts]),
+        lines=_cat([p.lines for p in parts]),
         label=f"{first.label} to {parts[-1].label.split(',')[0]} (joined)",
         comments=tuple(c for p in parts for c in p.comments),
         notes=tuple(n for p in parts for n in p.notes),
@@ -77,18 +77,10 @@ def _join(parts: list[Segment]) -> Segment:
     )
 
 
-def _time(ch: Channel) -> NDArray:
-    assert ch.time is not None
-    return ch.time
-
-
-def _shared(seg: Segment) -> NDArray:
-    assert seg.time is not None
-    return seg.time
-
-
-def _lines(seg: Segment) -> NDArray:
-    return np.zeros(seg.n_rows, dtype=np.int64) if seg.lines is None else seg.lines
+def _cat(arrays: list[NDArray | None]) -> NDArray | None:
+    """The arrays end to end; None when a part has none."""
+    given = [a for a in arrays if a is not None]
+    return np.concatenate(given) if len(given) == len(arrays) else None
 
 
 def choose_segment(

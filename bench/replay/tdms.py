@@ -10,8 +10,10 @@ equal ``codes * slope + intercept`` exactly. ``wf_start_time`` is UTC; 1904-01-0
 from __future__ import annotations
 
 import logging
+import sys
 from collections.abc import Mapping
 from dataclasses import replace
+from logging.handlers import BufferingHandler
 from pathlib import Path
 from typing import Any
 
@@ -143,18 +145,19 @@ def read_tdms(path: Path) -> Export:
     """
     from nptdms import TdmsFile  # type: ignore[import-untyped]
 
-    logged = _Collect()
-    logger = logging.getLogger("nptdms")
-    # npTDMS's modules print warnings to stderr through handlers of their own: silence them while
-    # reading and keep the messages for the error or the record instead
-    muted = {
-        name: list(lg.handlers)
+    # npTDMS's modules print warnings to stderr through handlers of their own: set aside while reading,
+    # the messages kept for the error or the record instead
+    logged = BufferingHandler(sys.maxsize)
+    logged.setLevel(logging.WARNING)
+    muted = [
+        lg
         for name, lg in logging.Logger.manager.loggerDict.items()
         if isinstance(lg, logging.Logger) and name.startswith("nptdms.")
-    }
-    for name in muted:
-        logging.getLogger(name).handlers.clear()
-    logger.addHandler(logged)
+    ]
+    handlers = [lg.handlers for lg in muted]
+    for lg in muted:
+        lg.handlers = []
+    logging.getLogger("nptdms").addHandler(logged)
     try:
         tdms = TdmsFile.read(path, raw_timestamps=True)
     except Exception as err:  # npTDMS raises ValueError, KeyError, struct.error... on damaged files
@@ -162,17 +165,18 @@ def read_tdms(path: Path) -> Export:
             f"{path}: byte 0: not a readable TDMS file: {type(err).__name__}: {err}"
         ) from err
     finally:
-        logger.removeHandler(logged)
-        for name, handlers in muted.items():
-            logging.getLogger(name).handlers[:] = handlers
-    said = f" (npTDMS: {'; '.join(logged.messages)})" if logged.messages else ""
+        logging.getLogger("nptdms").removeHandler(logged)
+        for lg, kept in zip(muted, handlers, strict=True):
+            lg.handlers = kept
+    messages = [r.getMessage() for r in logged.buffer]
+    said = f" (npTDMS: {'; '.join(messages)})" if messages else ""
+    header = {k: _text(v) for k, v in tdms.properties.items()}
     notes: list[str] = []
     warnings: list[str] = []
-    segments = _parallel(_groups(tdms, path, notes, warnings), notes)
+    segments = _parallel(_groups(tdms, header, path, notes, warnings), notes)
     if not segments:
         raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
-    header = {k: _text(v) for k, v in tdms.properties.items()}
-    warnings += [f"npTDMS: {m}" for m in logged.messages]
+    warnings += [f"npTDMS: {m}" for m in messages]
     return Export(
         path=path,
         format="tdms",
@@ -183,8 +187,10 @@ def read_tdms(path: Path) -> Export:
     )
 
 
-def _groups(tdms: Any, path: Path, notes: list[str], warnings: list[str]) -> list[Segment]:
-    """One segment per group (and time base); skipped channels are warned about."""
+def _groups(
+    tdms: Any, header: dict[str, str], path: Path, notes: list[str], warnings: list[str]
+) -> list[Segment]:
+    """One segment per group (and time base), ``header`` the file's; skipped channels are warned about."""
     # an experiment's start (big-endian and other files with wf_start_time at the 1904 epoch)
     file_start = _stamp(tdms.properties.get("NI_ExpStartTimeStamp"))
     segments: list[Segment] = []
@@ -216,7 +222,7 @@ def _groups(tdms: Any, path: Path, notes: list[str], warnings: list[str]) -> lis
             channels=tuple(chans),
             label=f"group {group.name!r}",
             header={k: _text(v) for k, v in group.properties.items()},
-            file_header={k: _text(v) for k, v in tdms.properties.items()},
+            file_header=header,
         )
         segments.extend(split_by_time_base(seg))
     return segments
@@ -226,19 +232,13 @@ def _parallel(segments: list[Segment], notes: list[str]) -> list[Segment]:
     """Groups recorded at the same time (equal, set start times; same length and interval) become the
     parallel channels of one segment, named ``group/channel``."""
     out: list[Segment] = []
+    found: dict[tuple[str, float | None, int], int] = {}  # (start, interval, rows) -> index in out
     for seg in segments:
         first = seg.channels[0]
         key = (first.start_datetime, first.delta_x, seg.n_rows)
-        match = next(
-            (
-                k
-                for k, o in enumerate(out)
-                if first.start_datetime
-                and key == (o.channels[0].start_datetime, o.channels[0].delta_x, o.n_rows)
-            ),
-            None,
-        )
+        match = found.get(key) if first.start_datetime else None
         if match is None:
+            found.setdefault(key, len(out))
             out.append(seg)
             continue
         base = out[match]
@@ -249,18 +249,6 @@ def _parallel(segments: list[Segment], notes: list[str]) -> list[Segment]:
         out[match] = replace(base, channels=tuple(joined), label=f"{base.label} + {seg.label} (parallel)")
         notes.append(f"{base.label} and {seg.label} start at the same time: read as parallel channels")
     return out
-
-
-class _Collect(logging.Handler):
-    """Keeps npTDMS's log messages (warnings about damaged files) for the error or the record."""
-
-    def __init__(self) -> None:
-        super().__init__(level=logging.WARNING)
-        self.messages: list[str] = []
-
-    def emit(self, record: logging.LogRecord) -> None:
-        """Keep the message."""
-        self.messages.append(record.getMessage())
 
 
 def _pad(ch: Channel, n: int) -> Channel:

@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import dataclass
+from dataclasses import asdict, dataclass, fields
 from pathlib import Path
 from typing import Any
 
@@ -112,19 +112,16 @@ def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str
 
 
 def _candidates(lo: float, hi: float) -> list[list[float]]:
-    """Plausible rates in [lo, hi] by class: decade-round, NI families, integers (roundest first)."""
-    decade = []
-    for k in range(-3, 8):
-        for m in _DECADE_MANTISSAS:
-            f = m * 10.0**k
-            if lo <= f <= hi:
-                decade.append(f)
+    """Plausible rates in [lo, hi] by class: decade-round, NI families, the roundest integers."""
+    decade = [m * 10.0**k for k in range(-3, 8) for m in _DECADE_MANTISSAS if lo <= m * 10.0**k <= hi]
     family = [2.0**k for k in range(-10, 24) if lo <= 2.0**k <= hi]
     family += [51200.0 / n for n in range(1, 8193) if lo <= 51200.0 / n <= hi]
     integers: list[float] = []
     if hi >= 1 and math.floor(hi) - math.ceil(lo) < 10000:
         ints = range(max(1, math.ceil(lo)), math.floor(hi) + 1)
-        integers = [float(i) for i in sorted(ints, key=lambda i: -(len(str(i)) - len(str(i).rstrip("0"))))]
+        zeros = {i: len(str(i)) - len(str(i).rstrip("0")) for i in ints}
+        most = max(zeros.values(), default=0)
+        integers = [float(i) for i, z in zeros.items() if z == most]
     return [decade, family, integers]
 
 
@@ -141,14 +138,8 @@ def snap_rate(estimate: float, rel_tol: float) -> float | None:
     True
     """
     lo, hi = estimate * (1 - rel_tol), estimate * (1 + rel_tol)
-    for klass, found in enumerate(_candidates(lo, hi)):
-        if found:
-            if klass == 2:
-                zeros = [len(str(int(f))) - len(str(int(f)).rstrip("0")) for f in found]
-                best = max(zeros)
-                found = [f for f, z in zip(found, zeros, strict=True) if z == best]
-            return min(found, key=lambda f: abs(f - estimate))
-    return None
+    found = next((c for c in _candidates(lo, hi) if c), None)
+    return None if found is None else min(found, key=lambda f: abs(f - estimate))
 
 
 @dataclass(frozen=True)
@@ -158,26 +149,19 @@ class RateEstimate:
     #: the rate used [Hz]
     rate_hz: float
     #: where it came from: "--rate", "X column", "Delta_X", "dt", "Interval", "wf_increment"
-    source: str
+    derived_from: str
     #: the raw estimate before snapping [Hz]
     estimate_hz: float
     #: relative half-width of the estimate's uncertainty window [1]
-    rel_tol: float
+    relative_uncertainty: float
     #: True when the rate was snapped to a plausible value
     snapped: bool
     #: one sentence for people
-    text: str
+    rule: str
 
     def to_dict(self) -> dict[str, Any]:
         """JSON-safe dict (``import.rate`` in the record's metadata)."""
-        return {
-            "rate_hz": self.rate_hz,
-            "derived_from": self.source,
-            "estimate_hz": self.estimate_hz,
-            "relative_uncertainty": self.rel_tol,
-            "snapped": self.snapped,
-            "rule": self.text,
-        }
+        return asdict(self)
 
 
 def _decide(estimate: float, rel_tol: float, source: str, how: str) -> RateEstimate:
@@ -200,7 +184,7 @@ def rate_from_step(step: float, step_text: str, source: str) -> RateEstimate:
     step_text : str
         The interval as printed in the file (its digits set the resolution); empty for an exact value.
     source : str
-        The name of the interval field (``Delta_X``, ``dt``, ...), for :attr:`RateEstimate.source`.
+        The name of the interval field (``Delta_X``, ``dt``, ...), for :attr:`RateEstimate.derived_from`.
 
     Returns
     -------
@@ -220,43 +204,35 @@ class TimeAxisReport:
     #: number of steps (samples - 1, NaN cells skipped)
     n_steps: int
     #: steps that differ from the nominal one by more than the print resolution
-    n_irregular: int
+    n_irregular_steps: int
     #: steps longer than 1.5 nominal steps
     n_gaps: int
     #: shortest and longest step [s]
     min_step_s: float
     max_step_s: float
     #: file lines where irregular steps end (first 20)
-    irregular_lines: tuple[int, ...]
+    irregular_step_lines: tuple[int, ...]
     #: rate implied by the column
     rate: RateEstimate | None
 
     @property
     def uniform(self) -> bool:
         """True when every step is the nominal one within the print resolution."""
-        return self.n_irregular == 0
+        return self.n_irregular_steps == 0
 
     def to_dict(self) -> dict[str, Any]:
-        """JSON-safe dict."""
-        return {
-            "uniform": self.uniform,
-            "nominal_step_s": self.nominal_step_s,
-            "n_steps": self.n_steps,
-            "n_irregular_steps": self.n_irregular,
-            "n_gaps": self.n_gaps,
-            "min_step_s": self.min_step_s,
-            "max_step_s": self.max_step_s,
-            "irregular_step_lines": list(self.irregular_lines),
-        }
+        """JSON-safe dict, without the rate (``import.rate`` holds the one used)."""
+        facts = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "rate"}
+        return {"uniform": self.uniform, **facts, "irregular_step_lines": list(self.irregular_step_lines)}
 
     def warning(self) -> str | None:
         """The warning kept in the record when the column is not uniform, else None."""
         if self.uniform:
             return None
-        where = ", ".join(str(n) for n in self.irregular_lines[:5])
+        where = ", ".join(str(n) for n in self.irregular_step_lines[:5])
         gaps = f", {self.n_gaps} gaps" if self.n_gaps else ""
         return (
-            f"time axis not uniform: {self.n_irregular} of {self.n_steps} steps differ from "
+            f"time axis not uniform: {self.n_irregular_steps} of {self.n_steps} steps differ from "
             f"{self.nominal_step_s:.6g} s (steps {self.min_step_s:.6g} to {self.max_step_s:.6g} s{gaps}; "
             f"first at lines {where}); samples kept as recorded, not resampled; the record's time "
             "axis is nominal (start + i/rate)"
@@ -310,10 +286,10 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
     return TimeAxisReport(
         nominal_step_s=nominal,
         n_steps=int(steps.size),
-        n_irregular=int(irregular.size),
+        n_irregular_steps=int(irregular.size),
         n_gaps=int(np.count_nonzero(steps > 1.5 * nominal)),
         min_step_s=float(steps.min()),
         max_step_s=float(steps.max()),
-        irregular_lines=irregular_lines,
+        irregular_step_lines=irregular_lines,
         rate=rate,
     )

@@ -10,21 +10,21 @@ from bench.export.notes import restore
 from bench.export.writers import export_record
 from bench.records import ChannelInfo, write_record
 from bench.replay import import_file
-from bench.replay.provenance import apply_x0_delays
+from bench.replay.importer import _x0_delays
 from bench.signal.pipeline import record_orbits
 from bench.simulate import DaqConfig, simulate_record
 
 
 def test_x0_within_a_sample_become_channel_delays() -> None:
     infos = [ChannelInfo(n) for n in ("a", "b", "c")]
-    out, notes, warnings = apply_x0_delays(infos, [1.0, 1.0 + 2.5e-4, 1.0 + 5e-4], 1000.0)
+    out, notes, warnings = _x0_delays(infos, [1.0, 1.0 + 2.5e-4, 1.0 + 5e-4], 1000.0)
     assert [ch.delay for ch in out] == pytest.approx([0.0, 2.5e-4, 5e-4])
     assert notes
     assert not warnings
-    out, notes, warnings = apply_x0_delays(infos, [0.0, 0.002, 0.004], 1000.0)
+    out, notes, warnings = _x0_delays(infos, [0.0, 0.002, 0.004], 1000.0)
     assert [ch.delay for ch in out] == [0.0, 0.0, 0.0]
     assert "not corrected" in warnings[0]
-    assert apply_x0_delays(infos, [0.5, 0.5, 0.5], 1000.0)[0] == infos
+    assert _x0_delays(infos, [0.5, 0.5, 0.5], 1000.0)[0] == infos
 
 
 def test_an_exported_record_is_processed_as_the_original(tmp_path: Path) -> None:
