@@ -59,7 +59,7 @@ def info_command(path: str, as_json: bool) -> None:
 
 def _describe_export(path: str, missing: str, as_json: bool) -> None:
     """An export without a time axis: its segments, channels and rows, and that --rate is needed."""
-    from bench.replay.describe import describe_export
+    from bench.replay.importer import describe_export
 
     facts = describe_export(path, missing=missing)
     if as_json:

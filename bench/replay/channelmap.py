@@ -1,19 +1,10 @@
 """The channel map: which column of a lab export is which accelerometer (``docs/channel-map.md``).
 
-A TOML file::
-
-    [channels."Dev1/ai0"]        # column name as written in the file, or "#0", "#1", ... by position
-    sensor = "bottom-x"          # bottom-x | bottom-y | top-x | top-y (point A = bottom, B = top)
-    sensitivity = "100 mV/g"     # required for volt columns; omit for columns in g or m/s^2
-    sign = -1                    # optional, for a sensor mounted the other way
-    unit = "V"                   # optional: the column's unit when the file does not state it
-
-    [geometry]                   # optional: plane heights above point A
-    bottom_z = "0 m"
-    top_z = "0.46 m"
-
-Quantities are parsed once here (:func:`bench.units.parse_quantity`); errors name the map file, the
-line of the offending table and the allowed values.
+A TOML file of ``[channels."COLUMN"]`` tables (``sensor``, ``sensitivity``, ``sign``, ``unit``,
+``range``; the column by its name as written, or ``"#N"`` by position) and an optional ``[geometry]``
+(plane heights ``bottom_z``, ``top_z`` above point A). Quantities are parsed once here
+(:func:`bench.units.parse_quantity`); errors name the map file, the line of the offending table and
+the allowed values.
 """
 
 from __future__ import annotations
@@ -29,10 +20,8 @@ from bench.inputs import parse_side_toml, read_side_text
 from bench.records import SENSOR_NAMES
 from bench.units import COLUMN_ACCELERATION_UNITS, COLUMN_UNITS, parse_quantity
 
-__all__ = ["MAP_UNITS", "TACHOMETER", "ChannelMap", "ChannelSpec", "load_channel_map"]
+__all__ = ["TACHOMETER", "ChannelMap", "ChannelSpec", "load_channel_map"]
 
-#: units a map may give a column (``unit = ...``): :data:`bench.units.COLUMN_UNITS`
-MAP_UNITS: Final = COLUMN_UNITS
 #: the once-per-revolution pulse channel (``bench track``: speed and angle from its edges)
 TACHOMETER: Final = "tachometer"
 _CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range")
@@ -218,8 +207,8 @@ def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) 
     if isinstance(sign, bool) or sign not in (1, -1):
         raise InputFormatError(f"{where}: sign must be 1 or -1, got {sign!r}")
     unit = table.get("unit")
-    if unit is not None and unit not in MAP_UNITS:
-        raise InputFormatError(f"{where}: unit {unit!r} unknown; expected one of {', '.join(MAP_UNITS)}")
+    if unit is not None and unit not in COLUMN_UNITS:
+        raise InputFormatError(f"{where}: unit {unit!r} unknown; expected one of {', '.join(COLUMN_UNITS)}")
     raw = table.get("sensitivity")
     sensitivity = None if raw is None else _quantity(raw, "sensitivity", where)
     if sensitivity is not None and not sensitivity > 0:

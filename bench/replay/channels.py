@@ -17,7 +17,7 @@ from bench.records import SENSOR_NAMES, ChannelInfo
 from bench.replay.channelmap import TACHOMETER, ChannelMap, ChannelSpec
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.text import canonical_unit
-from bench.units import COLUMN_ACCELERATION_UNITS
+from bench.units import COLUMN_ACCELERATION_UNITS as _ACCEL_UNITS
 
 __all__ = ["CLIP_PLATEAU", "CLIP_RUN", "Channels", "channels_of"]
 
@@ -25,7 +25,6 @@ __all__ = ["CLIP_PLATEAU", "CLIP_RUN", "Channels", "channels_of"]
 CLIP_RUN = 3
 #: a run at an extreme longer than this fraction of the samples is a plateau, not clipping
 CLIP_PLATEAU = 0.2
-_ACCEL_UNITS = COLUMN_ACCELERATION_UNITS
 
 
 @dataclass(frozen=True)
@@ -47,14 +46,8 @@ def _nan_count(values: NDArray) -> int:
 
 
 def _clipping(values: NDArray, codes: NDArray | None, stated: float | None = None) -> int:
-    """Samples at the range limit: codes at the integer type's ends, samples at or beyond a stated
-    range (+-``stated``), else flat tops at the extremes.
-
-    Without codes or range the range is unknown, so an extreme value counts as a limit only when it
-    recurs in at least two runs of ``CLIP_RUN`` or more samples, each run short (at most
-    :data:`CLIP_PLATEAU` of the samples: the flat tops of a saturated oscillation, not a plateau),
-    in a channel of more than two values (not a binary 0/1 channel).
-    """
+    """Samples at the range limit: codes at the integer type's ends, samples at or beyond +-``stated``,
+    else recurring short flat tops at the extremes (``docs/replay.md``, "Possible clipping")."""
     if codes is not None and np.issubdtype(codes.dtype, np.integer):
         info = np.iinfo(codes.dtype)
         return int(np.count_nonzero((codes == info.min) | (codes == info.max)))
@@ -189,11 +182,14 @@ def channels_of(export: Export, seg: Segment, channel_map: ChannelMap | None) ->
         missing = [s for s in SENSOR_NAMES if s not in mapped]
         if missing:
             notes.append(f"the channel map names no column for {', '.join(missing)}")
-    codes = None
-    if all(ch.codes is not None for ch in seg.channels):
-        codes = np.column_stack([ch.codes for ch in seg.channels if ch.codes is not None])
-    data = np.column_stack([ch.values for ch in seg.channels])
-    return Channels(infos=infos, data=data, codes=codes, notes=notes, warnings=warnings)
+    codes = [ch.codes for ch in seg.channels if ch.codes is not None]
+    return Channels(
+        infos=infos,
+        data=np.column_stack([ch.values for ch in seg.channels]),
+        codes=np.column_stack(codes) if len(codes) == len(seg.channels) else None,
+        notes=notes,
+        warnings=warnings,
+    )
 
 
 def _channel_warnings(ch: Channel, clipped: int, n_nan: int) -> list[str]:

@@ -148,11 +148,7 @@ def split_by_time_base(segment: Segment) -> list[Segment]:
     Channels without any sample follow the first group (their interval means nothing). The parts
     keep the segment's fields; their labels add the interval.
     """
-    live = [ch for ch in segment.channels if ch.n_finite]
-    keys: list[tuple[object, ...]] = []
-    for ch in live:
-        if _time_key(ch) not in keys:
-            keys.append(_time_key(ch))
+    keys = list(dict.fromkeys(_time_key(ch) for ch in segment.channels if ch.n_finite))
     if len(keys) <= 1:
         return [segment]
     parts = []

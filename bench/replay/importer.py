@@ -33,7 +33,7 @@ from bench.replay.segments import choose_segment
 from bench.replay.text import parse_stamp
 from bench.replay.timeaxis import RateEstimate, TimeAxisReport, analyse_time, rate_from_step
 
-__all__ = ["NoTimeAxisError", "Progress", "import_file", "read_export", "to_record"]
+__all__ = ["NoTimeAxisError", "Progress", "describe_export", "import_file", "read_export", "to_record"]
 
 #: ``progress(done_bytes, total_bytes)``, told when the file has been read
 Progress = Callable[[int, int], None]
@@ -56,8 +56,6 @@ def read_export(
     seen: Callable[[bytes], None] | None = None,
 ) -> Export:
     """Read a lab export with the reader of its (detected or given) format.
-
-    ``progress(done_bytes, total_bytes)`` is called once the text file has been read.
 
     Parameters
     ----------
@@ -107,6 +105,54 @@ def read_export(
         "nicsv": read_nicsv,
     }
     return readers.get(name, read_delimited)(tf)
+
+
+def describe_export(path: str | os.PathLike[str], *, missing: str = "") -> dict[str, Any]:
+    """The layout, segments, channels and rows of an export, and what it lacks to be imported.
+
+    Parameters
+    ----------
+    path : path-like
+        The export; it is only read.
+    missing : str, optional
+        Why it cannot be imported as it is (the import's message), kept as ``missing``.
+
+    Returns
+    -------
+    dict
+        ``{"file", "format", "segments": [{"label", "rows", "channels": [{"name", "unit", "samples"}]}],
+        "notes", "warnings", "missing"}``, JSON-safe.
+
+    Raises
+    ------
+    InputFormatError
+        If the file cannot be read at all.
+    """
+    from bench.export.mat import is_mat
+
+    if is_mat(path):  # another tool's .mat (bench's own always has a time base)
+        from bench.export.matvars import foreign_mat_export
+
+        export = foreign_mat_export(Path(path))
+    else:
+        export = read_export(path)
+    return {
+        "file": str(export.path),
+        "format": export.format,
+        "segments": [
+            {
+                "label": seg.label,
+                "rows": seg.n_rows,
+                "channels": [
+                    {"name": c.name, "unit": c.unit_label, "samples": c.n_finite} for c in seg.channels
+                ],
+            }
+            for seg in export.segments
+        ],
+        "notes": [*export.notes, *(n for seg in export.segments for n in seg.notes)],
+        "warnings": [*export.warnings, *(w for seg in export.segments for w in seg.warnings)],
+        "missing": missing,
+    }
 
 
 def import_file(
@@ -357,8 +403,7 @@ def _finite_time(time: NDArray | None) -> NDArray | None:
 def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
     """Time of the first sample [s], the wall-clock start (ISO 8601 or ""), and notes."""
     finite_t = _finite_time(time)
-    first = seg.channels[0]
-    start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (first.x0 or 0.0)
+    start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (seg.channels[0].x0 or 0.0)
     start_dt = next((ch.start_datetime for ch in seg.channels if ch.start_datetime), "")
     notes = []
     if not start_dt and any(

@@ -86,11 +86,7 @@ def _cat(arrays: list[NDArray | None]) -> NDArray | None:
 def choose_segment(
     export: Export, cmap: ChannelMap | None, segment: int | None
 ) -> tuple[int, Segment, list[str]]:
-    """The segment to import: ``(index of its first part, the segment, warnings)``.
-
-    ``segment`` (1-based) picks one; else, with a map, the first segment holding every mapped
-    column; else the first segment with data. Without ``segment``, the compatible segments that
-    follow are joined (same channels, units and interval, time going forward).
+    """The segment to import, by the module's rules: ``(index of its first part, the segment, warnings)``.
 
     Parameters
     ----------

@@ -214,10 +214,8 @@ def _groups(
             index += 1
         if not chans:
             continue
-        lengths = {c.values.shape[0] for c in chans}
-        if len(lengths) > 1:
-            n = max(lengths)
-            chans = [c if c.values.shape[0] == n else _pad(c, n) for c in chans]
+        n = max(c.values.shape[0] for c in chans)
+        chans = [c if c.values.shape[0] == n else _pad(c, n) for c in chans]
         seg = Segment(
             channels=tuple(chans),
             label=f"group {group.name!r}",
