@@ -72,11 +72,10 @@ def _values(ch: Any) -> tuple[np.ndarray | None, str]:
         return None, f"channel {ch.name!r} holds time stamps, not samples: skipped"
     if kind in "OUS":  # numbers written as text, or text
         try:
-            return np.array(
-                [float(v) for v in data], dtype=float
-            ), f"channel {ch.name!r}: numbers stored as text, read as numbers"
+            numbers = np.array([float(v) for v in data], dtype=float)
         except (TypeError, ValueError):
             return None, f"channel {ch.name!r} holds text, not numbers: skipped"
+        return numbers, f"channel {ch.name!r}: numbers stored as text, read as numbers"
     try:
         return np.asarray(data, dtype=float), ""
     except (TypeError, ValueError) as err:
