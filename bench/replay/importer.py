@@ -199,13 +199,7 @@ def import_file(
             cmap = (
                 load_channel_map(channel_map) if isinstance(channel_map, str | os.PathLike) else channel_map
             )
-            return to_record(
-                export,
-                channel_map=cmap,
-                rate=rate,
-                segment=segment,
-                file_facts=facts,  # the digest is waited for when the record's checks are done
-            )
+            return to_record(export, channel_map=cmap, rate=rate, segment=segment, file_facts=facts)
     except BenchError:
         raise
     except OverflowError as err:  # a time column reaching 1e999 (issue 16): the file's fault, one line
@@ -219,7 +213,7 @@ def _read_hashed(
 ) -> tuple[Export, Callable[[], dict[str, Any]]]:
     """The export, and its file facts when ready: a text file's bytes (read once) are hashed in ``pool``
     while they are parsed (hashlib releases the GIL), so that a file growing meanwhile is described as
-    read; a TDMS file is hashed from the disk."""
+    read; a TDMS file is hashed from the disk. The digest is waited for when the facts are asked for."""
     digest: list[tuple[Future[str], int]] = []
     export = read_export(
         path,
@@ -270,7 +264,7 @@ def to_record(
         Samples as in the file, in each channel's unit.
     """
     k, seg, chosen_warnings = choose_segment(export, channel_map, segment)
-    cut_short = _cut_short(export)
+    warnings = [*export.warnings, *seg.warnings, *chosen_warnings, *_cut_short(export)]
     time, report, chosen, time_warnings = _time_base(export, seg, rate)
     chans = channels_of(export, seg, channel_map)
     start_time, start_dt, start_notes = _start(seg, time)
@@ -292,15 +286,7 @@ def to_record(
         "n_comments": len(seg.comments),
         "channel_map": "" if channel_map is None else str(channel_map.path),
         "notes": [*export.notes, *seg.notes, *chans.notes, *start_notes, *x0_notes],
-        "warnings": [
-            *export.warnings,
-            *seg.warnings,
-            *chosen_warnings,
-            *cut_short,
-            *time_warnings,
-            *chans.warnings,
-            *x0_warnings,
-        ],
+        "warnings": [*warnings, *time_warnings, *chans.warnings, *x0_warnings],
     }
     g = {} if channel_map is None else channel_map.geometry
     return Record(

@@ -112,9 +112,8 @@ def choose_segment(
             raise InputFormatError(
                 f"{export.path}: --segment {segment}: the file has {len(segs)} segment(s): {labels}"
             )
-        k = segment - 1
-        left = len(segs) - 1
-        return k, segs[k], [f"imported segment {segment} of {len(segs)} ({labels})"] if left else []
+        chosen = [f"imported segment {segment} of {len(segs)} ({labels})"] if len(segs) > 1 else []
+        return segment - 1, segs[segment - 1], chosen
     if cmap is not None:
         start = _first_mapped(export, cmap)
     else:

@@ -103,17 +103,14 @@ def _channel(ch: Any, index: int, group: str, start_default: str) -> tuple[Chann
                 notes.append(
                     f"{ch.name!r}: scaled values differ from codes * slope + intercept; codes dropped"
                 )
-    start_text = _stamp(props.get("wf_start_time")) or start_default
     inc = props.get("wf_increment")
-    unit = str(props.get("unit_string", props.get("NI_UnitDescription", "")))
     channel = Channel(
         name=str(ch.name),
         values=values,
-        unit_label=unit,
+        unit_label=str(props.get("unit_string", props.get("NI_UnitDescription", ""))),
         x0=float(props.get("wf_start_offset", 0.0)),
         delta_x=float(inc) if inc is not None else None,
-        delta_x_text="",
-        start_datetime=start_text,
+        start_datetime=_stamp(props.get("wf_start_time")) or start_default,
         index=index,
         codes=codes,
         code_scale=scale,
