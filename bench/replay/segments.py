@@ -15,7 +15,7 @@ from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.channelmap import ChannelMap
-from bench.replay.export import Channel, Export, Segment
+from bench.replay.export import Export, Segment
 
 __all__ = ["choose_segment"]
 
@@ -53,6 +53,7 @@ def _continuous(a: Segment, b: Segment) -> bool:
 
 
 def _join(parts: list[Segment]) -> Segment:
+    """The parts end to end, as one segment."""
     if len(parts) == 1:
         return parts[0]
     first = parts[0]
@@ -60,16 +61,15 @@ def _join(parts: list[Segment]) -> Segment:
         replace(
             ch,
             values=np.concatenate([p.channels[k].values for p in parts]),
-            time=None if ch.time is None else np.concatenate([_time(p.channels[k]) for p in parts]),
+            time=_cat([p.channels[k].time for p in parts]),
         )
         for k, ch in enumerate(first.channels)
     )
-    lines = None if first.lines is None else np.concatenate([_lines(p) for p in parts])
     return replace(
         first,
         channels=channels,
-        time=None if first.time is None else np.concatenate([_shared(p) for p in parts]),
-        lines=lines,
+        time=_cat([p.time for p in parts]),
+        lines=_cat([p.lines for p in parts]),
         label=f"{first.label} to {parts[-1].label.split(',')[0]} (joined)",
         comments=tuple(c for p in parts for c in p.comments),
         notes=tuple(n for p in parts for n in p.notes),
@@ -77,28 +77,16 @@ def _join(parts: list[Segment]) -> Segment:
     )
 
 
-def _time(ch: Channel) -> NDArray:
-    assert ch.time is not None
-    return ch.time
-
-
-def _shared(seg: Segment) -> NDArray:
-    assert seg.time is not None
-    return seg.time
-
-
-def _lines(seg: Segment) -> NDArray:
-    return np.zeros(seg.n_rows, dtype=np.int64) if seg.lines is None else seg.lines
+def _cat(arrays: list[NDArray | None]) -> NDArray | None:
+    """The arrays end to end; None when a part has none."""
+    given = [a for a in arrays if a is not None]
+    return np.concatenate(given) if len(given) == len(arrays) else None
 
 
 def choose_segment(
     export: Export, cmap: ChannelMap | None, segment: int | None
 ) -> tuple[int, Segment, list[str]]:
-    """The segment to import: ``(index of its first part, the segment, warnings)``.
-
-    ``segment`` (1-based) picks one; else, with a map, the first segment holding every mapped
-    column; else the first segment with data. Without ``segment``, the compatible segments that
-    follow are joined (same channels, units and interval, time going forward).
+    """The segment to import, by the module's rules: ``(index of its first part, the segment, warnings)``.
 
     Parameters
     ----------
@@ -124,9 +112,8 @@ def choose_segment(
             raise InputFormatError(
                 f"{export.path}: --segment {segment}: the file has {len(segs)} segment(s): {labels}"
             )
-        k = segment - 1
-        left = len(segs) - 1
-        return k, segs[k], [f"imported segment {segment} of {len(segs)} ({labels})"] if left else []
+        chosen = [f"imported segment {segment} of {len(segs)} ({labels})"] if len(segs) > 1 else []
+        return segment - 1, segs[segment - 1], chosen
     if cmap is not None:
         start = _first_mapped(export, cmap)
     else:
