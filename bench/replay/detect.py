@@ -1,10 +1,9 @@
-"""Which layout a lab export has, from its content (the extension is only a hint).
+"""Which layout a lab export has, from its content (the extension is only a hint; ``--format`` overrides it).
 
-Rules, in order: the TDMS signature ``TDSm``; a first line ``LabVIEW Measurement`` (LVM); a first
-line ``X_Value...`` (LVM with its headers stripped); ``channel names:`` (SignalExpress text); an NI
-CSV ``Timestamp`` row followed by ``Interval``; an LVM segment header block (``***End_of_Header***``
-within the first lines, no file header: SignalExpress CSV); a table that a tab, ``;`` or ``,`` splits
-evenly (delimited). Anything else is an unknown layout. ``--format`` overrides the detection.
+Rules, in order (``docs/replay.md``): the TDMS signature; a first line ``LabVIEW Measurement`` (LVM)
+or ``X_Value...`` (LVM without headers); ``channel names:`` (SignalExpress text); ``Timestamp`` then
+``Interval`` rows (NI CSV); an LVM segment header block without the file header (SignalExpress CSV); a
+table that a tab, ``;``, ``,`` or runs of spaces split evenly (delimited). Anything else is refused.
 """
 
 from __future__ import annotations
@@ -14,7 +13,7 @@ from typing import Final
 
 from bench.errors import InputFormatError
 from bench.replay.delimited import sniff_delimiter, whitespace_columns
-from bench.replay.lvm import MAGIC, SEGMENT_TAGS
+from bench.replay.lvm import END, MAGIC, SEGMENT_TAGS
 from bench.replay.tdms import TDMS_SIGNATURES
 from bench.replay.text import decode
 
@@ -102,12 +101,10 @@ def detect_format(path: Path) -> str:
         return "signalexpress-text"
     if cell == "Timestamp" and len(content) > 1 and _first_cell(content[1]) == "Interval":
         return "nicsv"
-    if cell in SEGMENT_TAGS and any(_first_cell(line) == "***End_of_Header***" for line in content[:40]):
+    if cell in SEGMENT_TAGS and any(_first_cell(line) == END for line in content[:40]):
         return "signalexpress-csv"
     body = content[1:] if first.lower().startswith("sep=") else content
-    if len(body) >= 1 and sniff_delimiter(body[2:] or body) is not None:
-        return "delimited"
-    if len(body) >= 1 and whitespace_columns(body[2:] or body):
+    if body and (sniff_delimiter(body[2:] or body) is not None or whitespace_columns(body[2:] or body)):
         return "delimited"
     # no hint to give --format: no reader would take this layout either
     raise InputFormatError(

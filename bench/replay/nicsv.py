@@ -102,7 +102,7 @@ def _channel(
     """Channel ``k``: its samples up to its last row with a value (the rest NaN) and its header pairs."""
     live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
     n = int(live[-1]) + 1 if live.size else 0
-    name, interval, stamp_text = (header[r][2 * k + 1].strip() for r in (2, 1, 0))
+    stamp_text, interval, name, unit = (row[2 * k + 1].strip() for row in header)
     check_forward(time[:n], lines, tf.path, what=f"time of {name!r}")
     try:
         dx: float | None = cell_number(interval)
@@ -112,7 +112,7 @@ def _channel(
     return Channel(
         name=name,
         values=np.concatenate([values[:n], np.full(len(values) - n, NAN)]),
-        unit_label=header[3][2 * k + 1].strip(),
+        unit_label=unit,
         time=time,
         x0=float(time[0]) if n else None,
         delta_x=dx,

@@ -1,18 +1,14 @@
-"""Readers of LabVIEW SignalExpress exports that are not plain LVM files.
+"""Readers of LabVIEW SignalExpress exports that are not plain LVM files (jrbrodie77/AccelAnalysis).
 
-Two layouts, both seen in real SignalExpress output (jrbrodie77/AccelAnalysis):
-
-* the CSV export: an LVM segment header block (``Date``, ``Time``, ``Y_Unit_Label``, ``X_Dimension``,
-  ``X0``, ``Delta_X``, ``***End_of_Header***``) without the ``LabVIEW Measurement`` file header, comma
-  separated, two-digit years, then ``X_Value,<names>`` and the rows (read by :mod:`bench.replay.lvm`);
+* the CSV export: an LVM segment header block without the ``LabVIEW Measurement`` file header,
+  comma separated, two-digit years, then ``X_Value,<names>`` and the rows (read by :mod:`bench.replay.lvm`);
 * the text export: ``channel names:`` / ``start times:`` / ``dt:`` / ``data:`` blocks, one line per
   item (tab separated when there are several channels), then one row of values per line.
-
-(The SignalExpress LVM whose ``X0`` is an absolute time string is an LVM file, read by
-:mod:`bench.replay.lvm`.)
 """
 
 from __future__ import annotations
+
+from dataclasses import replace
 
 from numpy.typing import NDArray
 
@@ -26,6 +22,8 @@ __all__ = ["TEXT_BLOCKS", "read_signalexpress_csv", "read_signalexpress_text"]
 
 #: the block titles of the text export, in order
 TEXT_BLOCKS = ("channel names:", "start times:", "dt:", "data:")
+#: the quantity in a SignalExpress channel name -> its unit
+_UNITS = {"voltage": "Volts", "acceleration": "Acceleration (g)"}
 
 
 def read_signalexpress_csv(tf: TextFile) -> Export:
@@ -42,14 +40,8 @@ def read_signalexpress_csv(tf: TextFile) -> Export:
         As :func:`~bench.replay.lvm.read_lvm` reads it, with a note on the missing file header.
     """
     export = read_lvm(tf, fmt="signalexpress-csv")
-    return Export(
-        path=export.path,
-        format=export.format,
-        segments=export.segments,
-        header=export.header,
-        notes=(*export.notes, "SignalExpress header block without the 'LabVIEW Measurement' file header"),
-        warnings=export.warnings,
-    )
+    note = "SignalExpress header block without the 'LabVIEW Measurement' file header"
+    return replace(export, notes=(*export.notes, note))
 
 
 def read_signalexpress_text(tf: TextFile) -> Export:
@@ -126,19 +118,19 @@ def _channel(
 ) -> Channel:
     """Channel ``k`` with its ``dt`` (checked) and start time (the first channel's when it has none)."""
     dts, starts = blocks["dt:"], blocks["start times:"]
-    dt_text = dts[k] if k < len(dts) else dts[0]
+    dt_text, start_text = dts[k] if k < len(dts) else dts[0], starts[k] if k < len(starts) else starts[0]
     try:
         dt = cell_number(dt_text, decimal)
     except ValueError:
         dt = NAN
     if not dt > 0:
         raise InputFormatError(f"{tf.path}: line 6: dt {dt_text!r} is not a positive number of seconds")
-    start_text = starts[k] if k < len(starts) else starts[0]
     start, unset = parse_stamp(start_text)
+    parts = {p.strip().lower() for p in name.split(" - ")}  # <step> - <quantity> - <channel>
     return Channel(
         name=name,
         values=samples,
-        unit_label=_unit_from_name(name),
+        unit_label=next((unit for quantity, unit in _UNITS.items() if quantity in parts), ""),
         delta_x=dt,
         delta_x_text=dt_text,
         start_datetime="" if unset else start,
@@ -146,13 +138,3 @@ def _channel(
         line=2,
         header={"channel name": name, "start time": start_text, "dt": dt_text},
     )
-
-
-def _unit_from_name(name: str) -> str:
-    """SignalExpress names read ``<step> - <quantity> - <channel>``: Acceleration means g, Voltage V."""
-    parts = [p.strip().lower() for p in name.split(" - ")]
-    if "voltage" in parts:
-        return "Volts"
-    if "acceleration" in parts:
-        return "Acceleration (g)"
-    return ""
