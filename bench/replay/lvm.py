@@ -170,7 +170,7 @@ def _block_end(st: _State, i: int) -> int | None:
 
 
 def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
-    """Read the data rows of a segment from line index ``i``; return the index after them."""
+    """Read the data rows of a segment from line index ``i`` into segments; return the index after them."""
     width = layout.width
     # the first rows, as text: the decimal separator and the X print resolution are read from them
     head = takewhile(lambda line: not _is_stop(line, st.sep), st.lines[i : i + 200])
@@ -194,8 +194,30 @@ def _rows(st: _State, i: int, layout: _Layout, *, appended: bool) -> int:
             f"rows at lines {i + 1}-{rows.stop} follow a blank line without a header: appended with the "
             f"layout of the column line at line {layout.column_line}"
         )
-    x_texts = [row[c] for row in sample_rows[:50] for c in layout.x_cols if row[c]]
-    _add_segments(st, layout, rows, print_resolution(x_texts), notes, comments, appended=appended)
+    if layout.x_cols and rows.values.size and np.isnan(rows.values[:, layout.x_cols]).all():
+        notes.append(
+            "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
+        )
+    resolution = print_resolution([row[c] for row in sample_rows[:50] for c in layout.x_cols if row[c]])
+    blocks = _blocks(rows, layout, resolution, notes)
+    label = len(st.segments) + 1
+    for k, (a, b) in enumerate(blocks):
+        channels, time = _channels(st, layout, rows.values[a:b], rows.lines[a:b])
+        if not appended and k == 0:
+            notes += _header_notes(layout, channels, b - a)
+        seg = Segment(
+            channels=channels,
+            time=time,
+            time_resolution=resolution,
+            lines=rows.lines[a:b],
+            label=f"segment {label}" + (f", block {k + 1}" if len(blocks) > 1 else ""),
+            header={t: st.sep.join(v[1:]).rstrip(st.sep) for t, v in layout.rows.items()},
+            file_header=dict(st.file_header),
+            comments=tuple(comments) if k == 0 else (),
+            notes=tuple(notes),
+            continues=appended and k == 0,
+        )
+        st.segments.extend(split_by_time_base(seg))
     return rows.stop
 
 
@@ -225,66 +247,31 @@ def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> Lin
     )
 
 
-def _add_segments(
-    st: _State,
-    layout: _Layout,
-    rows: Rows,
-    resolution: float,
-    notes: list[str],
-    comments: list[str],
-    *,
-    appended: bool,
-) -> None:
-    """The segments of a table read: one, or one per block when the X column restarts."""
-    if layout.x_cols and rows.values.size and np.isnan(rows.values[:, layout.x_cols]).all():
-        notes.append(
-            "the X_Value column is empty in every row (LabVIEW's placeholder, X_Columns No): dropped"
-        )
-    blocks = _restarts(rows.values, layout)
+def _blocks(rows: Rows, layout: _Layout, resolution: float, notes: list[str]) -> list[tuple[int, int]]:
+    """Row ranges of the segments of a table: one per block when the (single) X column falls back to
+    its first value, else one (also when the blocks are regular and so read as one series)."""
+    n = rows.values.shape[0]
+    if len(layout.x_cols) != 1 or n < 2:
+        return [(0, n)]
+    x = rows.values[:, layout.x_cols[0]]
+    back = np.flatnonzero(np.diff(x) < 0) + 1
+    edges = [0, *back.tolist(), n]
+    if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
+        return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
+    blocks = list(pairwise(edges))
     where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
-    if len(blocks) > 1 and _continue_clock(rows.values[:, layout.x_cols[0]], blocks, resolution):
+    if _continue_clock(x, blocks, resolution):
         notes.append(
             f"the X column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
             f"{where}), each block of the same length and step: read as one series, the X of each block "
             "continuing the previous one"
         )
-        blocks = [(0, rows.values.shape[0])]
-    elif len(blocks) > 1:
-        notes.append(
-            f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
-            "blocks of different lengths or steps: each block is a segment"
-        )
-    label = len(st.segments) + 1
-    for k, (a, b) in enumerate(blocks):
-        channels, time = _channels(st, layout, rows.values[a:b], rows.lines[a:b])
-        if not appended and k == 0:
-            notes += _header_notes(layout, channels, b - a)
-        seg = Segment(
-            channels=channels,
-            time=time,
-            time_resolution=resolution,
-            lines=rows.lines[a:b],
-            label=f"segment {label}" + (f", block {k + 1}" if len(blocks) > 1 else ""),
-            header={t: st.sep.join(v[1:]).rstrip(st.sep) for t, v in layout.rows.items()},
-            file_header=dict(st.file_header),
-            comments=tuple(comments) if k == 0 else (),
-            notes=tuple(notes),
-            continues=appended and k == 0,
-        )
-        st.segments.extend(split_by_time_base(seg))
-
-
-def _restarts(values: np.ndarray, layout: _Layout) -> list[tuple[int, int]]:
-    """Row ranges of the blocks of a table whose (single) X column falls back to its first value."""
-    n = values.shape[0]
-    if len(layout.x_cols) != 1 or n < 2:
         return [(0, n)]
-    x = values[:, layout.x_cols[0]]
-    back = np.flatnonzero(np.diff(x) < 0) + 1
-    edges = [0, *back.tolist(), n]
-    if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
-        return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
-    return list(pairwise(edges))
+    notes.append(
+        f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
+        "blocks of different lengths or steps: each block is a segment"
+    )
+    return blocks
 
 
 def _continue_clock(x: np.ndarray, blocks: list[tuple[int, int]], resolution: float) -> bool:
@@ -431,10 +418,7 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
     notes = [*tf.notes, f"line ends {tf.newline}, separator {'Tab' if st.sep == chr(9) else repr(st.sep)}"]
     if st.first_header.get("Writer_Version"):
         notes.append(f"Writer_Version {st.first_header['Writer_Version']}")
+    notes += st.notes
     return Export(
-        path=tf.path,
-        format=fmt,
-        segments=tuple(st.segments),
-        header=st.first_header,
-        notes=(*notes, *st.notes),
+        path=tf.path, format=fmt, segments=tuple(st.segments), header=st.first_header, notes=tuple(notes)
     )
