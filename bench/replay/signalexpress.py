@@ -118,7 +118,8 @@ def _channel(
 ) -> Channel:
     """Channel ``k`` with its ``dt`` (checked) and start time (the first channel's when it has none)."""
     dts, starts = blocks["dt:"], blocks["start times:"]
-    dt_text, start_text = dts[k] if k < len(dts) else dts[0], starts[k] if k < len(starts) else starts[0]
+    dt_text = dts[k] if k < len(dts) else dts[0]
+    start_text = starts[k] if k < len(starts) else starts[0]
     try:
         dt = cell_number(dt_text, decimal)
     except ValueError:
