@@ -267,7 +267,7 @@ def to_record(
     warnings = [*export.warnings, *seg.warnings, *chosen_warnings, *_cut_short(export)]
     time, report, chosen, time_warnings = _time_base(export, seg, rate)
     chans = channels_of(export, seg, channel_map)
-    start_time, start_dt, start_notes = _start(seg, time)
+    start_time, start_dt, start_notes = _start(seg, time, chosen.rate_hz)
     infos, x0_notes, x0_warnings = _x0_delays(chans.infos, [ch.x0 for ch in seg.channels], chosen.rate_hz)
     meta: dict[str, Any] = {
         **(file_facts() if file_facts is not None else _file_facts(export.path)),
@@ -376,20 +376,31 @@ def _time_base(
             f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
             "give the sample rate with --rate"
         )
-    if report is not None and (w := report.warning()):
-        warnings.append(w)
+    if report is not None:
+        warnings += report.warnings()
     return time, report, chosen, warnings
 
 
-def _finite_time(time: NDArray | None) -> NDArray | None:
-    """The time values without NaN cells (None stays None)."""
-    return time if time is None or not np.isnan(time.max(initial=0.0)) else time[~np.isnan(time)]
+def _finite_time(time: NDArray | None) -> tuple[NDArray, NDArray | None] | None:
+    """The time values without NaN cells and the sample index of each (None: all are there); None
+    without a time column or a finite time."""
+    if time is None:
+        return None
+    if not np.isnan(time.max(initial=0.0)):
+        return (time, None) if time.size else None
+    at = np.flatnonzero(~np.isnan(time))
+    return (time[at], at) if at.size else None
 
 
-def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
-    """Time of the first sample [s], the wall-clock start (ISO 8601 or ""), and notes."""
-    finite_t = _finite_time(time)
-    start_time = float(finite_t[0]) if finite_t is not None and finite_t.size else (seg.channels[0].x0 or 0.0)
+def _start(seg: Segment, time: NDArray | None, rate_hz: float) -> tuple[float, str, list[str]]:
+    """Time of the first sample [s] (of its time cell, or back from the first time given at the
+    ``rate_hz``), the wall-clock start (ISO 8601 or ""), and notes."""
+    finite = _finite_time(time)
+    if finite is None:
+        start_time = seg.channels[0].x0 or 0.0
+    else:
+        t, at = finite
+        start_time = float(t[0]) - (0.0 if at is None else int(at[0]) / rate_hz)
     start_dt = next((ch.start_datetime for ch in seg.channels if ch.start_datetime), "")
     notes = []
     if not start_dt and any(
@@ -405,15 +416,16 @@ def _start(seg: Segment, time: NDArray | None) -> tuple[float, str, list[str]]:
 def _axis_facts(time: NDArray | None, report: TimeAxisReport | None, rate: RateEstimate) -> dict[str, Any]:
     """How the time axis was read, and how far its values are from the nominal instants."""
     axis: dict[str, Any] = {"source": rate.derived_from}  # the source actually used
-    finite_t = _finite_time(time)
+    finite = _finite_time(time)
     if report is not None:
         axis.update(report.to_dict())
-        if report.uniform and finite_t is not None:
-            # |t - (t0 + i / rate)|, worked in one array
-            deviation = np.arange(finite_t.size, dtype=np.float64)
+        if report.uniform and finite is not None:
+            # |t - (t0 + i / rate)| at the samples with a time, worked in one array
+            t, at = finite
+            deviation = np.arange(t.size, dtype=np.float64) if at is None else (at - at[0]).astype(np.float64)
             deviation /= rate.rate_hz
-            deviation += finite_t[0]
-            np.subtract(finite_t, deviation, out=deviation)
+            deviation += t[0]
+            np.subtract(t, deviation, out=deviation)
             axis["max_deviation_from_nominal_s"] = float(np.max(np.abs(deviation, out=deviation)))
     return axis
 

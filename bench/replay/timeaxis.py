@@ -212,6 +212,10 @@ class TimeAxisReport:
     max_step_s: float
     #: file lines where irregular steps end (first 20)
     irregular_step_lines: tuple[int, ...]
+    #: empty or NaN time cells (their samples are kept, at their place in the row order)
+    n_missing_times: int
+    #: file lines of the first 20 of them
+    missing_time_lines: tuple[int, ...]
     #: rate implied by the column
     rate: RateEstimate | None
 
@@ -223,20 +227,29 @@ class TimeAxisReport:
     def to_dict(self) -> dict[str, Any]:
         """JSON-safe dict, without the rate (``import.rate`` holds the one used)."""
         facts = {f.name: getattr(self, f.name) for f in fields(self) if f.name != "rate"}
-        return {"uniform": self.uniform, **facts, "irregular_step_lines": list(self.irregular_step_lines)}
+        lines = {k: list(getattr(self, k)) for k in ("irregular_step_lines", "missing_time_lines")}
+        return {"uniform": self.uniform, **facts, **lines}
 
-    def warning(self) -> str | None:
-        """The warning kept in the record when the column is not uniform, else None."""
-        if self.uniform:
-            return None
-        where = ", ".join(str(n) for n in self.irregular_step_lines[:5])
-        gaps = f", {self.n_gaps} gaps" if self.n_gaps else ""
-        return (
-            f"time axis not uniform: {self.n_irregular_steps} of {self.n_steps} steps differ from "
-            f"{self.nominal_step_s:.6g} s (steps {self.min_step_s:.6g} to {self.max_step_s:.6g} s{gaps}; "
-            f"first at lines {where}); samples kept as recorded, not resampled; the record's time "
-            "axis is nominal (start + i/rate)"
-        )
+    def warnings(self) -> list[str]:
+        """The warnings kept in the record: empty time cells, a column that is not uniform."""
+        out = []
+        if self.n_missing_times:
+            s = "s" if self.n_missing_times != 1 else ""
+            where = ", ".join(str(n) for n in self.missing_time_lines[:5])
+            out.append(
+                f"{self.n_missing_times} time cell{s} empty or NaN (line{s} {where}): the sample{s} kept in "
+                "place, at the nominal time (start + i/rate)"
+            )
+        if not self.uniform:
+            where = ", ".join(str(n) for n in self.irregular_step_lines[:5])
+            gaps = f", {self.n_gaps} gaps" if self.n_gaps else ""
+            out.append(
+                f"time axis not uniform: {self.n_irregular_steps} of {self.n_steps} steps differ from "
+                f"{self.nominal_step_s:.6g} s (steps {self.min_step_s:.6g} to {self.max_step_s:.6g} s{gaps}; "
+                f"first at lines {where}); samples kept as recorded, not resampled; the record's time "
+                "axis is nominal (start + i/rate)"
+            )
+        return out
 
 
 def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> TimeAxisReport | None:
@@ -259,28 +272,35 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
     ok, t = _finite(time)
     if t.size < 2:
         return None
-    steps = np.diff(t)
+    at = np.flatnonzero(ok) if ok is not None else None  # the sample of each time (NaN cells skipped)
+    dt = np.diff(t)
+    # a step across empty time cells spans several sample intervals: per interval it is the nominal one
+    intervals = np.diff(at) if at is not None else None
+    steps = dt if intervals is None else dt / intervals
     nominal = float(np.median(steps))
     if not nominal > 0:
         return None
-    # the times are doubles: far from 0 (a Unix time, 1.7e9 s) their spacing (2.4e-7 s) exceeds the
-    # print resolution of a 17-digit text, and the steps scatter by that much
-    resolution = max(resolution, float(np.spacing(max(abs(float(t[0])), abs(float(t[-1]))))))
+    # the times are doubles: far from 0 (a Unix time, 1.7e9 s) their spacing (2.4e-7 s) adds to the
+    # print resolution of their text, and the steps scatter by both
+    resolution += float(np.spacing(max(abs(float(t[0])), abs(float(t[-1])))))
     tol = 2 * resolution + 1e-6 * nominal
     regular = np.abs(steps - nominal) <= tol
     irregular = np.flatnonzero(~regular)
-    rows = np.flatnonzero(ok) if ok is not None and irregular.size else None  # samples there
-    after = [int(i) + 1 if rows is None else int(rows[i + 1]) for i in irregular[:20]]  # sample index
+    after = [int(i) + 1 if at is None else int(at[i + 1]) for i in irregular[:20]]  # sample index
     irregular_lines = tuple(int(lines[k]) if lines is not None else k for k in after)
+    missing = np.flatnonzero(~ok) if ok is not None else np.zeros(0, dtype=np.int64)
+    missing_lines = tuple(int(lines[k]) if lines is not None else int(k) for k in missing[:20])
     if irregular.size:
         n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
-        span = float(steps[regular].sum())
+        span = float(dt[regular].sum())
+        count = float(np.count_nonzero(regular) if intervals is None else intervals[regular].sum())
     else:  # one run of regular steps: the same sums, without the copies
         n_runs = 1
-        span = float(steps.sum())
+        span = float(dt.sum())
+        count = float(dt.size if intervals is None else intervals.sum())
     rate = None
     if span > 0:
-        estimate = float(np.count_nonzero(regular)) / span
+        estimate = count / span
         rel_tol = max(WINDOW_MARGIN * 2 * resolution * max(n_runs, 1) / span, 1e-9)
         rate = _decide(estimate, rel_tol, "X column", "the X column")
     return TimeAxisReport(
@@ -291,5 +311,7 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
         min_step_s=float(steps.min()),
         max_step_s=float(steps.max()),
         irregular_step_lines=irregular_lines,
+        n_missing_times=int(missing.size),
+        missing_time_lines=missing_lines,
         rate=rate,
     )

@@ -327,6 +327,6 @@ def test_a_lone_carriage_return_in_a_quoted_export_is_one_line(tmp_path):
     a lone carriage return (issue 12, class 5), so the file is now refused for what it lacks."""
     path = tmp_path / "cr.lvm"
     path.write_bytes(b'"bVIEW Measurement\t\n\rriter_Version\t2\n')
-    with pytest.raises(InputFormatError, match=r"lone carriage return|no data rows") as err:
+    with pytest.raises(InputFormatError, match=r"lone carriage return|no data rows|ragged row") as err:
         import_file(path)
     _one_line(err.value)

@@ -488,20 +488,17 @@ def test_signalexpress_csv_steps_of_different_delta_x_are_segments(tmp_path: Pat
 # --- time columns with NaN / inf --------------------------------------------------------------------
 
 
-@pytest.mark.xfail(strict=True, reason="a NaN time cell in a short file snaps the rate to 500 Hz, no warning")
 def test_nan_time_cell_does_not_halve_the_rate(tmp_path: Path) -> None:
     record = import_file(_write(tmp_path / "tnan.csv", "time,a\n0,1\n0.001,2\nNaN,3\n0.003,4\n0.004,5\n"))
     assert record.sample_rate == 1000.0 or any("line 4" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(strict=True, reason="a NaN first time cell moves the start to the 2nd row's time, no word")
 def test_nan_first_time_cell_keeps_the_start(tmp_path: Path) -> None:
     rows = "".join(f"{k / 1000:.6f},{k}\n" for k in range(1, 100))
     record = import_file(_write(tmp_path / "t0.csv", "time,a\nNaN,0\n" + rows))
     assert record.start_time == 0.0 or any("line 2" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(strict=True, reason="a NaN time cell is reported as a gap at the next line, not named")
 def test_nan_time_cell_is_named_not_called_a_gap(tmp_path: Path) -> None:
     rows = [f"{k / 1000:.6f},{k}" for k in range(100)]
     rows[50] = "NaN,50"  # line 52
@@ -517,9 +514,6 @@ def test_time_column_in_milliseconds_is_not_read_as_seconds(tmp_path: Path) -> N
     assert record.sample_rate == 1000.0 or any("ms" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="Unix times printed to 1 us at 1024 Hz: a false 'time axis not uniform'"
-)
 def test_unix_time_column_at_1024_hz_is_uniform(tmp_path: Path) -> None:
     """docs/replay.md: the print resolution is at least the spacing of doubles at the times."""
     rows = "".join(f"{1.7e9 + k / 1024:.6f},{k}\n" for k in range(2048))
