@@ -157,5 +157,25 @@ def split_by_time_base(segment: Segment) -> list[Segment]:
         interval = members[0].delta_x_text or (f"{members[0].delta_x:g} s" if members[0].delta_x else "")
         names = ", ".join(ch.name for ch in members)
         label = f"{segment.label}, {'interval ' + interval if interval else f'time base {i + 1}'} ({names})"
-        parts.append(replace(segment, channels=tuple(members), label=label))
+        parts.append(_trimmed(replace(segment, channels=tuple(members), label=label)))
     return parts
+
+
+def _trimmed(seg: Segment) -> Segment:
+    """The segment without the rows after its last value or time (the empty cells under a shorter
+    channel of an ``X_Columns Multi`` table, which belong to the other time base)."""
+    ends = [
+        int(k[-1]) + 1
+        for ch in seg.channels
+        for column in (ch.values, ch.time)
+        if column is not None and (k := np.flatnonzero(np.isfinite(column))).size
+    ]
+    n = max(ends, default=seg.n_rows)
+    if n >= seg.n_rows:
+        return seg
+    channels = tuple(
+        replace(ch, values=ch.values[:n], time=None if ch.time is None else ch.time[:n])
+        for ch in seg.channels
+    )
+    time = None if seg.time is None else seg.time[:n]
+    return replace(seg, channels=channels, time=time, lines=None if seg.lines is None else seg.lines[:n])

@@ -327,7 +327,7 @@ def _time_base(
         times = [ch.time for ch in seg.channels if ch.time is not None and ch.n_finite]
         if times:
             time = times[0]
-            if any(not np.array_equal(t, time, equal_nan=True) for t in times[1:]):
+            if any(not _agree(t, time) for t in times[1:]):
                 warnings.append("the channels' X columns differ; the first one sets the rate")
     report = analyse_time(time, seg.lines, seg.time_resolution) if time is not None else None
     from_x = report.rate if report is not None else None
@@ -379,6 +379,12 @@ def _time_base(
     if report is not None:
         warnings += report.warnings()
     return time, report, chosen, warnings
+
+
+def _agree(a: NDArray, b: NDArray) -> bool:
+    """Whether two X columns agree where both have a value (a shorter channel ends in empty cells)."""
+    both = ~(np.isnan(a) | np.isnan(b))
+    return bool(np.array_equal(a[both], b[both]))
 
 
 def _finite_time(time: NDArray | None) -> tuple[NDArray, NDArray | None] | None:

@@ -190,19 +190,12 @@ def test_lvm_start_rounded_to_the_microsecond_carries_into_the_next_day(tmp_path
     assert record.start_datetime in ("2025-01-01T00:00:00", "2025-01-01T00:00:00.000000")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a segment split off by time base keeps the table's NaN padding (4 rows for 2 samples)",
-)
 def test_multi_x_shorter_channel_alone_has_its_own_length(tmp_path: Path) -> None:
     record = import_file(_multi_lvm(tmp_path, "0.002000"), segment=2)
     assert_array_equal(record.data[:, 0], [10, 20])  # Samples 2; its X column ends after two rows
     assert not any("empty or NaN" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="'the channels' X columns differ' for a shorter channel whose X agrees"
-)
 def test_multi_x_shorter_channel_of_the_same_rate_gives_no_false_warning(tmp_path: Path) -> None:
     record = import_file(_multi_lvm(tmp_path, "0.001000"))
     assert record.channel_names == ("a", "b")
