@@ -70,9 +70,11 @@ def _values(ch: Any) -> tuple[np.ndarray | None, str]:
     kind = getattr(data, "dtype", np.dtype(float)).kind
     if kind in "MV":
         return None, f"channel {ch.name!r} holds time stamps, not samples: skipped"
-    if kind in "OUS":  # numbers written as text, or text
+    if kind == "c":  # a spectrum, an IQ signal: no acceleration, and never its real part alone
+        return None, f"channel {ch.name!r} holds complex numbers, not samples: skipped"
+    if kind in "OUS":  # numbers written as text (an empty entry is a missing sample, NaN), or text
         try:
-            numbers = np.array([float(v) for v in data], dtype=float)
+            numbers = np.array([_text_number(v) for v in data], dtype=float)
         except (TypeError, ValueError):
             return None, f"channel {ch.name!r} holds text, not numbers: skipped"
         return numbers, f"channel {ch.name!r}: numbers stored as text, read as numbers"
@@ -80,6 +82,12 @@ def _values(ch: Any) -> tuple[np.ndarray | None, str]:
         return np.asarray(data, dtype=float), ""
     except (TypeError, ValueError) as err:
         return None, f"channel {ch.name!r} does not hold numbers ({err}): skipped"
+
+
+def _text_number(value: Any) -> float:
+    """A number stored as text (``str`` or ``bytes``): :func:`float` of it, NaN for an empty entry."""
+    text = value.decode("latin-1") if isinstance(value, bytes) else value
+    return float(text) if not isinstance(text, str) or text.strip() else np.nan
 
 
 def _channel(ch: Any, index: int, group: str, start_default: str) -> tuple[Channel | None, list[str]]:
@@ -171,7 +179,8 @@ def read_tdms(path: Path) -> Export:
     warnings: list[str] = []
     segments = _parallel(_groups(tdms, header, path, notes, warnings), notes)
     if not segments:
-        raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{said}")
+        skipped = f" ({'; '.join(warnings)})" if warnings else ""
+        raise InputFormatError(f"{path}: byte 0: TDMS file without any channel data{skipped}{said}")
     warnings += [f"npTDMS: {m}" for m in messages]
     return Export(
         path=path,

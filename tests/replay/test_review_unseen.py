@@ -608,18 +608,12 @@ def test_tdms_digital_line_is_not_clipping(tmp_path: Path) -> None:
     assert not any("clipping" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a TDMS text channel with an empty entry is 'text, not numbers': skipped"
-)
 def test_tdms_numeric_text_with_an_empty_entry_is_read_with_nan(tmp_path: Path) -> None:
     groups = {"g": {"num": (np.array(["1.5", "", "3"]), {"wf_increment": 0.001})}}
     record = import_file(_tdms(tmp_path / "s.tdms", groups))
     _same_bits(record.data[:, 0], ["1.5", "nan", "3"])
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a complex TDMS channel keeps its real part only, with a Python warning"
-)
 def test_tdms_complex_channel_is_not_cut_to_its_real_part(tmp_path: Path) -> None:
     timed = {"wf_increment": 0.001}
     groups = {"g": {"spectrum": (np.array([1 + 2j, 3 - 1j, 0.5j]), timed), "a": (np.arange(3.0), timed)}}
@@ -632,7 +626,6 @@ def test_tdms_complex_channel_is_not_cut_to_its_real_part(tmp_path: Path) -> Non
     assert any("'spectrum'" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(strict=True, reason="TDMS of text channels only: 'without any channel data', none named")
 def test_tdms_of_text_channels_only_names_them(tmp_path: Path) -> None:
     path = _tdms(tmp_path / "labels.tdms", {"g": {"label": (np.array(["a", "b"]), {"wf_increment": 0.001})}})
     _refused(_bench("import", path, "-o", tmp_path / "l.h5"), "labels.tdms", "'label'")
