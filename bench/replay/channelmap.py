@@ -111,7 +111,10 @@ class ChannelMap:
             else:
                 loose = [i for i, n in enumerate(names) if _loose(n) == _loose(spec.column)]
                 if len(loose) != 1:
-                    listed = ", ".join(repr(n) for n in names)
+                    listed = ", ".join(  # with the other name: TDMS group/channel, UFF node:direction
+                        repr(n) + (f" ({a})" if a and a != n else "")
+                        for n, a in zip(names, [*aliases, *[""] * len(names)], strict=False)
+                    )
                     raise self.error(spec, f"no column {spec.column!r} in {source} (columns: {listed})")
                 index = loose[0]
             if index in out:

@@ -144,6 +144,10 @@ def _first_mapped(export: Export, cmap: ChannelMap) -> int:
             continue
         return k
     _mixed_rates(export, cmap)
+    if len(export.segments) > 1:  # the error names the columns of every segment, not the first one's
+        segs = export.segments
+        names, aliases = [n for s in segs for n in s.names], [a for s in segs for a in s.aliases]
+        cmap.resolve(names, source=export.path, aliases=aliases)
     raise errors[0]
 
 

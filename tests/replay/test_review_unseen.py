@@ -555,9 +555,6 @@ def test_map_naming_an_absent_column_names_map_line_and_file(tmp_path: Path) -> 
     _refused(result, "map.toml", "line 4", "'nope'", "x.csv")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="absent 'group/channel': the error lists the 1st group's bare names only"
-)
 def test_tdms_map_naming_an_absent_channel_lists_every_group(tmp_path: Path) -> None:
     groups = {f"trial{k}": {"ai0": (np.arange(3.0), {"wf_increment": 0.001})} for k in (1, 2)}
     path = _tdms(tmp_path / "t.tdms", groups)
