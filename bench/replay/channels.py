@@ -171,7 +171,8 @@ def channels_of(export: Export, seg: Segment, channel_map: ChannelMap | None) ->
     infos, warnings, notes = [], [], []
     for i, ch in enumerate(seg.channels):
         spec = specs.get(i)
-        clipped = _clipping(ch.values, ch.codes, None if spec is None else spec.range)
+        pulses = spec is not None and spec.sensor == TACHOMETER  # two levels by design: never clipping
+        clipped = 0 if pulses else _clipping(ch.values, ch.codes, None if spec is None else spec.range)
         n_nan = _nan_count(ch.values)
         warnings += _channel_warnings(ch, clipped, n_nan)
         infos.append(_channel_info(export, channel_map, spec, ch, clipped, n_nan))
@@ -203,5 +204,8 @@ def _channel_warnings(ch: Channel, clipped: int, n_nan: int) -> list[str]:
         out.append(f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)")
     n_inf = int(np.count_nonzero(np.isinf(ch.values)))
     if n_inf:
-        out.append(f"channel {ch.name!r}: {n_inf} samples are infinite (beyond 1.8e308 in the file)")
+        out.append(
+            f"channel {ch.name!r}: {n_inf} samples are infinite (Inf in the file, or a number too large "
+            "for a double)"
+        )
     return out

@@ -261,7 +261,6 @@ def test_hostile_numerals_are_float_of_their_text(tmp_path: Path, layout: str) -
     _same_bits(import_file(path).data[:, 0], cells)
 
 
-@pytest.mark.xfail(strict=True, reason="literal Inf cells are warned as 'beyond 1.8e308 in the file'")
 def test_literal_inf_cells_are_not_called_overflows(tmp_path: Path) -> None:
     record = import_file(_write(tmp_path / "inf.csv", "time,a\n0,1\n0.001,Inf\n0.002,-Inf\n0.003,2\n"))
     (said,) = [w for w in record.warnings if "infinite" in w]
@@ -658,9 +657,6 @@ def test_info_of_a_tdms_record_names_no_line(tmp_path: Path) -> None:
 # --- clipping ----------------------------------------------------------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a pulse train with edge samples (even mapped as tachometer) is clipping"
-)
 def test_tachometer_pulses_are_not_clipping(tmp_path: Path) -> None:
     pulses = np.zeros(1000)
     for s in range(0, 1000, 100):
