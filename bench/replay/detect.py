@@ -8,6 +8,7 @@ table that a tab, ``;``, ``,`` or runs of spaces split evenly (delimited). Anyth
 
 from __future__ import annotations
 
+import re
 from pathlib import Path
 from typing import Final
 
@@ -87,7 +88,7 @@ def detect_format(path: Path) -> str:
             f"{path}: line 1: unknown layout: binary content that is not TDMS; formats: {', '.join(FORMATS)}"
         )
     text, _, _ = decode(head)
-    lines = [line.rstrip("\r") for line in text.split("\n")[:200]]
+    lines = re.split(r"\r\n|\r|\n", text)[:200]  # line ends as the readers see them (text.Lines)
     if len(head) == SNIFF_BYTES and len(lines) > 1:
         lines = lines[:-1]  # the last line may be cut
     content = [line for line in lines if line.strip()]

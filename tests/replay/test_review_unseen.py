@@ -305,9 +305,6 @@ def test_mixed_crlf_and_lf_lines_are_read(tmp_path: Path) -> None:
     assert record.sample_rate == 1000.0
 
 
-@pytest.mark.xfail(
-    strict=True, reason="CR-only line ends: detection splits at LF only ('unknown layout', ...)"
-)
 @pytest.mark.parametrize(
     "name",
     [
