@@ -21,7 +21,7 @@ from numpy.typing import NDArray
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
 from bench.replay.table import LineReader, scan_rows
-from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, split_quoted
+from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal, split_quoted
 from bench.replay.timeaxis import check_forward, print_resolution
 
 __all__ = ["HEADER_TAGS", "read_nicsv"]
@@ -52,28 +52,31 @@ def read_nicsv(tf: TextFile) -> Export:
     delimiter = ";" if lines and lines[0].count(";") > lines[0].count(",") else ","
     header = _header(tf, delimiter)
     n_ch = len(header[0]) // 2
+    # a decimal comma only beside a ';' delimiter (a German or Brazilian PC), read off the first rows
+    sample = [c for line in lines[len(HEADER_TAGS) : len(HEADER_TAGS) + 50] for c in line.split(delimiter)]
+    decimal = sniff_decimal([c.strip() for c in sample + header[1][1::2]]) if delimiter == ";" else "."
     slow = LineReader(
         path,
         2 * n_ch,
         lambda line: split_quoted(line, delimiter),
-        cell_number,
+        lambda cell: cell_number(cell, decimal),
         lambda col: header[2][2 * (col // 2) + 1],
         expected=f" (time and value for {n_ch} channels)",
     )
-    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=2 * n_ch, decimal=".", slow=slow)
+    rows = scan_rows(lines, len(HEADER_TAGS), sep=delimiter, width=2 * n_ch, decimal=decimal, slow=slow)
     if not rows.values.shape[0]:
         raise InputFormatError(f"{path}: line {len(lines)}: no data rows under the header")
     time_texts = [
         c for i in rows.lines[:50] for c in split_quoted(lines[int(i) - 1], delimiter)[::2] if c.strip()
     ]
     channels = [
-        _channel(tf, header, k, rows.values[:, 2 * k], rows.values[:, 2 * k + 1], rows.lines)
+        _channel(tf, header, k, rows.values[:, 2 * k], rows.values[:, 2 * k + 1], rows.lines, decimal)
         for k in range(n_ch)
     ]
     seg = Segment(channels=tuple(channels), lines=rows.lines, time_resolution=print_resolution(time_texts))
     notes = (
         *tf.notes,
-        f"line ends {tf.newline}, delimiter {delimiter!r}",
+        f"line ends {tf.newline}, delimiter {delimiter!r}, decimal {decimal!r}",
         f"{n_ch} channels, a time column each",
     )
     return Export(path=path, format="nicsv", segments=tuple(split_by_time_base(seg)), notes=notes)
@@ -97,7 +100,13 @@ def _header(tf: TextFile, delimiter: str) -> list[list[str]]:
 
 
 def _channel(
-    tf: TextFile, header: list[list[str]], k: int, time: NDArray, values: NDArray, lines: NDArray
+    tf: TextFile,
+    header: list[list[str]],
+    k: int,
+    time: NDArray,
+    values: NDArray,
+    lines: NDArray,
+    decimal: str,
 ) -> Channel:
     """Channel ``k``: its samples up to its last row with a value (the rest NaN) and its header pairs."""
     live = np.flatnonzero(~(np.isnan(time) & np.isnan(values)))
@@ -105,7 +114,7 @@ def _channel(
     stamp_text, interval, name, unit = (row[2 * k + 1].strip() for row in header)
     check_forward(time[:n], lines, tf.path, what=f"time of {name!r}")
     try:
-        dx: float | None = cell_number(interval)
+        dx: float | None = cell_number(interval, decimal)
     except ValueError:
         dx = None
     start, unset = parse_stamp(stamp_text)

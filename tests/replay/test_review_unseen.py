@@ -411,9 +411,6 @@ def _nicsv_de(tmp_path: Path) -> Path:
     return _write(tmp_path / "ni_de.csv", head + rows)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="NI CSV with ';' and a decimal comma: 'text '0,000' in a numeric cell'"
-)
 def test_nicsv_semicolon_and_decimal_comma_is_read(tmp_path: Path) -> None:
     path = _nicsv_de(tmp_path)
     result = _bench("import", path, "-o", tmp_path / "ni.h5")
