@@ -13,7 +13,7 @@ from dataclasses import replace
 from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
-from bench.replay.export import Channel, Export, Segment
+from bench.replay.export import Channel, Export, Segment, split_by_time_base
 from bench.replay.lvm import read_lvm
 from bench.replay.table import LineReader, scan_rows
 from bench.replay.text import NAN, TextFile, cell_number, parse_stamp, sniff_decimal
@@ -90,7 +90,8 @@ def read_signalexpress_text(tf: TextFile) -> Export:
         f"line ends {tf.newline}",
         "SignalExpress text export (channel names:/start times:/dt:/data:)",
     )
-    return Export(path=path, format="signalexpress-text", segments=(seg,), notes=notes)
+    segments = tuple(split_by_time_base(seg))  # steps of different dt: one segment each
+    return Export(path=path, format="signalexpress-text", segments=segments, notes=notes)
 
 
 def _blocks(tf: TextFile) -> tuple[dict[str, list[str]], int]:

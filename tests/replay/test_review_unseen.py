@@ -440,9 +440,6 @@ def test_signalexpress_text_german_start_stamp(tmp_path: Path) -> None:
 # --- SignalExpress with several steps ---------------------------------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True, reason="SignalExpress text channels of different dt share the first dt's rate"
-)
 def test_signalexpress_text_steps_of_different_dt_are_not_one_record(tmp_path: Path) -> None:
     head = (
         "channel names:\nStep A - Voltage - Dev1_ai0\tStep B - Acceleration - cDAQ1Mod1_ai0\n"
