@@ -18,12 +18,13 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
+from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.table import LineReader, Rows, scan_rows
 from bench.replay.text import NAN, Lines, TextFile, canonical_unit, split_quoted
-from bench.replay.timeaxis import check_forward, print_resolution
+from bench.replay.timeaxis import check_forward, continue_clock, loop_blocks, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
 
 __all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter", "whitespace_columns"]
@@ -240,13 +241,14 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
             f"'.' is taken as a thousands separator ({len(ambiguous)} such cells in the first rows read; "
             "a decimal point would have meant otherwise)"
         )
-    seg = replace(_segment(tf, lay, rows, notes), warnings=tuple(warnings), comments=tuple(comments))
+    first, *more = _segment(tf, lay, rows, notes)
+    segments = (replace(first, warnings=tuple(warnings), comments=tuple(comments)), *more)
     notes.append(f"line ends {tf.newline}")
-    return Export(path=tf.path, format="delimited", segments=(seg,), notes=tuple(notes))
+    return Export(path=tf.path, format="delimited", segments=segments, notes=tuple(notes))
 
 
-def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segment:
-    """The channels (and time column) of the table read."""
+def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> list[Segment]:
+    """The channels (and time column) of the table read: one segment, or one per block of a loop."""
     table, names, units, width = rows.values, lay.names, lay.units or [""] * lay.width, lay.width
     dropped = 0
     if width > 1 and not (names and names[0]) and np.isnan(table[:, 0]).all():
@@ -260,15 +262,17 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segmen
     else:  # "bottom-x (V)" is channel "bottom-x" in V
         names = [_NAME_UNIT.sub(r"\1", n) if _unit_in_name(n) else n for n in names]
     seg_notes = [f"delimiter {lay.delimiter!r}, decimal {lay.decimal!r}, data from line {int(rows.lines[0])}"]
-    time, resolution = None, 0.0
+    time, resolution, blocks = None, 0.0, None
     if time_col:
         time = table[:, 0]
-        check_forward(time, rows.lines, tf.path, what=f"{names[0]!r}")
         why = f"named {names[0]!r}" if lay.names is not None else "it rises on every row"
         seg_notes.append(f"the first column is the time axis ({why})")
         resolution = print_resolution(
             [lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in rows.lines[:100]]
         )
+        blocks = _loop(time, resolution, rows, seg_notes)
+        for a, b in blocks or [(0, time.size)]:
+            check_forward(time[a:b], rows.lines[a:b], tf.path, what=f"{names[0]!r}")
         scale = _TIME_SCALES.get(labels[0].strip().lower(), 1.0) if labels else 1.0
         if scale != 1.0:  # the time in ms, us or min: the rate and start are worked in seconds
             time, resolution = time * scale, resolution * scale
@@ -285,13 +289,36 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> Segmen
     ]
     if not channels:
         raise InputFormatError(f"{tf.path}: line {int(rows.lines[0])}: only a time column, no channel")
-    return Segment(
+    seg = Segment(
         channels=tuple(channels),
         time=time,
         time_resolution=resolution,
         lines=rows.lines,
         notes=tuple(seg_notes),
     )
+    return (
+        [seg.rows(a, b, f"segment 1, block {k + 1}") for k, (a, b) in enumerate(blocks)] if blocks else [seg]
+    )
+
+
+def _loop(time: NDArray, resolution: float, rows: Rows, notes: list[str]) -> list[tuple[int, int]] | None:
+    """The blocks of a time column that restarts at its first value (Write To Spreadsheet File in a
+    loop), None when it does not or when they are regular (read as one series, ``time`` rewritten)."""
+    blocks = loop_blocks(time)
+    if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
+        return None
+    where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
+    if continue_clock(time, blocks, resolution):
+        notes.append(
+            f"the time column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
+            f"{where}): read as one series, each block's time continuing the previous one"
+        )
+        return None
+    notes.append(
+        f"the time column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), blocks "
+        "of different lengths or steps: each block is a segment"
+    )
+    return blocks
 
 
 def _unit_in_name(name: str) -> str:
@@ -311,4 +338,11 @@ def _time_column(names: list[str] | None, labels: list[str], table: np.ndarray) 
         unit = labels[0].strip().lower()
         return base in TIME_NAMES or canonical_unit(labels[0]) == "s" or unit in (*TIME_LABELS, *_TIME_SCALES)
     col = table[:, 0]
-    return bool(col.size >= 3 and np.all(np.diff(col) > 0))
+    if col.size < 3 or np.all(np.diff(col) > 0):
+        return bool(col.size >= 3)
+    blocks = loop_blocks(col)  # or rising in every block of a loop, each restarting at the first value
+    return (
+        blocks is not None
+        and len(blocks) <= col.size // 3
+        and all(np.all(np.diff(col[a:b]) > 0) for a, b in blocks)
+    )

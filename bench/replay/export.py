@@ -101,6 +101,19 @@ class Segment:
         """Channel names in order."""
         return tuple(ch.name for ch in self.channels)
 
+    def rows(self, a: int, b: int, label: str) -> Segment:
+        """Rows ``a`` to ``b - 1`` of the segment (every channel, time and line column), as ``label``."""
+        return replace(
+            self,
+            channels=tuple(
+                replace(ch, values=ch.values[a:b], time=None if ch.time is None else ch.time[a:b])
+                for ch in self.channels
+            ),
+            time=None if self.time is None else self.time[a:b],
+            lines=None if self.lines is None else self.lines[a:b],
+            label=label,
+        )
+
     @property
     def first_line(self) -> int:
         """File line of the first row (0 if unknown)."""
@@ -171,11 +184,4 @@ def _trimmed(seg: Segment) -> Segment:
         if column is not None and (k := np.flatnonzero(np.isfinite(column))).size
     ]
     n = max(ends, default=seg.n_rows)
-    if n >= seg.n_rows:
-        return seg
-    channels = tuple(
-        replace(ch, values=ch.values[:n], time=None if ch.time is None else ch.time[:n])
-        for ch in seg.channels
-    )
-    time = None if seg.time is None else seg.time[:n]
-    return replace(seg, channels=channels, time=time, lines=None if seg.lines is None else seg.lines[:n])
+    return seg if n >= seg.n_rows else seg.rows(0, n, seg.label)

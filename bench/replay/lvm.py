@@ -14,7 +14,7 @@ from __future__ import annotations
 import re
 from collections.abc import Sequence
 from dataclasses import dataclass, field
-from itertools import pairwise, takewhile
+from itertools import takewhile
 from pathlib import Path
 
 import numpy as np
@@ -23,7 +23,7 @@ from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
 from bench.replay.table import LineReader, Rows, scan_rows
 from bench.replay.text import Lines, TextFile, cell_number, parse_stamp, sniff_decimal
-from bench.replay.timeaxis import check_forward, print_resolution
+from bench.replay.timeaxis import check_forward, continue_clock, loop_blocks, print_resolution
 
 __all__ = ["SEGMENT_TAGS", "read_lvm"]
 
@@ -254,17 +254,15 @@ def _blocks(rows: Rows, layout: _Layout, resolution: float, notes: list[str]) ->
     if len(layout.x_cols) != 1 or n < 2:
         return [(0, n)]
     x = rows.values[:, layout.x_cols[0]]
-    back = np.flatnonzero(np.diff(x) < 0) + 1
-    edges = [0, *back.tolist(), n]
-    if not back.size or not np.all(x[back] == x[0]) or min(np.diff(edges)) < 2:
+    blocks = loop_blocks(x)
+    if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
         return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
-    blocks = list(pairwise(edges))
     where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
-    if _continue_clock(x, blocks, resolution):
+    if continue_clock(x, blocks, resolution):
         notes.append(
             f"the X column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
-            f"{where}), each block of the same length and step: read as one series, the X of each block "
-            "continuing the previous one"
+            f"{where}), each block of the same length and step (the last one may be shorter): read as one "
+            "series, the X of each block continuing the previous one"
         )
         return [(0, n)]
     notes.append(
@@ -272,21 +270,6 @@ def _blocks(rows: Rows, layout: _Layout, resolution: float, notes: list[str]) ->
         "blocks of different lengths or steps: each block is a segment"
     )
     return blocks
-
-
-def _continue_clock(x: np.ndarray, blocks: list[tuple[int, int]], resolution: float) -> bool:
-    """Whether restarting blocks are regular (equal lengths, the same X values, one uniform step): if
-    so, ``x`` is rewritten in place so that each block continues the previous one's sample clock."""
-    n = blocks[0][1] - blocks[0][0]
-    if any(b - a != n for a, b in blocks):
-        return False
-    table = x.reshape(len(blocks), n)
-    steps = np.diff(table[0])
-    step = float(np.median(steps))
-    if not (step > 0 and np.all(table == table[0]) and np.ptp(steps) <= 2 * resolution + 1e-9 * step):
-        return False
-    x[:] = (table + (np.arange(len(blocks)) * (n * step))[:, None]).ravel()
-    return True
 
 
 def _header_number(text: str) -> float | None:

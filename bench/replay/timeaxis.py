@@ -16,6 +16,7 @@ import math
 import re
 from collections.abc import Sequence
 from dataclasses import asdict, dataclass, fields
+from itertools import pairwise
 from pathlib import Path
 from typing import Any
 
@@ -28,6 +29,8 @@ __all__ = [
     "RateEstimate",
     "TimeAxisReport",
     "check_forward",
+    "continue_clock",
+    "loop_blocks",
     "print_resolution",
     "rate_from_step",
     "snap_rate",
@@ -109,6 +112,36 @@ def check_forward(time: NDArray, lines: NDArray | None, path: Path, *, what: str
             f"{path}: {where}: the time axis goes backwards "
             f"({what} {float(t[i])!r} after {float(t[i - 1])!r})"
         )
+
+
+def loop_blocks(x: NDArray) -> list[tuple[int, int]] | None:
+    """Row ranges of the blocks of an X column ``x`` that falls back to its first value (a LabVIEW loop
+    appending a block a turn, each block's X restarting), else None (a step back elsewhere is left to
+    :func:`check_forward`)."""
+    back = np.flatnonzero(np.diff(x) < 0) + 1
+    if not back.size or not np.all(x[back] == x[0]):
+        return None
+    edges = [0, *back.tolist(), x.size]
+    return list(pairwise(edges))
+
+
+def continue_clock(x: NDArray, blocks: list[tuple[int, int]], resolution: float) -> bool:
+    """Whether the ``blocks`` of a restarting X column ``x`` are regular: blocks of one length with
+    the same X values and one uniform step (within the print ``resolution``), the last one possibly
+    shorter (a loop stopped part-way through a turn). If so, ``x`` is rewritten in place so that each
+    block continues the previous one's sample clock, and the blocks are one series."""
+    n = blocks[0][1] - blocks[0][0]
+    if n < 2 or any(b - a != n for a, b in blocks[:-1]) or blocks[-1][1] - blocks[-1][0] > n:
+        return False
+    first = x[:n].copy()
+    steps = np.diff(first)
+    step = float(np.median(steps))
+    k = np.arange(x.size)
+    within, turn = k % n, k // n
+    if not (step > 0 and np.ptp(steps) <= 2 * resolution + 1e-9 * step and np.all(x == first[within])):
+        return False
+    x[:] = first[within] + turn * (n * step)
+    return True
 
 
 def _candidates(lo: float, hi: float) -> list[list[float]]:

@@ -203,10 +203,6 @@ def test_multi_x_shorter_channel_of_the_same_rate_gives_no_false_warning(tmp_pat
     assert not any("X columns differ" in w for w in record.warnings)  # they agree where b has values
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="loop blocks, short last block: cut to block 1 (4 of 18 kept), or 'goes backwards' (1 row)",
-)
 @pytest.mark.parametrize("blocks", [[4, 4, 4, 4, 2], [4, 4, 1]], ids=["last-2-rows", "last-1-row"])
 def test_lvm_loop_blocks_with_a_short_last_block(tmp_path: Path, blocks: list[int]) -> None:
     """A LabVIEW loop appending 4 samples a turn, the last turn cut short: rule 4 (never 'backwards')."""
@@ -219,7 +215,6 @@ def test_lvm_loop_blocks_with_a_short_last_block(tmp_path: Path, blocks: list[in
     assert record.sample_rate == 1000.0
 
 
-@pytest.mark.xfail(strict=True, reason="a delimited time column restarting at 0 (a loop) is 'goes backwards'")
 def test_spreadsheet_file_appended_by_a_loop_is_not_going_backwards(tmp_path: Path) -> None:
     """Write To Spreadsheet File, append on, in a loop: each block's time restarts at 0 (rule 4)."""
     rows = "".join(f"{k * 0.001:.3f}\t{b * 10 + k:.3f}\n" for b in range(3) for k in range(4))

@@ -266,3 +266,20 @@ def test_a_time_column_in_another_unit_is_read_in_seconds(
     assert rec.sample_rate == rate
     assert rec.data[:, 0].tolist() == [k * 0.5 for k in range(2000)]
     assert any("the time column is in" in n for n in rec.metadata["import"]["notes"])
+
+
+@pytest.mark.parametrize("names", [True, False])
+@pytest.mark.parametrize(("blocks", "segments"), [([4, 4, 4], 1), ([4, 4, 2], 1), ([4, 3, 4], 3)])
+def test_a_spreadsheet_file_appended_by_a_loop(
+    tmp_path, names: bool, blocks: list[int], segments: int
+) -> None:
+    """Class 4 in delimited files (Write To Spreadsheet File in a loop): each block's time restarts at
+    0. Regular blocks (the last may be shorter) are one series; others one segment each."""
+    rows = "".join(f"{k * 0.001:.3f}\t{b * 10 + k:.3f}\n" for b, n in enumerate(blocks) for k in range(n))
+    path = tmp_path / "loop.txt"
+    path.write_text(("Time\tVoltage\n" if names else "") + rows)
+    rec = import_file(path)
+    assert rec.sample_rate == 1000.0
+    assert rec.metadata["import"]["segments_in_file"] == segments
+    first = blocks[0] if segments > 1 else sum(blocks)
+    assert rec.data[:, 0].tolist() == [b * 10 + k for b, n in enumerate(blocks) for k in range(n)][:first]
