@@ -403,5 +403,22 @@ def read_lvm(tf: TextFile, *, fmt: str = "lvm") -> Export:
         notes.append(f"Writer_Version {st.first_header['Writer_Version']}")
     notes += st.notes
     return Export(
-        path=tf.path, format=fmt, segments=tuple(st.segments), header=st.first_header, notes=tuple(notes)
+        path=tf.path,
+        format=fmt,
+        segments=tuple(st.segments),
+        header=st.first_header,
+        notes=tuple(notes),
+        warnings=tuple(_cut(st.segments[-1])),
     )
+
+
+def _cut(last: Segment) -> list[str]:
+    """A warning when the file's last segment holds fewer rows than its ``Samples`` states: the file
+    may have been cut (at a line end, so no row is broken)."""
+    stated = [int(s) for ch in last.channels if (s := ch.header.get("Samples", "").strip()).isdigit()]
+    if not stated or max(stated) <= last.n_rows:
+        return []
+    return [
+        f"{last.label} holds {last.n_rows} rows but its Samples says {max(stated)}: the file may have been "
+        "cut short (the rows there are imported)"
+    ]

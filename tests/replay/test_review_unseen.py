@@ -160,9 +160,6 @@ def test_lvm_crlf_with_escaped_tabs_in_the_comment_column(tmp_path: Path) -> Non
     assert record.sample_rate == 1000.0
 
 
-@pytest.mark.xfail(
-    strict=True, reason="an LVM cut at a line end (Samples 10, 6 rows, last segment) is only a note"
-)
 def test_lvm_with_fewer_rows_than_samples_at_the_end_is_warned(tmp_path: Path) -> None:
     head = _lvm_head().replace("Multi_Headings\tNo", "Multi_Headings\tYes")  # every segment its header
     rows = "".join(f"{k / 1000:.6f}\t{k * 0.5}\n" for k in range(6))
