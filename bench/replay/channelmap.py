@@ -1,10 +1,10 @@
 """The channel map: which column of a lab export is which accelerometer (``docs/channel-map.md``).
 
 A TOML file of ``[channels."COLUMN"]`` tables (``sensor``, ``sensitivity``, ``sign``, ``unit``,
-``range``; the column by its name as written, or ``"#N"`` by position) and an optional ``[geometry]``
-(plane heights ``bottom_z``, ``top_z`` above point A). Quantities are parsed once here
-(:func:`bench.units.parse_quantity`); errors name the map file, the line of the offending table and
-the allowed values.
+``range``, and ``pulses_per_rev`` for the tachometer; the column by its name as written, or ``"#N"``
+by position) and an optional ``[geometry]`` (plane heights ``bottom_z``, ``top_z`` above point A).
+Quantities are parsed once here (:func:`bench.units.parse_quantity`); errors name the map file, the
+line of the offending table and the allowed values.
 """
 
 from __future__ import annotations
@@ -24,7 +24,7 @@ __all__ = ["TACHOMETER", "ChannelMap", "ChannelSpec", "load_channel_map"]
 
 #: the once-per-revolution pulse channel (``bench track``: speed and angle from its edges)
 TACHOMETER: Final = "tachometer"
-_CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range")
+_CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range", "pulses_per_rev")
 _GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
 
 
@@ -48,6 +48,8 @@ class ChannelSpec:
     line: int
     #: the input range, +-range in the column's unit (``range = 10``): clipping is judged against it
     range: float | None = None
+    #: marks on the shaft of a tachometer (``pulses_per_rev = 2``), else None (one)
+    pulses_per_rev: int | None = None
 
     @property
     def position(self) -> int | None:
@@ -227,6 +229,11 @@ def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) 
         isinstance(stated, bool) or not isinstance(stated, int | float) or stated <= 0
     ):
         raise InputFormatError(f"{where}: range must be a positive number (+-range, column's unit)")
+    pulses = table.get("pulses_per_rev")
+    if pulses is not None and sensor != TACHOMETER:
+        raise InputFormatError(f'{where}: pulses_per_rev is for the tachometer (sensor = "{TACHOMETER}")')
+    if pulses is not None and (isinstance(pulses, bool) or not isinstance(pulses, int) or pulses < 1):
+        raise InputFormatError(f"{where}: pulses_per_rev must be an integer >= 1, got {pulses!r}")
     return ChannelSpec(
         column=column,
         sensor=sensor,
@@ -236,6 +243,7 @@ def _spec(column: str, table: Any, line: int, path: Path, seen: dict[str, int]) 
         unit=unit,
         line=line,
         range=None if stated is None else float(stated),
+        pulses_per_rev=pulses,
     )
 
 

@@ -113,6 +113,7 @@ def _channel_info(
     extra.update({f"header_{k}": v for k, v in ch.header.items()})
     if spec is not None:
         extra.update({"sensor": spec.sensor, "sign": spec.sign, "sensitivity_text": spec.sensitivity_text})
+        extra["pulses_per_rev"] = spec.pulses_per_rev  # None (dropped below) but for a tachometer
     axis: tuple[float, float, float] | None = None
     if spec is not None and spec.sensor in SENSOR_NAMES:
         # the sensing axis in tank axes; a sensor mounted the other way points along -x or -y

@@ -262,3 +262,41 @@ def test_a_pulse_count_that_is_not_a_positive_integer_is_refused() -> None:
     record, _ = chirp_record()
     with pytest.raises(InputFormatError, match="pulses_per_rev must be an integer >= 1"):
         track_record(_with_marks(record, 1, 0))
+
+
+def test_the_channel_map_declares_the_pulses_per_revolution(tmp_path: Path) -> None:
+    """``pulses_per_rev = 2`` for the tachometer in the map reaches the track through the import."""
+    from bench.export.writers import export_record
+    from bench.replay import import_file
+
+    record, _ = chirp_record()
+    rec = with_tachometer(record, keyphasor(2 * chirp_theta(record.time)))
+    path = export_record(rec, tmp_path / "two.csv", fmt="csv")
+    names = [c.name for c in rec.channels]
+    table = "".join(f'[channels."{n}"]\nsensor = "{n}"\nunit = "m/s^2"\n' for n in names[:-1])
+    cmap = tmp_path / "map.toml"
+    cmap.write_text(table + '[channels."tachometer"]\nsensor = "tachometer"\npulses_per_rev = 2\n')
+    track = track_record(import_file(path, channel_map=cmap))
+    inner = (track.time > 2.0) & (track.time < 18.0)
+    np.testing.assert_allclose(track.speed_hz[inner], 5.0 + 0.5 * track.time[inner], rtol=1e-4)
+    assert not [w for w in track.settings["warnings"] if "pulses a revolution" in w]
+
+
+@pytest.mark.parametrize(
+    ("table", "needle"),
+    [
+        (
+            '[channels."a"]\nsensor = "top-x"\nunit = "g"\npulses_per_rev = 2\n',
+            "pulses_per_rev is for the tachometer",
+        ),
+        ('[channels."a"]\nsensor = "tachometer"\npulses_per_rev = 0\n', "an integer >= 1"),
+        ('[channels."a"]\nsensor = "tachometer"\npulses_per_rev = 1.5\n', "an integer >= 1"),
+    ],
+)
+def test_a_bad_pulses_per_rev_in_the_map_is_one_line(tmp_path: Path, table: str, needle: str) -> None:
+    from bench.replay import load_channel_map
+
+    path = tmp_path / "map.toml"
+    path.write_text(table)
+    with pytest.raises(InputFormatError, match=needle):
+        load_channel_map(path)
