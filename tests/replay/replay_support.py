@@ -7,6 +7,7 @@ conftest files of the same name in folders without ``__init__.py`` already clash
 import os
 from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pytest
 
@@ -34,3 +35,19 @@ def write(tmp_path: Path) -> Callable[..., Path]:
         return path
 
     return make
+
+
+def write_tdms(path: Path, groups: dict[str, dict[str, tuple[Any, dict[str, Any]]]], **props: Any) -> Path:
+    """A TDMS file written by npTDMS: ``{group: {channel: (values, properties)}}``, file ``props``."""
+    import numpy as np
+    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
+
+    with TdmsWriter(path) as writer:
+        objects: list[Any] = [RootObject(properties=props)]
+        for group, channels in groups.items():
+            objects.append(GroupObject(group))
+            objects += [
+                ChannelObject(group, name, np.asarray(v), properties=p) for name, (v, p) in channels.items()
+            ]
+        writer.write_segment(objects)
+    return path

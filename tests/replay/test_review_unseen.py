@@ -12,7 +12,6 @@ from __future__ import annotations
 
 import warnings
 from pathlib import Path
-from typing import Any
 
 import numpy as np
 import pytest
@@ -56,18 +55,7 @@ def _same_bits(values: np.ndarray, cells: list[str]) -> None:
     assert_array_equal(np.ascontiguousarray(values).view(np.uint64), expected.view(np.uint64))
 
 
-def _tdms(path: Path, groups: dict[str, dict[str, tuple[Any, dict[str, Any]]]], **file_props: Any) -> Path:
-    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
-
-    with TdmsWriter(path) as writer:
-        objects: list[Any] = [RootObject(properties=file_props)]
-        for group, channels in groups.items():
-            objects.append(GroupObject(group))
-            objects += [
-                ChannelObject(group, name, np.asarray(v), properties=p) for name, (v, p) in channels.items()
-            ]
-        writer.write_segment(objects)
-    return path
+_tdms = replay_support.write_tdms
 
 
 def _lvm_head(*, x_columns: str = "One", decimal: str = ".") -> str:

@@ -8,24 +8,13 @@ from typing import Any
 
 import numpy as np
 import pytest
+import replay_support
 from numpy.testing import assert_array_equal
 
 from bench.errors import InputFormatError
 from bench.replay import import_file, load_channel_map, read_export
 
-
-def _tdms(path: Path, groups: dict[str, dict[str, tuple[Any, dict[str, Any]]]], file_props=None) -> Path:
-    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
-
-    with TdmsWriter(path) as writer:
-        objects: list[Any] = [RootObject(properties=file_props or {})]
-        for group, channels in groups.items():
-            objects.append(GroupObject(group))
-            objects += [
-                ChannelObject(group, n, np.asarray(v), properties=p) for n, (v, p) in channels.items()
-            ]
-        writer.write_segment(objects)
-    return path
+_tdms = replay_support.write_tdms
 
 
 def _props(**extra: Any) -> dict[str, Any]:
@@ -125,6 +114,6 @@ def test_class12_start_rounded_and_exp_start_kept(tmp_path: Path) -> None:
     path = _tdms(
         tmp_path / "e.tdms",
         {"g": {"x": (np.arange(3.0), _props(wf_start_time=unset))}},
-        file_props={"NI_ExpStartTimeStamp": exp},
+        NI_ExpStartTimeStamp=exp,
     )
     assert import_file(path).start_datetime == "2016-12-15T22:35:21.500000"
