@@ -9,6 +9,7 @@ table that a tab, ``;``, ``,`` or runs of spaces split evenly (delimited). Anyth
 from __future__ import annotations
 
 import re
+from itertools import dropwhile
 from pathlib import Path
 from typing import Final
 
@@ -105,6 +106,7 @@ def detect_format(path: Path) -> str:
     if cell in SEGMENT_TAGS and any(_first_cell(line) == END for line in content[:40]):
         return "signalexpress-csv"
     body = content[1:] if first.lower().startswith("sep=") else content
+    body = list(dropwhile(lambda line: line.lstrip().startswith("#"), body)) or body  # '#' notes first
     if body and (sniff_delimiter(body[2:] or body) is not None or whitespace_columns(body[2:] or body)):
         return "delimited"
     # no hint to give --format: no reader would take this layout either

@@ -283,3 +283,13 @@ def test_a_spreadsheet_file_appended_by_a_loop(
     assert rec.metadata["import"]["segments_in_file"] == segments
     first = blocks[0] if segments > 1 else sum(blocks)
     assert rec.data[:, 0].tolist() == [b * 10 + k for b, n in enumerate(blocks) for k in range(n)][:first]
+
+
+@pytest.mark.parametrize("sep", [",", " "])
+def test_many_hash_lines_before_the_table_are_detected(tmp_path, sep: str) -> None:
+    """Four '#' lines: detection looked at lines 3 on and found no table ('unknown layout')."""
+    path = tmp_path / "notes.txt"
+    path.write_text("# a\n# b\n# c\n# d\n" + "".join(f"{k / 1000!r}{sep}{k * 0.5!r}\n" for k in range(5)))
+    rec = import_file(path)
+    assert rec.sample_rate == 1000.0
+    assert rec.metadata["import"]["comments"] == ["line 1: a", "line 2: b", "line 3: c", "line 4: d"]
