@@ -376,6 +376,11 @@ def _time_base(
             f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
             "give the sample rate with --rate"
         )
+    if rate is None and chosen.rate_hz == 1.0:  # class 9: the default's look, with timing that agrees
+        warnings.append(
+            f"a sample rate of exactly 1 Hz ({chosen.rule}): LabVIEW's interval for data written without "
+            "timing, or an X column of sample numbers; if the acquisition ran faster, give --rate"
+        )
     if report is not None:
         warnings += report.warnings()
     return time, report, chosen, warnings

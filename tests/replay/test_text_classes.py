@@ -293,3 +293,12 @@ def test_many_hash_lines_before_the_table_are_detected(tmp_path, sep: str) -> No
     rec = import_file(path)
     assert rec.sample_rate == 1000.0
     assert rec.metadata["import"]["comments"] == ["line 1: a", "line 2: b", "line 3: c", "line 4: d"]
+
+
+def test_a_rate_of_exactly_one_hertz_is_warned_about(tmp_path) -> None:
+    """Class 9's look with timing that agrees (X = 0, 1, 2 under Delta_X 1, as the LabVIEW 2026 file in
+    ../shared/realdata): imported, with a warning; --rate silences it."""
+    path = tmp_path / "indices.csv"
+    path.write_text("time,a\n0,1\n1,2\n2,3\n3,4\n")
+    assert any("exactly 1 Hz" in w for w in import_file(path).warnings)
+    assert not any("exactly 1 Hz" in w for w in import_file(path, rate=1000.0).warnings)
