@@ -285,6 +285,22 @@ def test_units_row_with_milliseconds_in_brackets_reads_the_time_in_ms(tmp_path: 
     assert record.sample_rate == 1000.0  # as with the units row 'ms,V,g' or the name 'time [ms]'
 
 
+@pytest.mark.xfail(strict=True, reason="a units row cell '[]' (empty brackets) becomes the unit '[]'")
+def test_units_row_with_empty_brackets_is_no_unit(tmp_path: Path) -> None:
+    rows = "".join(f"{k / 1000},{k * 0.25},{-k}\n" for k in range(5))
+    record = import_file(_write(tmp_path / "units.csv", f"time,a,b\n[s],[],[g]\n{rows}"))
+    assert [c.unit for c in record.channels] == ["", "g"]
+
+
+@pytest.mark.xfail(
+    strict=True, reason="a name 'a (V)' over a units row 'g': the unit is g, the contradiction unwarned"
+)
+def test_unit_in_the_name_contradicting_the_units_row_is_warned(tmp_path: Path) -> None:
+    rows = "".join(f"{k / 1000}\t{k * 0.25}\t{-k}\n" for k in range(5))
+    record = import_file(_write(tmp_path / "units.txt", f"time\ta (V)\tb\ns\tg\tg\n{rows}"))
+    assert any("'V'" in w and "'g'" in w for w in record.warnings), record.warnings
+
+
 # --- names ----------------------------------------------------------------------------------------------
 
 
@@ -716,6 +732,48 @@ def test_export_round_trip_of_awkward_names(tmp_path: Path, fmt: str) -> None:
     assert_array_equal(_bits(back.data), _bits(import_file(path).data))
 
 
+def test_tdms_int16_with_an_ni_linear_scale_keeps_codes_and_counts_clipping(tmp_path: Path) -> None:
+    """Not DAQmx raw (npTDMS cannot write that) but the same NI scaling properties on int16 data."""
+    slope = 10 / 32767
+    props = {
+        "wf_increment": 0.001, "unit_string": "V", "NI_Scaling_Status": "unscaled", "NI_Number_Of_Scales": 1,
+        "NI_Scale[0]_Scale_Type": "Linear", "NI_Scale[0]_Linear_Slope": slope,
+        "NI_Scale[0]_Linear_Y_Intercept": 0.0, "NI_Scale[0]_Linear_Input_Source": 0xFFFFFFFF,
+    }  # fmt: skip
+    codes = np.array(([32767] * 4 + [0, 100, -100] + [-32768] * 4 + [5, 6]) * 3, dtype=np.int16)
+    path = _tdms(tmp_path / "scaled.tdms", {"g": {"a": (codes, props)}})
+    _ok(_bench("import", path, "-o", tmp_path / "s.h5"))
+    record = read_record(tmp_path / "s.h5")
+    assert record.codes is not None
+    assert_array_equal(record.codes[:, 0], codes)
+    assert record.channels[0].code_scale == slope
+    assert record.channels[0].clipped == 24  # the runs at the int16 ends
+    assert any("possible clipping" in w for w in record.warnings)
+
+
+@pytest.mark.xfail(
+    strict=True, reason="bench export of an input without a time base says 'give --rate', which export lacks"
+)
+def test_export_of_an_untimed_input_gives_a_hint_export_accepts(tmp_path: Path) -> None:
+    path = _write(tmp_path / "untimed.txt", "1.5\t2\n2.5\t1\n0.5\t7\n")  # no time column
+    error = _refused(_bench("export", path, "-o", tmp_path / "u.csv"), "untimed.txt")
+    if "--rate" in error:  # then export must take it
+        _ok(_bench("export", path, "--rate", "1kHz", "-o", tmp_path / "u.csv"))
+
+
+@pytest.mark.xfail(
+    strict=True, reason="bench export of a file of 2 segments writes segment 1 and drops the other unsaid"
+)
+def test_export_of_a_two_segment_file_says_what_it_leaves_out(tmp_path: Path) -> None:
+    groups = {
+        "fast": {"a": (np.arange(10.0), {"wf_increment": 0.001})},
+        "slow": {"b": (np.arange(5.0), {"wf_increment": 0.002})},
+    }
+    path = _tdms(tmp_path / "two.tdms", groups)
+    result = _ok(_bench("export", path, "-o", tmp_path / "two.csv"))
+    assert "2 segments" in result.output or "slow" in result.output, result.output
+
+
 # --- bench batch over a folder of exports ----------------------------------------------------------------
 
 
@@ -771,7 +829,7 @@ def test_batch_over_a_mixed_folder(mixed: Path, tmp_path: Path) -> None:
 
 
 @pytest.mark.xfail(
-    strict=True, reason="a dangling symlink 'run.lvm' in the folder is left out without a word"
+    strict=True, reason="a dangling symlink 'gone.lvm' in the folder is left out without a word"
 )
 def test_batch_names_a_dangling_run_link(mixed: Path, tmp_path: Path) -> None:
     folder = tmp_path / "runs"
