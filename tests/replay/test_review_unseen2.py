@@ -547,6 +547,41 @@ def test_tdms_infinite_wf_increment(tmp_path: Path) -> None:
     _ok(_bench("info", path))  # docs/replay.md: info still describes a file it cannot import
 
 
+def _gappy(tmp_path: Path, decimals: int, fault: str) -> Path:
+    """1 kHz rows with three rows dropped, or one time stamp repeated, the time printed to ``decimals``."""
+    ks = [k for k in range(100) if k not in (20, 50, 80)] if fault == "dropped-rows" else list(range(100))
+    times = [k / 1000 for k in ks]
+    if fault == "repeated-stamp":
+        times[50] = times[49]  # the PC clock stamped line 52 as line 51
+    rows = "".join(f"{t:.{decimals}f},{k}\n" for t, k in zip(times, ks, strict=True))
+    return _write(tmp_path / "gaps.csv", "time,a\n" + rows)
+
+
+@pytest.mark.parametrize("fault", ["dropped-rows", "repeated-stamp"])
+def test_dropped_rows_and_repeated_stamps_printed_to_the_microsecond_are_warned(
+    tmp_path: Path, fault: str
+) -> None:
+    record = import_file(_gappy(tmp_path, 6, fault))
+    assert record.sample_rate == 1000.0
+    assert any("not uniform" in w for w in record.warnings)
+
+
+@pytest.mark.xfail(
+    strict=True,
+    reason="with a time printed to 1 ms (%.3f) at 1 kHz dropped or repeated rows are 'uniform', unwarned",
+)
+@pytest.mark.parametrize("fault", ["dropped-rows", "repeated-stamp"])
+def test_dropped_rows_and_repeated_stamps_printed_to_the_millisecond_are_warned(
+    tmp_path: Path, fault: str
+) -> None:
+    """Write To Spreadsheet File prints %.3f by default (notes/ni-formats.md): 1 ms at 1 kHz."""
+    record = import_file(_gappy(tmp_path, 3, fault))
+    assert record.sample_rate == 1000.0  # three dropped rows give 966 Hz today
+    assert any("not uniform" in w or "gap" in w for w in record.warnings), record.metadata["import"][
+        "time_axis"
+    ]
+
+
 # --- shapes: one column, trailing delimiters, wide, long -------------------------------------------------
 
 
@@ -772,6 +807,15 @@ def test_export_of_a_two_segment_file_says_what_it_leaves_out(tmp_path: Path) ->
     path = _tdms(tmp_path / "two.tdms", groups)
     result = _ok(_bench("export", path, "-o", tmp_path / "two.csv"))
     assert "2 segments" in result.output or "slow" in result.output, result.output
+
+
+@pytest.mark.xfail(
+    strict=True, reason="--format tdms on a text file says 'TDMS file without any channel data'"
+)
+def test_format_tdms_on_a_text_file_says_it_is_not_tdms(tmp_path: Path) -> None:
+    path = _write(tmp_path / "s.csv", "time,a\n0,1\n0.001,2\n0.002,3\n")
+    error = _refused(_bench("import", path, "--format", "tdms", "-o", tmp_path / "s.h5"), "s.csv")
+    assert "not a TDMS file" in error or "TDSm" in error, error
 
 
 # --- bench batch over a folder of exports ----------------------------------------------------------------
