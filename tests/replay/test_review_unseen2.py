@@ -517,6 +517,19 @@ def test_tdms_int16_channel_is_read_exactly(tmp_path: Path) -> None:
     assert record.sample_rate == 1000.0
 
 
+@pytest.mark.xfail(
+    strict=True,
+    reason="a TDMS channel shorter than its group is padded with NaN, told as 'empty or NaN' samples",
+)
+def test_tdms_channel_shorter_than_its_group_is_said_to_end_early(tmp_path: Path) -> None:
+    """tdms.py and docs/replay.md say a group is split by length; the reader pads instead."""
+    timed = {"wf_increment": 0.001, "unit_string": "g"}
+    path = _tdms(tmp_path / "lens.tdms", {"g": {"a": (np.arange(10.0), timed), "b": (np.arange(8.0), timed)}})
+    record = import_file(path)
+    split = record.metadata["import"]["segments_in_file"] == 2
+    assert split or any("'b'" in w and "8" in w for w in record.warnings), record.warnings
+
+
 @pytest.mark.parametrize("increment", [0.0, -0.001, float("nan")], ids=["zero", "negative", "nan"])
 def test_tdms_bad_wf_increment_asks_for_rate_and_info_describes(tmp_path: Path, increment: float) -> None:
     path = _tdms(tmp_path / "inc.tdms", {"g": {"a": (np.arange(10.0), {"wf_increment": increment})}})
@@ -784,6 +797,28 @@ def test_tdms_int16_with_an_ni_linear_scale_keeps_codes_and_counts_clipping(tmp_
     assert record.channels[0].code_scale == slope
     assert record.channels[0].clipped == 24  # the runs at the int16 ends
     assert any("possible clipping" in w for w in record.warnings)
+
+
+@pytest.mark.parametrize("fmt", ["lvm", "tdms", "mat", "uff"])
+def test_export_of_a_one_hertz_record_imports_back(
+    tmp_path: Path, fmt: str, request: pytest.FixtureRequest
+) -> None:
+    """A real 1 S/s log (a temperature) without a wall-clock start: not LabVIEW's 'no timing' default."""
+    if fmt == "tdms":
+        request.applymarker(
+            pytest.mark.xfail(
+                strict=True, reason="bench's own TDMS of a 1 Hz record is refused as 'no timing' on import"
+            )
+        )
+    path = _write(
+        tmp_path / "slow.csv", "time,temp\n" + "".join(f"{k}.0,{20 + k * 0.125}\n" for k in range(20))
+    )
+    _ok(_bench("import", path, "-o", tmp_path / "slow.h5"))
+    _ok(_bench("export", tmp_path / "slow.h5", "-o", tmp_path / f"slow.{fmt}"))
+    _ok(_bench("import", tmp_path / f"slow.{fmt}", "-o", tmp_path / "back.h5"))
+    back = read_record(tmp_path / "back.h5")
+    assert back.sample_rate == 1.0
+    assert_array_equal(_bits(back.data), _bits(read_record(tmp_path / "slow.h5").data))
 
 
 @pytest.mark.xfail(
