@@ -322,6 +322,19 @@ def test_unicode_names_survive_import_and_lvm_export(tmp_path: Path) -> None:
 
 
 @pytest.mark.xfail(
+    strict=True,
+    reason="a UTF-8 file holding one cp1252 byte is decoded whole as cp1252: its UTF-8 names turn to 'Âµ'",
+)
+def test_utf8_names_survive_one_cp1252_byte_elsewhere(tmp_path: Path) -> None:
+    """A UTF-8 names row over LabVIEW's cp1252 comment (a script added the header to a LabVIEW file)."""
+    rows = "".join(f"{k / 1000},{k},{k}\n" for k in range(5))
+    path = tmp_path / "mixed.csv"
+    path.write_bytes(b"# Messung caf\xe9\n" + f"time,Beschl. µ [g],b\n{rows}".encode())
+    record = import_file(path)
+    assert record.channel_names == ("Beschl. µ", "b")
+
+
+@pytest.mark.xfail(
     strict=True, reason="a map key matching two columns of the same name silently takes the first"
 )
 def test_map_key_naming_a_duplicated_column_is_not_silently_the_first(tmp_path: Path) -> None:
