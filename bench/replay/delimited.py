@@ -241,13 +241,13 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
             f"'.' is taken as a thousands separator ({len(ambiguous)} such cells in the first rows read; "
             "a decimal point would have meant otherwise)"
         )
-    first, *more = _segment(tf, lay, rows, notes)
+    first, *more = _segment(tf, lay, rows, notes, warnings)
     segments = (replace(first, warnings=tuple(warnings), comments=tuple(comments)), *more)
     notes.append(f"line ends {tf.newline}")
     return Export(path=tf.path, format="delimited", segments=segments, notes=tuple(notes))
 
 
-def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> list[Segment]:
+def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str], warnings: list[str]) -> list[Segment]:
     """The channels (and time column) of the table read: one segment, or one per block of a loop."""
     table, names, units, width = rows.values, lay.names, lay.units or [""] * lay.width, lay.width
     dropped = 0
@@ -255,7 +255,12 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str]) -> list[S
         table, width, dropped = table[:, 1:], width - 1, 1  # LabVIEW's empty X placeholder (X_Columns No)
         names, units = (None if names is None else names[1:]), units[1:]
         notes.append("the first column is empty in every row (LabVIEW's X placeholder): dropped")
-    labels = [u or _unit_in_name(n) for u, n in zip(units, names or [""] * width, strict=False)]
+    labels = []
+    for u, n in zip((_bare(u) for u in units), names or [""] * width, strict=False):
+        named = _unit_in_name(n)
+        if u and named and canonical_unit(u) != canonical_unit(named):
+            warnings.append(f"column {n!r} says {named!r} but the units row says {u!r}: {u!r} is taken")
+        labels.append(u or named)
     time_col = _time_column(names, labels, table)
     if names is None:  # "#N" counts channels, the time column excluded, as in the channel map
         names = ["time"] * time_col + [f"#{k}" for k in range(width - time_col)]
@@ -319,6 +324,12 @@ def _loop(time: NDArray, resolution: float, rows: Rows, notes: list[str]) -> lis
         "of different lengths or steps: each block is a segment"
     )
     return blocks
+
+
+def _bare(unit: str) -> str:
+    """A units-row cell without the brackets around it (``[ms]`` -> ``ms``, ``[]`` -> no unit)."""
+    m = re.fullmatch(r"\s*[\[(]\s*(.*?)\s*[\])]\s*", unit)
+    return m[1] if m else unit.strip()
 
 
 def _unit_in_name(name: str) -> str:

@@ -276,25 +276,18 @@ def test_units_row_in_brackets(tmp_path: Path, units: str) -> None:
     assert record.n_samples == 5
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a units row '[ms]' (in brackets) is ignored: a time in ms is read as seconds"
-)
 def test_units_row_with_milliseconds_in_brackets_reads_the_time_in_ms(tmp_path: Path) -> None:
     rows = "".join(f"{k},{k * 0.25},{-k}\n" for k in range(5))  # 1 ms steps, written in ms
     record = import_file(_write(tmp_path / "ms.csv", f"time,a,b\n[ms],[V],[g]\n{rows}"))
     assert record.sample_rate == 1000.0  # as with the units row 'ms,V,g' or the name 'time [ms]'
 
 
-@pytest.mark.xfail(strict=True, reason="a units row cell '[]' (empty brackets) becomes the unit '[]'")
 def test_units_row_with_empty_brackets_is_no_unit(tmp_path: Path) -> None:
     rows = "".join(f"{k / 1000},{k * 0.25},{-k}\n" for k in range(5))
     record = import_file(_write(tmp_path / "units.csv", f"time,a,b\n[s],[],[g]\n{rows}"))
     assert [c.unit for c in record.channels] == ["", "g"]
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a name 'a (V)' over a units row 'g': the unit is g, the contradiction unwarned"
-)
 def test_unit_in_the_name_contradicting_the_units_row_is_warned(tmp_path: Path) -> None:
     rows = "".join(f"{k / 1000}\t{k * 0.25}\t{-k}\n" for k in range(5))
     record = import_file(_write(tmp_path / "units.txt", f"time\ta (V)\tb\ns\tg\tg\n{rows}"))
