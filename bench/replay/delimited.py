@@ -27,7 +27,7 @@ from bench.replay.text import NAN, Lines, TextFile, canonical_unit, split_quoted
 from bench.replay.timeaxis import check_forward, continue_clock, loop_blocks, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
 
-__all__ = ["TIME_NAMES", "read_delimited", "sniff_delimiter", "whitespace_columns"]
+__all__ = ["TIME_NAMES", "one_column", "read_delimited", "sniff_delimiter", "whitespace_columns"]
 
 #: first-column names that mean "time" (case-insensitive; units in brackets are ignored)
 TIME_NAMES = frozenset(
@@ -73,6 +73,19 @@ def whitespace_columns(lines: Sequence[str]) -> bool:
     if not body or len({len(cells) for cells in body}) != 1 or len(body[0]) < 2:
         return False
     return all(_is_numeric_row(cells, ".") or _is_numeric_row(cells, ",") for cells in body)
+
+
+def one_column(lines: Sequence[str]) -> bool:
+    """Whether the sample ``lines`` hold one number each (under at most one names line).
+
+    Examples
+    --------
+    >>> one_column(["accel [g]", "1.5", "-2,5"]), one_column(["1.5", "x"])
+    (True, False)
+    """
+    sample = [line.strip() for line in lines[:50] if line.strip()]
+    body = sample[1:] if sample and not _is_numeric_row([sample[0]], ".") else sample
+    return bool(body) and all(_is_numeric_row([c], ".") or _is_numeric_row([c], ",") for c in body)
 
 
 def _spaces_to_tabs(tf: TextFile) -> TextFile:
@@ -156,6 +169,9 @@ def _layout(tf: TextFile, delimiter: str, offset: int) -> _Layout:
     if names and len(names) > 1 and not names[-1] and len(row) == len(names) and not row[-1].strip():
         names, units = names[:-1], units and units[:-1]  # a separator ending every line: no column
     width = len(names) if names is not None else len(row)
+    tail = [probe.split(line) for line in lines[start : start + 50] if line.strip()]
+    if names is None and width > 1 and all(len(c) == width and not c[-1].strip() for c in tail):
+        width -= 1  # headerless rows that all end in a separator: no column there
     return _Layout(delimiter, decimal, names, units, start, width, first[0] + 1 if names else 0)
 
 
@@ -220,6 +236,8 @@ def read_delimited(tf: TextFile, *, delimiter: str | None = None) -> Export:
     delimiter = delimiter or sniff_delimiter(head)
     if delimiter is None and whitespace_columns(head[2:] or head):
         return read_delimited(_spaces_to_tabs(tf), delimiter="\t")
+    if delimiter is None and one_column(head):
+        delimiter = "\t"  # one number a line (numpy.savetxt of a vector): one channel, no separator
     if delimiter is None:
         raise InputFormatError(
             f"{tf.path}: line {body + 1}: unknown layout: no tab, ';', ',' or run of spaces splits the "

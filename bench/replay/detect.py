@@ -14,7 +14,7 @@ from pathlib import Path
 from typing import Final
 
 from bench.errors import InputFormatError
-from bench.replay.delimited import sniff_delimiter, whitespace_columns
+from bench.replay.delimited import one_column, sniff_delimiter, whitespace_columns
 from bench.replay.lvm import END, MAGIC, SEGMENT_TAGS
 from bench.replay.tdms import TDMS_SIGNATURES
 from bench.replay.text import decode
@@ -107,7 +107,8 @@ def detect_format(path: Path) -> str:
         return "signalexpress-csv"
     body = content[1:] if first.lower().startswith("sep=") else content
     body = list(dropwhile(lambda line: line.lstrip().startswith("#"), body)) or body  # '#' notes first
-    if body and (sniff_delimiter(body[2:] or body) is not None or whitespace_columns(body[2:] or body)):
+    sample = body[2:] or body
+    if body and (sniff_delimiter(sample) is not None or whitespace_columns(sample) or one_column(body)):
         return "delimited"
     # no hint to give --format: no reader would take this layout either
     raise InputFormatError(

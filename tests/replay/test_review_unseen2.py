@@ -604,9 +604,6 @@ def test_dropped_rows_and_repeated_stamps_printed_to_the_millisecond_are_warned(
 # --- shapes: one column, trailing delimiters, wide, long -------------------------------------------------
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a file of one column of numbers is 'unknown layout', even with --rate"
-)
 @pytest.mark.parametrize("text", ["1.5\n2.5\n-3.5\n", "accel [g]\n1.5\n2.5\n-3.5\n"], ids=["bare", "named"])
 def test_one_column_file_with_rate(tmp_path: Path, text: str) -> None:
     """numpy.savetxt of a vector, a one-channel Excel CSV: one sample per line."""
@@ -615,10 +612,6 @@ def test_one_column_file_with_rate(tmp_path: Path, text: str) -> None:
     _same_bits(read_record(tmp_path / "o.h5").data[:, 0], ["1.5", "2.5", "-3.5"])
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="headerless rows ending in a delimiter: a phantom empty channel, the data column taken as time",
-)
 @pytest.mark.parametrize(
     ("text", "rate"),
     [("1.5,\n2.5,\n3.5,\n", 1000.0), ("0.000\t1.5\t\n0.001\t2.5\t\n0.002\t3.5\t\n", None)],
