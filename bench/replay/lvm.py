@@ -109,6 +109,12 @@ def _file_header(st: _State, i: int) -> int:
     """Read a file header starting at line index ``i``; return the index after its end tag."""
     rows, end = _tags(st, i, "file header")
     header = {t: st.sep.join(cells[1:]).rstrip(st.sep).strip() for t, cells in rows.items() if t != MAGIC}
+    if (
+        "Decimal_Separator" in header
+        and not header["Decimal_Separator"]
+        and len(rows["Decimal_Separator"]) > 2
+    ):
+        header["Decimal_Separator"] = st.sep  # "Decimal_Separator,," in a comma file: the value is the comma
     if header.get("Separator") and _SEPARATORS.get(header["Separator"], header["Separator"]) != st.sep:
         raise InputFormatError(
             f"{st.path}: line {i + 1}: Separator {header['Separator']!r} but the lines are split by "

@@ -209,10 +209,6 @@ def test_lvm_comment_column_with_empty_trailing_cells(tmp_path: Path) -> None:
     assert "1 of 5" in nan
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Separator Comma + Decimal_Separator ',': the note says there is no Decimal_Separator line",
-)
 def test_comma_separated_lvm_declaring_a_decimal_comma_is_noted_truthfully(tmp_path: Path) -> None:
     """A header that contradicts itself: the data (decimal points) win; the notes say what was declared."""
     head = _lvm_head(sep=",", separator="Comma", decimal=",")
