@@ -12,6 +12,7 @@ map become :attr:`Record.geometry`. See ``docs/replay.md``.
 from __future__ import annotations
 
 import hashlib
+import math
 import os
 from collections.abc import Callable, Sequence
 from concurrent.futures import Future, ThreadPoolExecutor
@@ -331,11 +332,19 @@ def _time_base(
                 warnings.append("the channels' X columns differ; the first one sets the rate")
     report = analyse_time(time, seg.lines, seg.time_resolution) if time is not None else None
     from_x = report.rate if report is not None else None
-    stated = [ch for ch in seg.channels if ch.delta_x]
+    stated = [ch for ch in seg.channels if ch.delta_x and math.isfinite(ch.delta_x) and ch.delta_x > 0]
+    name = INTERVAL_NAMES.get(export.format, "Delta_X")
+    unusable = next(  # a stated interval that is no sample interval: named when nothing else times the file
+        (
+            f"{name} {ch.delta_x_text or repr(ch.delta_x)} is not a positive sample interval"
+            for ch in seg.channels
+            if ch.delta_x is not None and not (math.isfinite(ch.delta_x) and ch.delta_x > 0)
+        ),
+        "no stated interval",
+    )
     live = [ch for ch in stated if ch.n_finite] or stated
     step = None
-    if live and live[0].delta_x and live[0].delta_x > 0:
-        name = INTERVAL_NAMES.get(export.format, "Delta_X")
+    if live and live[0].delta_x is not None:  # (always: stated intervals are positive numbers)
         step = rate_from_step(live[0].delta_x, live[0].delta_x_text, name)
     if time is not None and from_x is None and rate is None:
         warnings.append("the X column never advances: it gives no rate")
@@ -373,8 +382,7 @@ def _time_base(
         cause = f" (the file looks truncated: {damaged[0]})" if damaged else ""
         x = "no X column" if time is None else "an X column that never advances"
         raise NoTimeAxisError(
-            f"{export.path}: {where}: no time axis ({x}, no stated interval){cause}; "
-            "give the sample rate with --rate"
+            f"{export.path}: {where}: no time axis ({x}, {unusable}){cause}; give the sample rate with --rate"
         )
     if rate is None and chosen.rate_hz == 1.0:  # class 9: the default's look, with timing that agrees
         warnings.append(

@@ -149,6 +149,14 @@ def read_tdms(path: Path) -> Export:
     """
     from nptdms import TdmsFile  # type: ignore[import-untyped]
 
+    try:
+        with path.open("rb") as f:
+            signature = f.read(4)
+    except OSError as err:
+        raise InputFormatError(f"{path}: cannot read: {err.strerror or err}") from err
+    if signature not in TDMS_SIGNATURES:  # --format tdms on another file
+        raise InputFormatError(f"{path}: byte 0: not a TDMS file (it does not begin with 'TDSm')")
+
     # npTDMS's modules print warnings to stderr through handlers of their own: set aside while reading,
     # the messages kept for the error or the record instead
     logged = BufferingHandler(sys.maxsize)

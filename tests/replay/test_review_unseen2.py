@@ -542,9 +542,6 @@ def test_tdms_bad_wf_increment_asks_for_rate_and_info_describes(tmp_path: Path, 
     assert "wrote" in back.output
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a bad wf_increment is called 'no stated interval' although the file states one"
-)
 @pytest.mark.parametrize("increment", [0.0, -0.001], ids=["zero", "negative"])
 def test_tdms_bad_wf_increment_is_named(tmp_path: Path, increment: float) -> None:
     path = _tdms(tmp_path / "inc.tdms", {"g": {"a": (np.arange(10.0), {"wf_increment": increment})}})
@@ -552,9 +549,6 @@ def test_tdms_bad_wf_increment_is_named(tmp_path: Path, increment: float) -> Non
     assert "wf_increment" in error.split("inc.tdms", 1)[1]  # (tmp_path holds the test's name)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="wf_increment inf: bench info exits 2 with 'sample_rate must lie ... got 0.0'"
-)
 def test_tdms_infinite_wf_increment(tmp_path: Path) -> None:
     path = _tdms(tmp_path / "inf.tdms", {"g": {"a": (np.arange(10.0), {"wf_increment": float("inf")})}})
     error = _refused(_bench("import", path, "-o", tmp_path / "i.h5"), "inf.tdms")
@@ -839,9 +833,6 @@ def test_export_of_a_two_segment_file_says_what_it_leaves_out(tmp_path: Path) ->
     assert "2 segments" in result.output or "slow" in result.output, result.output
 
 
-@pytest.mark.xfail(
-    strict=True, reason="--format tdms on a text file says 'TDMS file without any channel data'"
-)
 def test_format_tdms_on_a_text_file_says_it_is_not_tdms(tmp_path: Path) -> None:
     path = _write(tmp_path / "s.csv", "time,a\n0,1\n0.001,2\n0.002,3\n")
     error = _refused(_bench("import", path, "--format", "tdms", "-o", tmp_path / "s.h5"), "s.csv")
