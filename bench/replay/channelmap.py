@@ -107,7 +107,14 @@ class ChannelMap:
                         spec, f"{source} has only {len(names)} channels (#0 to #{len(names) - 1})"
                     )
             elif spec.column in names:
-                index = list(names).index(spec.column)
+                twice = [i for i, n in enumerate(names) if n == spec.column]
+                if len(twice) > 1:
+                    where = " and ".join(f"#{i}" for i in twice)  # "#N" counts channels, as the map does
+                    raise self.error(
+                        spec,
+                        f"{source} has {len(twice)} columns named {spec.column!r} ({where}): use a position",
+                    )
+                index = twice[0]
             elif spec.column in aliases:
                 index = list(aliases).index(spec.column)
             else:

@@ -323,9 +323,6 @@ def test_utf8_names_survive_one_cp1252_byte_elsewhere(tmp_path: Path) -> None:
     assert record.channel_names == ("Beschl. µ", "b")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a map key matching two columns of the same name silently takes the first"
-)
 def test_map_key_naming_a_duplicated_column_is_not_silently_the_first(tmp_path: Path) -> None:
     path = _write(tmp_path / "dup.csv", "time,a,a\n" + "".join(f"{k / 1000},{k},{-k}\n" for k in range(5)))
     cmap = _write(tmp_path / "map.toml", '[channels."a"]\nsensor = "bottom-x"\nunit = "g"\n')
