@@ -1,10 +1,11 @@
 """Text of lab exports: decoding, lines, number cells, time stamps and unit labels.
 
 The rules every text reader shares, written once: a file is decoded as UTF-8 (a BOM is dropped and
-noted), else as cp1252 (LabVIEW writes the Windows code page), else Latin-1; a line ends at LF, CRLF
-or a lone CR, and lines are numbered from 1 in every message. A number cell is :func:`float` of its
-text (a decimal comma read as a point), so a sample equals its decimal text bit for bit; an empty
-cell is a missing sample (NaN). NI's time stamps become ISO 8601 in the local time they were written in.
+noted), else as cp1252 (LabVIEW writes the Windows code page), else Latin-1, and line by line when
+UTF-8 text sits beside lines that are not; a line ends at LF, CRLF or a lone CR, and lines are
+numbered from 1 in every message. A number cell is :func:`float` of its text (a decimal comma read as
+a point), so a sample equals its decimal text bit for bit; an empty cell is a missing sample (NaN).
+NI's time stamps become ISO 8601 in the local time they were written in.
 """
 
 from __future__ import annotations
@@ -116,7 +117,8 @@ class Lines(Sequence[str]):
         return memoryview(self.data)[self.offset(i) : end]
 
     def _line(self, i: int) -> str:
-        line = self.data[self.offset(i) : self.offset(i + 1)].decode(self.encoding)
+        raw = self.data[self.offset(i) : self.offset(i + 1)]
+        line = _per_line(raw) if self.encoding == BY_LINE else raw.decode(self.encoding)
         line = line.removesuffix("\n")
         return line.removesuffix("\r")
 
@@ -146,7 +148,7 @@ class TextFile:
     path: Path
     #: lines in file order (line number = index + 1)
     lines: Lines
-    #: codec used: "utf-8", "cp1252" or "latin-1"
+    #: codec used: "utf-8", "cp1252", "latin-1", or :data:`BY_LINE` (UTF-8 but for some lines)
     encoding: str
     #: "LF", "CRLF", "CR", "mixed ..." or "none" (a single line without end)
     newline: str
@@ -162,19 +164,41 @@ def decode(raw: bytes) -> tuple[str, str, bool]:
     bom = raw.startswith(BOM)
     raw = raw.removeprefix(BOM)
     encoding = _encoding(raw)
-    return raw.decode(encoding), encoding, bom
+    text = "".join(_per_line(line) for line in raw.splitlines(keepends=True)) if encoding == BY_LINE else None
+    return text if text is not None else raw.decode(encoding), encoding, bom
+
+
+#: the encoding of a file that is UTF-8 but for some lines (a script's UTF-8 header on a LabVIEW
+#: cp1252 file): each line is decoded as UTF-8, else as cp1252, else as latin-1
+BY_LINE = "utf-8, cp1252 by line"
+_UTF8_SEQUENCE = re.compile(rb"[\xc2-\xf4][\x80-\xbf]+")
 
 
 def _encoding(raw: bytes) -> str:
     if raw.isascii():
         return "utf-8"
+    try:
+        raw.decode("utf-8")
+    except UnicodeDecodeError:
+        pass
+    else:
+        return "utf-8"
+    if _UTF8_SEQUENCE.search(raw):  # UTF-8 text beside bytes that are not: decided line by line
+        return BY_LINE
+    try:
+        raw.decode("cp1252")
+    except UnicodeDecodeError:
+        return "latin-1"
+    return "cp1252"
+
+
+def _per_line(raw: bytes) -> str:
     for encoding in ("utf-8", "cp1252"):
         try:
-            raw.decode(encoding)
+            return raw.decode(encoding)
         except UnicodeDecodeError:
             continue
-        return encoding
-    return "latin-1"
+    return raw.decode("latin-1")
 
 
 def read_text(path: Path, seen: Callable[[bytes], None] | None = None) -> TextFile:

@@ -310,10 +310,6 @@ def test_unicode_names_survive_import_and_lvm_export(tmp_path: Path) -> None:
     assert import_file(latin).channel_names == ("Beschl. µ", "Temp °C")
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a UTF-8 file holding one cp1252 byte is decoded whole as cp1252: its UTF-8 names turn to 'Âµ'",
-)
 def test_utf8_names_survive_one_cp1252_byte_elsewhere(tmp_path: Path) -> None:
     """A UTF-8 names row over LabVIEW's cp1252 comment (a script added the header to a LabVIEW file)."""
     rows = "".join(f"{k / 1000},{k},{k}\n" for k in range(5))
