@@ -227,8 +227,6 @@ def _groups(
             index += 1
         if not chans:
             continue
-        n = max(c.values.shape[0] for c in chans)
-        chans = [c if c.values.shape[0] == n else _pad(c, n) for c in chans]
         seg = Segment(
             channels=tuple(chans),
             label=f"group {group.name!r}",
@@ -260,10 +258,3 @@ def _parallel(segments: list[Segment], notes: list[str]) -> list[Segment]:
         out[match] = replace(base, channels=tuple(joined), label=f"{base.label} + {seg.label} (parallel)")
         notes.append(f"{base.label} and {seg.label} start at the same time: read as parallel channels")
     return out
-
-
-def _pad(ch: Channel, n: int) -> Channel:
-    """A shorter channel of a group, padded with NaN to ``n`` samples (its codes dropped)."""
-    values = np.concatenate([ch.values, np.full(n - ch.values.shape[0], np.nan)])
-    header = {**ch.header, "samples_in_file": str(ch.values.shape[0])}
-    return replace(ch, values=values, codes=None, code_scale=None, header=header)

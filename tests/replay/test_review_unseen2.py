@@ -512,10 +512,6 @@ def test_tdms_int16_channel_is_read_exactly(tmp_path: Path) -> None:
     assert record.sample_rate == 1000.0
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a TDMS channel shorter than its group is padded with NaN, told as 'empty or NaN' samples",
-)
 def test_tdms_channel_shorter_than_its_group_is_said_to_end_early(tmp_path: Path) -> None:
     """tdms.py and docs/replay.md say a group is split by length; the reader pads instead."""
     timed = {"wf_increment": 0.001, "unit_string": "g"}
