@@ -269,7 +269,7 @@ def to_record(
     time, report, chosen, time_warnings = _time_base(export, seg, rate)
     chans = channels_of(export, seg, channel_map)
     start_time, start_dt, start_notes = _start(seg, time, chosen.rate_hz)
-    infos, x0_notes, x0_warnings = _x0_delays(chans.infos, [ch.x0 for ch in seg.channels], chosen.rate_hz)
+    infos, x0_notes, x0_warnings = _x0_delays(chans.infos, *_channel_starts(seg), chosen.rate_hz)
     meta: dict[str, Any] = {
         **(file_facts() if file_facts is not None else _file_facts(export.path)),
         "format": export.format,
@@ -449,12 +449,25 @@ def _axis_facts(time: NDArray | None, report: TimeAxisReport | None, rate: RateE
     return axis
 
 
+def _channel_starts(seg: Segment) -> tuple[list[float | None], str]:
+    """Each channel's start [s] and what states it: its numeric ``X0`` when those differ, else its
+    absolute start stamp (SignalExpress ``X0`` strings, LVM per-channel ``Time``, TDMS
+    ``wf_start_time``, NI CSV ``Timestamp``) when those differ, as seconds after the earliest."""
+    x0 = [ch.x0 for ch in seg.channels]
+    stamps = [ch.start_datetime for ch in seg.channels]
+    if len({v for v in x0 if v is not None}) > 1 or not all(stamps) or len(set(stamps)) == 1:
+        return x0, "per-channel X0"
+    t = np.array(stamps, dtype="datetime64[us]")
+    return [float(v) * 1e-6 for v in (t - t.min()) / np.timedelta64(1, "us")], "per-channel start times"
+
+
 def _x0_delays(
-    infos: Sequence[ChannelInfo], x0: Sequence[float | None], sample_rate: float
+    infos: Sequence[ChannelInfo], x0: Sequence[float | None], what: str, sample_rate: float
 ) -> tuple[list[ChannelInfo], list[str], list[str]]:
-    """Channels of one scan whose ``X0`` [s] differ by less than a sample period (``sample_rate`` [Hz])
-    were sampled one after another by a multiplexed converter: ``X0 - min(X0)`` becomes each one's
-    ``delay``; larger skews are only warned about. The channels, notes and warnings."""
+    """Channels of one scan whose starts ``x0`` [s] (``what`` states them) differ by less than a
+    sample period (``sample_rate`` [Hz]) were sampled one after another by a multiplexed converter:
+    ``x0 - min(x0)`` becomes each one's ``delay``; larger skews are only warned about. The channels,
+    notes and warnings."""
     values = [v for v in x0 if v is not None and np.isfinite(v)]
     if len(values) < 2 or len(set(values)) == 1 or len(values) != len(infos):
         return list(infos), [], []
@@ -465,10 +478,10 @@ def _x0_delays(
             list(infos),
             [],
             [
-                f"the channels start at different times (per-channel X0 up to {max(skew):.6g} s apart, a "
+                f"the channels start at different times ({what} up to {max(skew):.6g} s apart, a "
                 "sample or more): not corrected; the orbit phases between channels carry this offset"
             ],
         )
     out = [replace(ch, delay=d) for ch, d in zip(infos, skew, strict=True)]
-    note = f"per-channel X0 differ by up to {max(skew) * 1e6:.3g} us: taken as each channel's sampling delay"
+    note = f"{what} differ by up to {max(skew) * 1e6:.3g} us: taken as each channel's sampling delay"
     return out, [note], []

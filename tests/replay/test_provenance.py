@@ -17,14 +17,14 @@ from bench.simulate import DaqConfig, simulate_record
 
 def test_x0_within_a_sample_become_channel_delays() -> None:
     infos = [ChannelInfo(n) for n in ("a", "b", "c")]
-    out, notes, warnings = _x0_delays(infos, [1.0, 1.0 + 2.5e-4, 1.0 + 5e-4], 1000.0)
+    out, notes, warnings = _x0_delays(infos, [1.0, 1.0 + 2.5e-4, 1.0 + 5e-4], "per-channel X0", 1000.0)
     assert [ch.delay for ch in out] == pytest.approx([0.0, 2.5e-4, 5e-4])
     assert notes
     assert not warnings
-    out, notes, warnings = _x0_delays(infos, [0.0, 0.002, 0.004], 1000.0)
+    out, notes, warnings = _x0_delays(infos, [0.0, 0.002, 0.004], "per-channel X0", 1000.0)
     assert [ch.delay for ch in out] == [0.0, 0.0, 0.0]
     assert "not corrected" in warnings[0]
-    assert _x0_delays(infos, [0.5, 0.5, 0.5], 1000.0)[0] == infos
+    assert _x0_delays(infos, [0.5, 0.5, 0.5], "per-channel X0", 1000.0)[0] == infos
 
 
 def test_an_exported_record_is_processed_as_the_original(tmp_path: Path) -> None:

@@ -415,10 +415,6 @@ def test_numeric_x0_skew_is_the_delay_and_a_whole_sample_is_warned(tmp_path: Pat
             assert any("start at different times" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a sub-sample skew of absolute per-channel start stamps is not taken as the channel's delay",
-)
 @pytest.mark.parametrize("layout", ["signalexpress-x0", "tdms-wf_start_time"])
 def test_sub_sample_skew_of_start_stamps_is_the_channel_delay(tmp_path: Path, layout: str) -> None:
     record = import_file(_skewed(tmp_path, layout, 250))  # a quarter sample at 1 kHz: the multiplexer
@@ -426,10 +422,6 @@ def test_sub_sample_skew_of_start_stamps_is_the_channel_delay(tmp_path: Path, la
     assert [c.delay for c in record.channels] == pytest.approx([0.0, 250e-6], abs=1e-9)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="channels whose absolute start stamps differ by samples or seconds are read as one scan, unwarned",
-)
 @pytest.mark.parametrize(
     ("layout", "skew_us"),
     [
