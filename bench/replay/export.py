@@ -151,7 +151,10 @@ def _time_key(ch: Channel) -> tuple[object, ...]:
         t = ch.time[np.isfinite(ch.time)]
         if t.size:
             step = float(np.median(np.diff(t))) if t.size > 1 else 0.0
-            time = (float(f"{t[0]:.12g}"), float(f"{step:.9g}"))
+            # the start in whole samples: X columns a fraction of a sample apart are one scan, the
+            # multiplexer's skew (the channels' X0 become their delays, importer._x0_delays)
+            start = round(float(t[0]) / step) if step > 0 else float(f"{t[0]:.12g}")
+            time = (start, float(f"{step:.9g}"))
     return (ch.delta_x_text or ch.delta_x, time, ch.values.shape[0])
 
 

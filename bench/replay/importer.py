@@ -328,7 +328,7 @@ def _time_base(
         times = [ch.time for ch in seg.channels if ch.time is not None and ch.n_finite]
         if times:
             time = times[0]
-            if any(not _agree(t, time) for t in times[1:]):
+            if any(not _agree(t, time, seg.time_resolution) for t in times[1:]):
                 warnings.append("the channels' X columns differ; the first one sets the rate")
     report = analyse_time(time, seg.lines, seg.time_resolution) if time is not None else None
     from_x = report.rate if report is not None else None
@@ -394,10 +394,16 @@ def _time_base(
     return time, report, chosen, warnings
 
 
-def _agree(a: NDArray, b: NDArray) -> bool:
-    """Whether two X columns agree where both have a value (a shorter channel ends in empty cells)."""
+def _agree(a: NDArray, b: NDArray, resolution: float) -> bool:
+    """Whether two X columns agree where both have a value (a shorter channel ends in empty cells), or
+    are the same axis a fraction of a sample apart (the multiplexer: the channels' X0 tell the delay),
+    within the print ``resolution`` [s] of the X values."""
     both = ~(np.isnan(a) | np.isnan(b))
-    return bool(np.array_equal(a[both], b[both]))
+    if np.array_equal(a[both], b[both]):
+        return True
+    gap = a[both] - b[both]
+    step = float(np.median(np.diff(a[both]))) if np.count_nonzero(both) > 1 else 0.0
+    return bool(step > 0 and np.ptp(gap) <= 2 * resolution + 1e-6 * step and abs(float(gap[0])) < step)
 
 
 def _finite_time(time: NDArray | None) -> tuple[NDArray, NDArray | None] | None:

@@ -441,10 +441,6 @@ def test_channels_started_apart_are_not_silently_one_scan(tmp_path: Path, layout
         assert not together or any("different times" in w for w in record.warnings), record.warnings
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="Multi X columns offset by a quarter sample become 2 segments labelled with the same interval",
-)
 def test_multi_x_columns_offset_by_the_multiplexer_are_one_scan(tmp_path: Path) -> None:
     head = _lvm_head().replace("X_Columns\tOne", "X_Columns\tMulti")
     segment = (
