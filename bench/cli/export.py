@@ -58,7 +58,10 @@ def export_command(
                     f"which a {fmt} file cannot carry (it would not import back unchanged)",
                     param_hint="RECORD",
                 )
-    warnings = []
+    from bench.inputs import is_hdf5
+
+    # an export read on the way (not a record) keeps what its import saw: segments left out, gaps, NaN
+    warnings = [] if is_hdf5(source) else list(record.warnings)
     if fmt == "uff":
         from bench.export.uff import uff_losses
 

@@ -797,9 +797,6 @@ def test_export_of_an_untimed_input_gives_a_hint_export_accepts(tmp_path: Path) 
         _ok(_bench("export", path, "--rate", "1kHz", "-o", tmp_path / "u.csv"))
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bench export of a file of 2 segments writes segment 1 and drops the other unsaid"
-)
 def test_export_of_a_two_segment_file_says_what_it_leaves_out(tmp_path: Path) -> None:
     groups = {
         "fast": {"a": (np.arange(10.0), {"wf_increment": 0.001})},
