@@ -351,6 +351,7 @@ def _time_base(
     # an interval of exactly 1 s with nothing else timing the samples (an X column that never
     # advances, or no start time) is LabVIEW's unset default
     untimed = time is not None or not any(ch.start_datetime for ch in seg.channels)
+    untimed = untimed and not export.header.get("author", "").startswith("bench ")  # bench's own TDMS
     if rate is None and from_x is None and step is not None and step.estimate_hz == 1.0 and untimed:
         where = seg.label if export.format == "tdms" else f"line {seg.first_line or 1}"
         raise NoTimeAxisError(

@@ -770,12 +770,6 @@ def test_export_of_a_one_hertz_record_imports_back(
     tmp_path: Path, fmt: str, request: pytest.FixtureRequest
 ) -> None:
     """A real 1 S/s log (a temperature) without a wall-clock start: not LabVIEW's 'no timing' default."""
-    if fmt == "tdms":
-        request.applymarker(
-            pytest.mark.xfail(
-                strict=True, reason="bench's own TDMS of a 1 Hz record is refused as 'no timing' on import"
-            )
-        )
     path = _write(
         tmp_path / "slow.csv", "time,temp\n" + "".join(f"{k}.0,{20 + k * 0.125}\n" for k in range(20))
     )
