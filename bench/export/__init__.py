@@ -62,11 +62,26 @@ def read_bench_file(
 
     cmap = None if channels is None else load_channel_map(channels)
     if is_mat(path):
-        return read_any_mat(path, channel_map=cmap, rate=rate)
+        return _sample_warnings(read_any_mat(path, channel_map=cmap, rate=rate))
     record = read_uff(path)
     if cmap is None:
-        return record
+        return _sample_warnings(record)
     aliases = [
         uff_alias(ch.extra.get("uff_node", 0), ch.extra.get("uff_direction", 0)) for ch in record.channels
     ]
-    return map_record(record, cmap, source=Path(path), aliases=aliases)
+    return _sample_warnings(map_record(record, cmap, source=Path(path), aliases=aliases))
+
+
+def _sample_warnings(record: Record) -> Record:
+    """The record with the warnings every import gives about its samples (empty, infinite), once."""
+    from dataclasses import replace
+
+    from bench.replay.channels import sample_warnings
+
+    said = [w for k, ch in enumerate(record.channels) for w in sample_warnings(ch, record.data[:, k])]
+    new = [w for w in said if w not in record.warnings]
+    if not new:
+        return record
+    return replace(
+        record, metadata={**record.metadata, "warnings": [*record.metadata.get("warnings", []), *new]}
+    )

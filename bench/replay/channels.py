@@ -19,7 +19,7 @@ from bench.replay.export import Channel, Export, Segment
 from bench.replay.text import canonical_unit
 from bench.units import COLUMN_ACCELERATION_UNITS as _ACCEL_UNITS
 
-__all__ = ["CLIP_PLATEAU", "CLIP_RUN", "Channels", "channels_of"]
+__all__ = ["CLIP_PLATEAU", "CLIP_RUN", "Channels", "channels_of", "sample_warnings"]
 
 #: longest run of identical extreme values that is still not called clipping
 CLIP_RUN = 3
@@ -175,7 +175,7 @@ def channels_of(export: Export, seg: Segment, channel_map: ChannelMap | None) ->
         pulses = spec is not None and spec.sensor == TACHOMETER  # two levels by design: never clipping
         clipped = 0 if pulses else _clipping(ch.values, ch.codes, None if spec is None else spec.range)
         n_nan = _nan_count(ch.values)
-        warnings += _channel_warnings(ch, clipped, n_nan)
+        warnings += sample_warnings(ch, ch.values, clipped)
         infos.append(_channel_info(export, channel_map, spec, ch, clipped, n_nan))
     infos, renamed = _unique(infos)
     warnings += renamed
@@ -194,16 +194,18 @@ def channels_of(export: Export, seg: Segment, channel_map: ChannelMap | None) ->
     )
 
 
-def _channel_warnings(ch: Channel, clipped: int, n_nan: int) -> list[str]:
-    """What is wrong with one channel's samples: empty cells, clipping, infinities."""
+def sample_warnings(ch: Channel | ChannelInfo, values: NDArray, clipped: int = 0) -> list[str]:
+    """What is wrong with one channel's ``values``: empty cells, ``clipped`` samples, infinities (the
+    same words for every import, the text and TDMS readers' and bench's own ``.mat`` and UFF files)."""
     out = []
-    if n_nan == ch.values.size:
+    n_nan = _nan_count(values)
+    if n_nan == values.size:
         out.append(f"channel {ch.name!r} holds no samples (every cell empty)")
     elif n_nan:
-        out.append(f"channel {ch.name!r}: {n_nan} of {ch.values.size} samples are empty or NaN")
+        out.append(f"channel {ch.name!r}: {n_nan} of {values.size} samples are empty or NaN")
     if clipped:
         out.append(f"channel {ch.name!r}: {clipped} samples at its extreme values (possible clipping)")
-    n_inf = int(np.count_nonzero(np.isinf(ch.values)))
+    n_inf = int(np.count_nonzero(np.isinf(values)))
     if n_inf:
         out.append(
             f"channel {ch.name!r}: {n_inf} samples are infinite (Inf in the file, or a number too large "

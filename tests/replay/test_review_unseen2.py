@@ -715,12 +715,6 @@ def test_export_of_an_import_comes_back_bit_for_bit(
 def test_export_then_import_warns_of_nan_and_inf_as_the_first_import(
     tmp_path: Path, imported: tuple[Path, Path], fmt: str, request: pytest.FixtureRequest
 ) -> None:
-    if fmt in ("mat", "uff"):
-        request.applymarker(
-            pytest.mark.xfail(
-                strict=True, reason=f"a {fmt} import counts no NaN or infinite samples (no warning)"
-            )
-        )
     _, h5 = imported
     said = [w for w in read_record(h5).warnings if "NaN" in w or "infinite" in w]
     assert len(said) == 2
