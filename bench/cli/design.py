@@ -5,7 +5,7 @@ from typing import Any
 
 import click
 
-from bench.cases import Params, load_case
+from bench.cases import Params, load_case, parse_override
 from bench.cli.helpers import (
     check_plot_path,
     echo,
@@ -13,6 +13,8 @@ from bench.cli.helpers import (
     emit_warnings,
     format_table,
     load_params,
+    option_given,
+    refuse_set_conflicts,
     result_line,
     save_figure,
 )
@@ -39,7 +41,7 @@ from bench.design import (
     rod_set_frequency_hz,
     tuning_rod_length,
 )
-from bench.errors import BenchError
+from bench.errors import BenchError, ParameterError
 from bench.model.absorber import tuning_stiffness
 from bench.model.eom import Formulation, absorber_values
 from bench.units import Kind
@@ -96,15 +98,14 @@ class Values(click.ParamType):
 @set_option
 @click.option(
     "--target-top",
-    "target",
-    flag_value="top",
-    default=True,
+    "target_top",
+    is_flag=True,
     help="Smallest orbit at the basket top, B (default).",
 )
 @click.option(
     "--target-both",
-    "target",
-    flag_value="both",
+    "target_both",
+    is_flag=True,
     help="Best trade-off of both planes: the largest of the smaller reduction (paper: 11.6-13 Hz).",
 )
 @click.option(
@@ -174,7 +175,8 @@ class Values(click.ParamType):
 def design_command(
     case: str,
     overrides: tuple[str, ...],
-    target: str,
+    target_top: bool,
+    target_both: bool,
     unbalance: float,
     yield_strength: float,
     safety_factor: float,
@@ -196,8 +198,14 @@ def design_command(
     k_a of every candidate follows from Eq. 26 (n_rods 12 E I / l^3; Eq. 26' with k_clamp); the search uses
     the linear response and the chosen design is confirmed with the nonlinear periodic steady state.
     """
+    if target_top and target_both:
+        raise ParameterError("--target-top and --target-both: give one target")
+    target = "both" if target_both else "top"
     check_plot_path(plot_path, overwrite=overwrite)
+    _refuse_searched_sets(overrides)
     params = load_params(case, overrides)
+    if "m_D" in {parse_override(text)[0] for text in overrides} and not option_given("unbalance"):
+        unbalance = params.m_D  # --set m_D=... is the worst unbalance unless --unbalance is given
     allowed: dict[str, tuple[float, ...]] = {"rod_length": lengths}
     for key, values in (
         ("rod_diameter", diameters),
@@ -217,7 +225,7 @@ def design_command(
     design = design_absorber(
         params,
         space,
-        target="both" if target == "both" else "top",
+        target=target,
         unbalance=unbalance,
         yield_strength=yield_strength,
         safety_factor=safety_factor,
@@ -245,6 +253,27 @@ def design_command(
     _print(params, design)
     if plot_path is not None:
         echo(f"\nwrote {plot_path}")
+
+
+def _refuse_searched_sets(overrides: tuple[str, ...]) -> None:
+    """Refuse a ``--set`` that the search would undo: the rod length (``k_a`` re-derives it) is always
+    searched, the other design variables when their option is given; ``m_D`` with ``--unbalance``."""
+    keys = refuse_set_conflicts(
+        overrides,
+        {
+            "m_D": ("unbalance", "--unbalance"),
+            "n_rods": ("rods", "--rods"),
+            "rod_diameter": ("diameters", "--diameter"),
+            "m_a": ("ring_masses", "--ring-mass"),
+            "d_a": ("dampings", "--damping"),
+        },
+    )
+    searched = sorted(keys & {"rod_length", "k_a"})
+    if searched:
+        raise ParameterError(
+            f"--set {searched[0]}=...: bench design searches the rod length (and so k_a, Eq. 26) itself; "
+            "give the lengths to search with --length"
+        )
 
 
 #: design variable -> (option, display factor, unit) for the edge warning

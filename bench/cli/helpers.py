@@ -3,12 +3,13 @@
 from __future__ import annotations
 
 import os
-from collections.abc import Sequence
+from collections.abc import Mapping, Sequence
 from typing import TYPE_CHECKING, Any
 
 import click
+from click.core import ParameterSource
 
-from bench.cases import Params, apply_overrides, load_case
+from bench.cases import Params, apply_overrides, load_case, parse_override
 from bench.cli.options import verbosity
 from bench.errors import ParameterError
 from bench.outputs import check_output, json_dumps, write_atomic
@@ -24,20 +25,84 @@ __all__ = [
     "emit_warnings",
     "format_table",
     "load_params",
+    "option_given",
+    "refuse_set_conflicts",
     "result_line",
     "save_figure",
 ]
 
 
-def load_params(case: str, overrides: Sequence[str]) -> Params:
+def load_params(
+    case: str, overrides: Sequence[str], *, unbalance: float | None = None, spin: float | None = None
+) -> Params:
     """Load ``--case`` and apply the ``--set`` overrides (the last of a repeated key wins).
 
     Values take units (``rod_length=100mm``) or are SI. ``k_a`` and the rods stay tied by Eq. (26), as
     in ``bench design`` and ``bench sweep``: setting ``k_a`` re-derives the rod length (so the rod
     stress is that of the rods giving the stiffness), setting a rod key re-derives ``k_a``
     (:func:`bench.cases.apply_overrides`).
+
+    ``unbalance`` (``--unbalance``) and ``spin`` (``--spin``) replace ``m_D`` and ``spin_hz`` unless
+    ``--set`` gives the key and the option was left at its default (``--set m_D=500g`` is not undone by
+    a default ``--unbalance 250g``); both given on the command line are refused.
     """
-    return apply_overrides(load_case(case), overrides)
+    params = apply_overrides(load_case(case), overrides)
+    keys = refuse_set_conflicts(
+        overrides, {"m_D": ("unbalance", "--unbalance"), "spin_hz": ("spin", "--spin")}
+    )
+    if unbalance is not None and "m_D" not in keys:
+        params = params.with_overrides(m_D=unbalance)
+    if spin is not None and "spin_hz" not in keys:
+        params = params.with_overrides(spin_hz=spin)
+    return params
+
+
+def option_given(name: str) -> bool:
+    """Whether the current command's parameter ``name`` was given on the command line (not its default).
+
+    Parameters
+    ----------
+    name : str
+        The parameter's name in the command function (``"unbalance"`` for ``--unbalance``).
+
+    Returns
+    -------
+    bool
+        False outside a click command, or when the value is the option's default.
+    """
+    ctx = click.get_current_context(silent=True)
+    if ctx is None:
+        return False
+    source = ctx.get_parameter_source(name)
+    return source is not None and source not in (ParameterSource.DEFAULT, ParameterSource.DEFAULT_MAP)
+
+
+def refuse_set_conflicts(overrides: Sequence[str], ties: Mapping[str, tuple[str, str]]) -> set[str]:
+    """Refuse a ``--set KEY`` whose key another option given on the command line also sets.
+
+    Parameters
+    ----------
+    overrides : sequence of str
+        The ``--set`` texts.
+    ties : mapping
+        Parameter key -> (the option's parameter name, its flag), e.g. ``{"m_D": ("unbalance",
+        "--unbalance")}``.
+
+    Returns
+    -------
+    set of str
+        The keys ``--set`` gives.
+
+    Raises
+    ------
+    ParameterError
+        Naming both options, when one of the tied options was given with ``--set`` of its key.
+    """
+    keys = {parse_override(text)[0] for text in overrides}
+    for key, (name, flag) in ties.items():
+        if key in keys and option_given(name):
+            raise ParameterError(f"--set {key}=... and {flag} both give {key}: give one of them")
+    return keys
 
 
 def echo(text: str = "", *, level: int = 0) -> None:

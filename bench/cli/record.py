@@ -6,7 +6,15 @@ from typing import Any, get_args
 
 import click
 
-from bench.cli.helpers import echo, echo_json, emit_warnings, format_table, load_params, result_line
+from bench.cli.helpers import (
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    load_params,
+    option_given,
+    result_line,
+)
 from bench.cli.options import (
     Quantity,
     case_option,
@@ -135,7 +143,7 @@ def _range(text: str) -> float | None:
     default=None,
     metavar="PROFILE",
     help="Speed program instead of a steady spin: ramp:0Hz:13Hz:10s,hold:5s,... or a CSV/TOML of "
-    "(time, speed); the record spans it (--duration and --spin are ignored).",
+    "(time, speed); the record spans it (not with --duration or --spin).",
 )
 @click.option(
     "--gap",
@@ -183,14 +191,20 @@ def record_command(
     the whole configuration and the ground truth (docs/record-format.md).
     """
     from bench.analog import AnalogChain
-    from bench.cases import with_unbalance
     from bench.outputs import check_output
     from bench.records import write_record
     from bench.simulate import DaqConfig, default_output_name, simulate_record
 
-    params = with_unbalance(load_params(case, overrides), unbalance)
-    if spin is not None:
-        params = params.with_overrides(spin_hz=spin)
+    if profile_spec is not None:
+        ignored = [
+            flag for name, flag in (("spin", "--spin"), ("duration", "--duration")) if option_given(name)
+        ]
+        if ignored:
+            raise ParameterError(
+                f"{' and '.join(ignored)} with --profile: the speed program sets the spin and the record's "
+                "length; give one or the other"
+            )
+    params = load_params(case, overrides, unbalance=unbalance, spin=spin)
     target = check_output(output or default_output_name(params), overwrite=overwrite)
     if target.suffix.lower() not in (".h5", ".hdf5"):
         raise ParameterError(f"-o {target}: a record is an HDF5 file; use the suffix .h5")

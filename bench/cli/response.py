@@ -5,7 +5,7 @@ from typing import Any
 import click
 import numpy as np
 
-from bench.cases import Params, with_unbalance
+from bench.cases import Params
 from bench.cli.helpers import (
     check_plot_path,
     echo,
@@ -81,9 +81,7 @@ def response_command(
 ) -> None:
     """Unbalance response per unit unbalance over a spin sweep and the orbits at the operating spin."""
     check_plot_path(plot_path, overwrite=overwrite)
-    params = with_unbalance(load_params(case, overrides), unbalance)
-    if spin is not None:
-        params = params.with_overrides(spin_hz=spin)
+    params = load_params(case, overrides, unbalance=unbalance, spin=spin)
     check_stability(params, formulation=formulation)
     start, stop, count = DEFAULT_SWEEP if sweep is None else sweep
     response = unbalance_response(params, np.linspace(start, stop, count), formulation=formulation)

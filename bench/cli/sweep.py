@@ -8,7 +8,7 @@ from typing import Any
 
 import click
 
-from bench.cases import UNITS, load_case
+from bench.cases import UNITS, load_case, parse_override
 from bench.cli.helpers import echo, echo_json, emit_warnings, format_table, load_params, result_line
 from bench.cli.options import (
     Quantity,
@@ -25,6 +25,7 @@ from bench.cli.options import (
     yes_option,
     yield_option,
 )
+from bench.errors import ParameterError
 from bench.model.eom import Formulation
 from bench.sweep import (
     DEFAULT_CHUNK,
@@ -118,12 +119,12 @@ def sweep_command(
     """
     if workers is not None and scheduler is not None:
         raise click.BadParameter("give --workers or --scheduler, not both")
-    params = load_params(case, overrides)
-    if unbalance is not None:
-        params = params.with_overrides(m_D=unbalance)
+    params = load_params(case, overrides, unbalance=unbalance)
+    parsed = tuple(parse_vary(text) for text in axes)
+    _refuse_fixed_and_varied(overrides, [key for key, _ in parsed], unbalance)
     spec = SweepSpec(
         params=params,
-        axes=tuple(parse_vary(text) for text in axes),
+        axes=parsed,
         nonlinear=nonlinear,
         formulation=formulation,
         yield_strength=yield_strength,
@@ -250,3 +251,20 @@ def _rows_table(rows: Any, spec: SweepSpec) -> list[str]:
         for _, r in rows.iterrows()
     ]
     return format_table(headers, body)
+
+
+def _refuse_fixed_and_varied(overrides: tuple[str, ...], varied: list[str], unbalance: float | None) -> None:
+    """Refuse a key both fixed (``--set``, ``--unbalance``) and varied: every point would undo it,
+    directly or through the tie of ``k_a`` and ``rod_length`` (Eq. 26)."""
+    fixed = {parse_override(text)[0]: f"--set {parse_override(text)[0]}" for text in overrides}
+    if unbalance is not None:
+        fixed["m_D"] = "--unbalance"
+    tied = {"k_a": "rod_length", "rod_length": "k_a"}
+    for key in varied:
+        for other in (key, tied.get(key)):
+            if other in fixed:
+                why = "" if other == key else " (Eq. 26 ties k_a and rod_length)"
+                raise ParameterError(
+                    f"{fixed[other]} and --vary {key}: every point's {key} undoes {fixed[other]}{why}; "
+                    "give one of them"
+                )
