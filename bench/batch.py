@@ -172,9 +172,11 @@ class BatchResult:
 def _recognised(path: Path) -> bool:
     from bench.export.mat import is_mat
     from bench.export.uff import is_uff
-    from bench.inputs import is_hdf5
+    from bench.inputs import bench_table, is_hdf5
     from bench.replay import detect_format
 
+    if bench_table(path) is not None:  # a summary, sweep or orbits table bench wrote: not a run
+        return False
     if is_hdf5(path) or is_mat(path) or is_uff(path):
         return True
     try:
@@ -229,13 +231,19 @@ def _candidates(directory: str | os.PathLike[str], exclude: Sequence[Path]) -> l
 def _left_out(root: Path, exclude: Sequence[Path], files: Sequence[Path]) -> list[str]:
     """A warning naming the files with a run's suffix that no reader recognised (an empty ``run.lvm``
     copied short is a run missing from the summary), or none."""
+    from bench.inputs import bench_table
+
     found = set(files)
     left = [p for p in _candidates(root, exclude) if p.suffix.lower() in RUN_SUFFIXES and p not in found]
-    if not left:
-        return []
-    names = [f"{_name(p, root)}{' (empty)' if p.stat().st_size == 0 else ''}" for p in left[:20]]
-    more = f" and {len(left) - 20} more" if len(left) > 20 else ""
-    return [f"left out, not a record or an export bench recognises: {', '.join(names)}{more}"]
+    tables = [p for p in left if bench_table(p) is not None]
+    left = [p for p in left if p not in tables]
+    warnings = []
+    for what, paths in (("not a record or an export bench recognises", left), ("tables bench wrote", tables)):
+        if paths:
+            names = [f"{_name(p, root)}{' (empty)' if p.stat().st_size == 0 else ''}" for p in paths[:20]]
+            more = f" and {len(paths) - 20} more" if len(paths) > 20 else ""
+            warnings.append(f"left out, {what}: {', '.join(names)}{more}")
+    return warnings
 
 
 def _format(record: Any) -> str:
@@ -292,13 +300,16 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
     """
     from bench.inputs import open_input
     from bench.signal.pipeline import record_orbits
+    from bench.signal.quality import check_clear_one_times, orbit_checks
 
     name = _name(path, root)
     try:
         record = open_input(path, channels=channels)
-        orbits = record_orbits(record)
+        orbits = record_orbits(record, source=str(path))
+        check_clear_one_times(orbits, str(path), spin_hz=record.spin_hz, speed_hint=False)  # noise: no run
     except (BenchError, ValueError, OSError) as err:
         return RunRow(file=name, status="failed", reason=_one_line(err))
+    doubts = orbit_checks(orbits, record, speed_given=False)
     planes: dict[str, dict[str, float | None]] = {}
     for plane, orbit in orbits.planes.items():
         stderr = orbit.semi_axes_stderr
@@ -317,7 +328,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
         speed_hz=orbits.speed_hz,
         planes=planes,
         whirl_mode=None if orbits.whirl_mode is None else str(orbits.whirl_mode),
-        warnings=tuple(_text(w) for w in (*record.warnings, *orbits.settings.get("warnings", []))),
+        warnings=tuple(_text(w) for w in (*record.warnings, *orbits.settings.get("warnings", []), *doubts)),
         case=case,
         absorber=absorber,
         unbalance_kg=unbalance,

@@ -227,16 +227,27 @@ def compare_runs(
 ) -> Comparison:
     """Score ``candidate`` against ``baseline``, each given as ``(orbits, record, label)``.
 
+    The doubts of :func:`bench.signal.quality.orbit_checks` about either run (a weak 1X, a speed off
+    the record's spin) are among the comparison's warnings.
+
     Raises
     ------
     ParameterError
         If the runs' 1X speeds differ by more than ``speed_tolerance`` (unless ``force``), or they share
         no plane.
+    InputFormatError
+        If a run has no clear 1X (:func:`bench.signal.quality.check_clear_one_times`): noise is not scored.
     """
+    from bench.signal.quality import check_clear_one_times, orbit_checks
+
+    doubts = []
+    for orbits, record, label in (baseline, candidate):
+        check_clear_one_times(orbits, label, spin_hz=record.spin_hz, speed_hint=False)  # noise: no score
+        doubts += [f"{label}: {w}" for w in orbit_checks(orbits, record, speed_given=False)]
     base = describe_run(*baseline)
     cand = describe_run(*candidate)
     rel = abs(cand.speed_hz - base.speed_hz) / base.speed_hz
-    warnings = _differences(base, cand, baseline[1], candidate[1])
+    warnings = [*_differences(base, cand, baseline[1], candidate[1]), *doubts]
     if rel > speed_tolerance:
         message = (
             f"speeds differ by {100 * rel:.1f} % ({base.label}: {base.speed_hz:.3f} Hz, "

@@ -202,6 +202,62 @@ def is_hdf5(path: str | os.PathLike[str]) -> bool:
         return False
 
 
+#: first line of a CSV table bench writes -> what it is (none of them holds accelerations)
+_BENCH_CSV_HEADERS = (
+    ("point,", "radius_A_m", "a parameter-sweep table written by `bench sweep`"),
+    ("file,status,reason,", "", "a run summary written by `bench batch`"),
+    ("baseline,candidate,", "", "a pairs table written by `bench batch`"),
+    ("time_s,bottom_x_mm", "", "the displacement orbits written by `bench orbits --csv`"),
+    ("time_s,speed_hz,", "", "an order-tracking table written by `bench track --csv`"),
+)
+
+
+def bench_table(path: str | os.PathLike[str]) -> str | None:
+    """What a table that bench itself wrote is (a sweep, a batch summary, orbits or tracking CSV), else None.
+
+    Parameters
+    ----------
+    path : str or os.PathLike
+        The file; one that cannot be read gives None (the reader says what is wrong with it).
+
+    Returns
+    -------
+    str or None
+        E.g. ``"a parameter-sweep table written by `bench sweep`"``.
+    """
+    target = Path(path)
+    try:
+        with target.open("rb") as f:
+            head = f.read(4096)
+        if head.startswith(HDF5_SIGNATURE):
+            import h5py
+
+            with h5py.File(target, "r") as h5:
+                return "a parameter-sweep table written by `bench sweep`" if "sweep" in h5 else None
+        if head.startswith(b"PAR1"):
+            return "a Parquet table of `bench sweep` or `bench batch`"
+    except (OSError, RuntimeError, ValueError):
+        return None
+    first = head.decode("utf-8", "replace").lstrip("\ufeff").splitlines()[:1]
+    for start, holds, what in _BENCH_CSV_HEADERS:
+        if first and first[0].startswith(start) and holds in first[0]:
+            return what
+    return None
+
+
+def _refuse_bench_table(path: Path) -> None:
+    """Say what a table bench wrote is, rather than calling it a damaged record or a bad export."""
+    what = bench_table(path)
+    if what is None:
+        return
+    sweep = what.startswith("a parameter-sweep")
+    hint = f" (read it with {'bench.sweep.read_sweep or ' if sweep else ''}pandas)"
+    raise InputFormatError(
+        f"{path}: this is {what}{hint}, not a record of accelerations; give a record (`bench record`) "
+        "or a lab export"
+    )
+
+
 def open_input(
     path: str | os.PathLike[str],
     *,
@@ -229,6 +285,8 @@ def open_input(
         :func:`regular_file`), damaged, or of a layout no reader accepts.
     """
     path = regular_file(path)
+    if fmt is None:
+        _refuse_bench_table(path)
     if fmt is None and is_hdf5(path):
         from bench.records import read_record
 
@@ -241,5 +299,15 @@ def open_input(
     if own is not None:
         return own
     from bench.replay import import_file
+    from bench.replay.importer import NoTimeAxisError
 
-    return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))
+    try:
+        return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))
+    except NoTimeAxisError as err:
+        if rate is not None:
+            raise
+        text = str(err).removesuffix("give the sample rate with --rate").rstrip("; ")
+        raise NoTimeAxisError(
+            f"{text}; import it with its sample rate first (`bench import {path} --rate RATE -o RUN.h5`) "
+            "and give the record"
+        ) from None

@@ -100,8 +100,6 @@ def orbits_command(
     check_plot_path(plot_path, overwrite=overwrite)
     if csv_path is not None:
         check_output(csv_path, overwrite=overwrite)
-    if fmt is None:
-        _refuse_sweep_table(input_path)
     record = open_input(input_path, channels=channel_map, fmt=fmt)
     if "profile" in record.metadata and record.spin_hz is None:  # a bench record --profile run
         from bench.errors import ParameterError
@@ -141,36 +139,6 @@ def orbits_command(
     for label, path in (("plot", plot_path), ("csv", csv_path)):
         if path is not None:
             echo(f"wrote {path} ({label})")
-
-
-def _refuse_sweep_table(path: str) -> None:
-    """Say what a ``bench sweep`` output is, rather than calling it a damaged record."""
-    from bench.errors import InputFormatError
-
-    target = Path(path)
-    suffix = target.suffix.lower()
-    try:
-        if suffix in (".h5", ".hdf5"):
-            import h5py
-
-            with h5py.File(target, "r") as f:
-                is_sweep = "sweep" in f
-        elif suffix == ".parquet":
-            is_sweep = True
-        elif suffix == ".csv":
-            with target.open(encoding="utf-8", errors="replace") as fh:
-                header = fh.readline()
-            is_sweep = header.startswith("point,") and "radius_A_m" in header
-        else:
-            return
-    except OSError:
-        return  # open_input says what is wrong with the file
-    if is_sweep:
-        raise InputFormatError(
-            f"{path}: this is a parameter-sweep table written by `bench sweep`, not a record of "
-            "accelerations; read it with bench.sweep.read_sweep (or pandas), and give bench orbits a "
-            "record (`bench record`) or a lab export"
-        )
 
 
 def _write_csv(orbits: Any, path: str, *, overwrite: bool) -> None:

@@ -196,12 +196,14 @@ def measure_record(
     InputFormatError
         If a plane is missing, a plane channel is clipped, or the channels are not accelerations.
     ParameterError
-        If the spin used lies outside :data:`bench.fit.residuals.VALID_SPIN_HZ`.
+        If the spin used lies outside :data:`bench.fit.residuals.VALID_SPIN_HZ`, or the record is of a
+        speed program (:func:`bench.signal.pipeline.check_constant_speed`).
 
     References
     ----------
     Campos & Nicoletti (2014), Sect. 3, DOI 10.1007/s40430-014-0161-1.
     """
+    pipeline.check_constant_speed(record, source)
     selection = _check_planes(record, source)
     acc = pipeline.calibrated_acceleration(record, selection, source)
     fs = record.sample_rate

@@ -64,6 +64,7 @@ __all__ = [
     "TwoPlaneWhirl",
     "calibrated_acceleration",
     "chain_correction",
+    "check_constant_speed",
     "displacement",
     "harmonic_displacement",
     "highpass_corner",
@@ -78,6 +79,30 @@ __all__ = [
 
 #: fewer revolutions than this in the kept window are warned about
 MIN_REVOLUTIONS = 20
+
+
+def check_constant_speed(record: Record, source: str) -> None:
+    """Refuse a record of a speed program (``bench record --profile``): its 1X is not one line.
+
+    Parameters
+    ----------
+    record : Record
+        The record; a run-up states its ``profile`` in the metadata and no single spin.
+    source : str
+        Name of the input, for the message.
+
+    Raises
+    ------
+    ParameterError
+        Naming the profile and ``bench track``, which order-tracks such a record.
+    """
+    profile = record.metadata.get("profile")
+    if profile is not None and record.spin_hz is None:
+        text = profile.get("text", "") if isinstance(profile, Mapping) else ""
+        raise ParameterError(
+            f"{source}: the speed changes in this record (profile {text!r}); the orbit pipeline needs a "
+            "constant speed; order-track it with `bench track`"
+        )
 
 
 def window_warnings(
@@ -271,7 +296,8 @@ def record_orbits(
     InputFormatError
         If the record has no complete plane, or a channel unit that is not an acceleration or voltage.
     ParameterError
-        For a bad method, or a high-pass corner not below the 1X frequency.
+        For a bad method, a high-pass corner not below the 1X frequency, or a record of a speed program
+        (:func:`check_constant_speed`).
 
     Notes
     -----
@@ -282,6 +308,7 @@ def record_orbits(
     integrate.check_method(method)
     if harmonics < 1:
         raise ParameterError(f"harmonics must be >= 1, got {harmonics}")
+    check_constant_speed(record, source)
     fs = record.sample_rate
     selection = select_planes(record, source)
     acc = calibrated_acceleration(record, selection, source)

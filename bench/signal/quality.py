@@ -56,7 +56,9 @@ def one_times_snr(orbits: Orbits) -> dict[str, float]:
     return out
 
 
-def check_clear_one_times(orbits: Orbits, source: str, *, spin_hz: float | None = None) -> None:
+def check_clear_one_times(
+    orbits: Orbits, source: str, *, spin_hz: float | None = None, speed_hint: bool = True
+) -> None:
     """Refuse orbits without a 1X in any plane (every semi-major within :data:`NO_1X` standard errors).
 
     Parameters
@@ -67,6 +69,8 @@ def check_clear_one_times(orbits: Orbits, source: str, *, spin_hz: float | None 
         Name of the input, for the message.
     spin_hz : float, optional
         The spin stored in the record [Hz], named in the message when known.
+    speed_hint : bool, optional
+        End the message with the hint to give ``--speed`` (for a command that has the option).
 
     Raises
     ------
@@ -80,7 +84,7 @@ def check_clear_one_times(orbits: Orbits, source: str, *, spin_hz: float | None 
         raise InputFormatError(
             f"{source}: no clear 1X: the strongest line, at {orbits.speed_hz:.3f} Hz{stored}, has a 1X of "
             f"{best:.1f} standard errors (fewer than {NO_1X:g}), which is noise; is the record long enough "
-            "for a few revolutions? give --speed if you know the running speed"
+            "for a few revolutions?" + (" give --speed if you know the running speed" if speed_hint else "")
         )
 
 

@@ -108,3 +108,133 @@ def test_options_that_contradict_each_other_are_refused(tmp_path, monkeypatch, a
         return
     assert_one_line_error(result.exit_code, result.stdout, result.stderr, *needles)
     assert list(tmp_path.iterdir()) == []
+
+
+# ------------------------------------------------------------------------- inputs of another kind
+
+
+@pytest.fixture(scope="module")
+def runs(tmp_path_factory):
+    """A steady record, a run-up, a record of noise only, and the tables bench writes from them."""
+    from bench.cases import load_case
+    from bench.daq.config import DaqConfig
+    from bench.records import write_record
+    from bench.simulate import simulate_record
+
+    root = tmp_path_factory.mktemp("runs")
+    config = DaqConfig(duration=1.5)
+    write_record(simulate_record(load_case("mistuned"), seed=1, config=config), root / "mis.h5")
+    write_record(simulate_record(load_case("tuned"), seed=2, config=config), root / "tun.h5")
+    noise = DaqConfig(duration=1.5, noise_density=1e-2)
+    write_record(
+        simulate_record(load_case("mistuned").with_overrides(m_D=1e-6), seed=3, config=noise),
+        root / "noise.h5",
+    )
+    assert _bench(
+        "record", "--case", "mistuned", "--profile", "ramp:2Hz:13Hz:4s", "-q", "-o", str(root / "up.h5")
+    )
+    tables = tmp_path_factory.mktemp("tables")
+    for args in (
+        ["sweep", "--case", "tuned", "--vary", "d_a=5,50", "-q", "-o", str(tables / "sweep.csv")],
+        ["sweep", "--case", "tuned", "--vary", "d_a=5,50", "-q", "-o", str(tables / "sweep.h5")],
+        ["orbits", str(root / "mis.h5"), "-q", "--csv", str(tables / "orbits.csv")],
+        ["batch", str(root), "-q", "-o", str(tables / "summary.csv")],
+    ):
+        _bench(*args)
+    assert (root / "up.h5").is_file()
+    assert sorted(p.name for p in tables.iterdir()) == [
+        "orbits.csv", "summary.csv", "summary.pairs.csv", "sweep.csv", "sweep.h5"
+    ]  # fmt: skip
+    return root, tables
+
+
+@pytest.mark.parametrize(
+    ("table", "needle"),
+    [
+        ("sweep.csv", "parameter-sweep table written by `bench sweep`"),
+        ("sweep.h5", "parameter-sweep table written by `bench sweep`"),
+        ("summary.csv", "run summary written by `bench batch`"),
+        ("summary.pairs.csv", "pairs table written by `bench batch`"),
+        ("orbits.csv", "displacement orbits written by `bench orbits --csv`"),
+    ],
+)
+@pytest.mark.parametrize("command", ["compare", "export", "fit", "orbits"])
+def test_a_table_bench_wrote_is_named_by_every_command(runs, tmp_path, monkeypatch, table, needle, command):
+    """compare and export said "not a bench record: attribute format is None" of a sweep table and
+    "text 'mis.h5' in a numeric cell" of a batch summary; only orbits knew a sweep table."""
+    root, tables = runs
+    monkeypatch.chdir(tmp_path)
+    path = str(tables / table)
+    args = {
+        "compare": ["compare", str(root / "mis.h5"), path],
+        "export": ["export", path, "-o", "x.csv"],
+        "fit": ["fit", path, "--case", "mistuned", "--free", "k"],
+        "orbits": ["orbits", path],
+    }[command]
+    result = _bench(*args)
+    assert_one_line_error(
+        result.exit_code, result.stdout, result.stderr, needle, "not a record of accelerations"
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_batch_leaves_out_the_tables_it_wrote(runs, tmp_path):
+    """A second batch over a folder holding the first one's summary listed it as a failed run."""
+    root, tables = runs
+    folder = tmp_path / "lab"
+    folder.mkdir()
+    for name in ("mis.h5", "tun.h5"):
+        (folder / name).write_bytes((root / name).read_bytes())
+    for name in ("summary.csv", "summary.pairs.csv", "sweep.csv"):
+        (folder / name).write_bytes((tables / name).read_bytes())
+    result = _bench("batch", str(folder), "-o", str(tmp_path / "s.csv"), "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert [(r["file"], r["status"]) for r in doc["runs"]] == [("mis.h5", "ok"), ("tun.h5", "ok")]
+    assert "left out, tables bench wrote: summary.csv, summary.pairs.csv, sweep.csv" in doc["warnings"]
+
+
+@pytest.mark.parametrize("command", ["compare", "fit"])
+def test_a_run_up_is_not_scored_as_a_steady_run(runs, command):
+    """compare and fit took the mean of a ramp for the running speed and scored it (fit: "converged")."""
+    root, _ = runs
+    up = str(root / "up.h5")
+    args = ["compare", str(root / "mis.h5"), up, "--force"] if command == "compare" else ["fit", up]
+    if command == "fit":
+        args += ["--case", "mistuned", "--free", "k"]
+    result = _bench(*args)
+    assert_one_line_error(
+        result.exit_code, result.stdout, result.stderr, "up.h5", "the speed changes", "bench track"
+    )
+
+
+def test_batch_fails_a_run_up_and_a_run_of_noise(runs, tmp_path):
+    """Both were "ok" rows with a whirl mode (noise: 0.000 mm "inverse-cone" at 42 Hz)."""
+    root, _ = runs
+    result = _bench("batch", str(root), "-o", str(tmp_path / "s.csv"), "--json")
+    assert result.exit_code == 0, result.output
+    rows = {r["file"]: r for r in json.loads(result.stdout)["runs"]}
+    assert rows["mis.h5"]["status"] == rows["tun.h5"]["status"] == "ok"
+    assert rows["up.h5"]["status"] == "failed"
+    assert "the speed changes" in rows["up.h5"]["reason"]
+    assert rows["noise.h5"]["status"] == "failed"
+    assert "no clear 1X" in rows["noise.h5"]["reason"]
+    assert "--speed" not in rows["noise.h5"]["reason"]  # batch has no --speed to give
+
+
+def test_compare_does_not_score_noise(runs):
+    """`compare --force` scored a record of noise as a 100 % reduction with an "inverse-cone" whirl."""
+    root, _ = runs
+    result = _bench("compare", str(root / "mis.h5"), str(root / "noise.h5"), "--force")
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "noise.h5", "no clear 1X")
+    assert "--speed" not in result.stderr
+
+
+def test_an_export_without_time_axis_names_the_way_in(tmp_path):
+    """orbits said "give the sample rate with --rate", an option it does not have."""
+    path = tmp_path / "acc.csv"
+    path.write_text("bottom-x,bottom-y,top-x,top-y\n" + "1,2,3,4\n" * 50, encoding="utf-8")
+    for args in (["orbits", str(path)], ["export", str(path), "-o", str(tmp_path / "x.lvm")]):
+        result = _bench(*args)
+        assert_one_line_error(result.exit_code, result.stdout, result.stderr, "bench import", "--rate RATE")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["acc.csv"]
