@@ -180,9 +180,11 @@ def fit_command(
     for notebook in notebooks:
         observations += read_observations(notebook)
     result = fit(params, observations, free, formulation=formulation)
-    for run in measured:
-        for warning in run.warnings:
-            click.echo(f"Warning: {warning}", err=True)
+    warnings = [*(w for run in measured for w in run.warnings), *result.warnings]
+    if output is not None and not result.converged:
+        warnings.append(f"the fit did not converge: {output} holds the best point found, not an estimate")
+    for warning in warnings:
+        click.echo(f"Warning: {warning}", err=True)
     _write_outputs(result, observations, plot_path=plot_path, output=output, overwrite=overwrite)
     if as_json:
         files = {
@@ -191,7 +193,7 @@ def fit_command(
             "case": output,
             "plot": plot_path,
         }
-        echo_json({**result.to_dict(), "files": files})
+        echo_json({**result.to_dict(), "files": files, "warnings": warnings})
         return
     _print(result, measured, notebooks)
     for label, path in (("fitted case", output), ("plot", plot_path)):

@@ -47,10 +47,13 @@ from bench.fit.result import FitResult, ParameterEstimate, RunResiduals
 from bench.model.absorber import absorber_frequency_hz
 from bench.model.eom import Formulation
 
-__all__ = ["CLAMP_START", "CORRELATION_LIMIT", "fit"]
+__all__ = ["CLAMP_START", "CORRELATION_LIMIT", "POOR_FIT", "fit"]
 
 #: |correlation| above which two free parameters are not separately identifiable.
 CORRELATION_LIMIT = 0.95
+#: reduced chi-square above which the fit is warned about: the model misses the runs by more than ten
+#: times their standard errors (a local minimum from a far start, or a model that does not hold)
+POOR_FIT = 100.0
 #: start of a free ``k_clamp`` on a perfectly clamped case, in units of the rods' ``E I / l`` [1]
 CLAMP_START = 10.0
 _LINEAR_KEYS = ("L", "L_D")
@@ -98,6 +101,26 @@ def _scale_for(params: Params, key: str) -> _Scale:
         x0 = min(max(x0, 1e-3 * critical), 0.999 * critical)
         upper = math.log(critical / x0)  # damping ratio < 1
     return _Scale(key, True, x0, x0, -_DECADES * math.log(10.0), upper)
+
+
+def _stopped_at_bounds(scales: Sequence[_Scale], res: scipy.optimize.OptimizeResult) -> list[str]:
+    """The free parameters the solver left on an edge of their search range with the chi-square still
+    falling outwards (by more than 1 per unit of ``u``), each as a phrase; a flat parameter resting on
+    an edge is not named (its profile says it is not identifiable)."""
+    from bench.cases import UNITS
+
+    slope = 2.0 * (res.jac.T @ res.fun)  # d chi2 / d u
+    out = []
+    for i, s in enumerate(scales):
+        side = int(res.active_mask[i])
+        if (side == -1 and slope[i] > 1.0) or (side == 1 and slope[i] < -1.0):
+            lo, hi = s.value(s.lower), s.value(s.upper)
+            edge = "lower" if side == -1 else "upper"
+            unit = UNITS[s.key]
+            out.append(
+                f"{s.key} stopped at the {edge} edge of its search range ({lo:.4g} to {hi:.4g} {unit})"
+            )
+    return out
 
 
 def _values(scales: Sequence[_Scale], u: NDArray) -> dict[str, float]:
@@ -304,16 +327,26 @@ def fit(
     estimates = _estimates(scales, res.x, cov, corr, full_rank, profs)
     values = _values(scales, res.x)
     fitted = params.with_overrides(**values)
-    converged = bool(res.success) and not any(p.lower_minimum for p in profs.values())
+    stopped = _stopped_at_bounds(scales, res)
+    converged = bool(res.success) and not any(p.lower_minimum for p in profs.values()) and not stopped
     message = str(res.message)
     if any(p.lower_minimum for p in profs.values()):
         message += "; a profile found a lower chi-square: the optimum was not reached"
+    if stopped:
+        message += f"; {'; '.join(stopped)}: the optimum lies beyond, start the fit nearer it"
     nonlinear = None
     if confirm:
         try:
             nonlinear = confirm_nonlinear(fitted, observations, formulation=formulation)
         except BenchError as err:  # reported, not fatal: the linear fit stands on its own
             message += f"; nonlinear confirmation failed: {err}"
+    warnings = []
+    if dof > 0 and chi2 / dof > POOR_FIT:
+        warnings.append(
+            f"chi2_reduced {chi2 / dof:.4g}: the model misses the runs by {math.sqrt(chi2 / dof):.3g} times "
+            "their standard errors at this point (a local minimum if the start was far off: start the fit "
+            "elsewhere); the standard errors and intervals, which assume a model that holds, are too narrow"
+        )
     return FitResult(
         params=fitted,
         start=params,
@@ -330,4 +363,5 @@ def fit(
         absolute_sigma=absolute_sigma,
         formulation=formulation,
         nonlinear=nonlinear,
+        warnings=tuple(warnings),
     )

@@ -157,6 +157,8 @@ class FitResult:
     formulation: str
     #: the nonlinear confirmation, or None when not asked
     nonlinear: NonlinearCheck | None = None
+    #: what the user should know about the fit (a reduced chi-square far above 1), one sentence each
+    warnings: tuple[str, ...] = ()
 
     @property
     def chi2_reduced(self) -> float:
@@ -202,5 +204,6 @@ class FitResult:
             "formulation": self.formulation,
             "profiles": {key: prof.to_dict() for key, prof in self.profiles.items()},
             "nonlinear": None if self.nonlinear is None else self.nonlinear.to_dict(),
+            "warnings": list(self.warnings),
         }
         return out

@@ -238,3 +238,46 @@ def test_an_export_without_time_axis_names_the_way_in(tmp_path):
         result = _bench(*args)
         assert_one_line_error(result.exit_code, result.stdout, result.stderr, "bench import", "--rate RATE")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["acc.csv"]
+
+
+# ------------------------------------------------------------------------------------------- fit
+
+
+def test_a_fit_stopped_at_its_search_bound_is_not_converged(runs, tmp_path):
+    """From k = 1e-3 N/m the search (three decades) stopped at k = 1 N/m: "converged yes", and -o wrote
+    k = 1.0 as the fitted case without a word."""
+    root, _ = runs
+    out = tmp_path / "fit.toml"
+    args = ["fit", str(root / "mis.h5"), "--case", "mistuned", "--free", "k", "--set", "k=1e-3"]
+    result = _bench(*args, "-o", str(out), "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["converged"] is False
+    assert "k stopped at the upper edge of its search range (1e-06 to 1 N/m)" in doc["message"]
+    assert any("holds the best point found, not an estimate" in w for w in doc["warnings"])
+    assert "Warning: the fit did not converge" in result.stderr
+
+
+def test_a_fit_far_from_the_data_is_warned_about(runs):
+    """From k = 1e7 N/m the fit found a local minimum at 3.2e5 N/m with chi2_reduced 1.6e9 and reported it
+    converged and identifiable, with a 95 % interval of +-0.5 N/m, and no warning."""
+    root, _ = runs
+    result = _bench(
+        "fit", str(root / "mis.h5"), "--case", "mistuned", "--free", "k", "--set", "k=1e7", "--json"
+    )
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["chi2_reduced"] > 1e6
+    assert any(w.startswith("chi2_reduced") and "local minimum" in w for w in doc["warnings"])
+
+
+def test_fit_json_carries_the_run_warnings(runs):
+    """`bench fit --json` had no `warnings` list at all (README: every --json document has one); the
+    runs' warnings went to stderr only."""
+    root, _ = runs
+    result = _bench("fit", str(root / "mis.h5"), "--case", "mistuned", "--free", "k", "--json")
+    assert result.exit_code == 0, result.output
+    doc = json.loads(result.stdout)
+    assert doc["converged"] is True
+    assert len(doc["warnings"]) == 1
+    assert "revolutions (fewer than 20)" in doc["warnings"][0]
