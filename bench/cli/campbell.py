@@ -3,7 +3,16 @@
 import click
 import numpy as np
 
-from bench.cli.helpers import check_plot_path, echo, echo_json, format_table, load_params, save_figure
+from bench.cases import Params
+from bench.cli.helpers import (
+    check_plot_path,
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    load_params,
+    save_figure,
+)
 from bench.cli.options import (
     Range,
     case_option,
@@ -54,6 +63,8 @@ def campbell_command(
     spins = np.unique(np.round(np.r_[np.linspace(sweep[0], sweep[1], TABLE_SPINS), params.spin_hz], 9))
     table = campbell(params, spins, formulation=formulation)
     critical = diagram.critical_speeds_hz()
+    warnings = _instability(params, diagram.spin_hz, formulation)
+    emit_warnings(warnings)
     if plot_path is not None:
         from bench.plots import plot_campbell
 
@@ -67,7 +78,7 @@ def campbell_command(
                 **diagram.to_dict(),
                 "table": table.to_dict(),
                 "plot": plot_path,
-                "warnings": [],
+                "warnings": warnings,
             }
         )
         return
@@ -97,3 +108,29 @@ def campbell_command(
     echo(f"critical speeds (forward modes crossing 1X, {sweep[0]:g}-{sweep[1]:g} Hz): {text}")
     if plot_path is not None:
         echo(f"wrote {plot_path}")
+
+
+def _instability(params: Params, spins: np.ndarray, formulation: Formulation) -> list[str]:
+    """A warning naming the spins of the sweep at which the linearized machine grows (a mode of negative
+    damping), with the case's own spin when it is one of them; none when it is stable throughout."""
+    from bench.errors import StabilityError
+    from bench.model.linear import check_stability
+
+    grows = []
+    for spin in spins:
+        try:
+            check_stability(params, formulation=formulation, spin_hz=float(spin))
+        except StabilityError:
+            grows.append(float(spin))
+    if not grows:
+        return []
+    try:
+        check_stability(params, formulation=formulation)
+        at_case = f"stable at the case's {params.spin_hz:g} Hz"
+    except StabilityError as err:
+        at_case = f"at the case's spin: {str(err).split(': ', 1)[-1]}, refused by bench response and record"
+    span = f"{grows[0]:.4g} to {grows[-1]:.4g} Hz"
+    return [
+        f"the machine is unstable at {len(grows)} of the {len(spins)} spins (from {span}): a mode has "
+        f"negative damping (z < 0, shown with -v); {at_case}"
+    ]

@@ -36,6 +36,7 @@ from bench.model.fourier import SteadyMotion, fourier_coefficients, harmonic_pha
 from bench.model.linear import complex_response, linear_system
 
 __all__ = [
+    "NEUTRAL_MULTIPLIER",
     "STEADY_METHODS",
     "SteadyMethod",
     "SteadyMotion",
@@ -48,6 +49,9 @@ __all__ = [
 
 SteadyMethod = Literal["harmonic-balance", "shooting"]
 STEADY_METHODS: tuple[str, ...] = get_args(SteadyMethod)
+#: a largest Floquet multiplier within this of 1 is on the unit circle (an undamped mode: 2e-8 from the
+#: RK4 monodromy of the paper's machine without damping), not a growing one [1]
+NEUTRAL_MULTIPLIER = 1e-6
 
 
 @dataclass(frozen=True)
@@ -343,10 +347,18 @@ def periodic_steady_state(
     mu = floquet_multipliers(params, coeff, formulation=formulation)
     largest = float(np.max(np.abs(mu)))
     if largest >= 1.0 and not allow_unstable:
-        raise StabilityError(
+        where = (
             f"case {params.name!r}: the periodic orbit found at {params.spin_hz:g} Hz, unbalance "
-            f"{params.m_D:g} kg is unstable (largest Floquet multiplier {largest:.4f} > 1): the machine "
-            "does not settle on it"
+            f"{params.m_D:g} kg"
+        )
+        if largest - 1.0 < NEUTRAL_MULTIPLIER:  # on the unit circle within the integration's accuracy
+            raise StabilityError(
+                f"{where} is neutrally stable (largest Floquet multiplier 1 within {largest - 1.0:.1e}: a "
+                "mode without damping): the machine never settles on it; give it some damping (d, d_t, d_a)"
+            )
+        shown = f"{largest:.4f}" if largest >= 1.0001 else f"{largest:.7f}"  # never "1.0000 > 1"
+        raise StabilityError(
+            f"{where} is unstable (largest Floquet multiplier {shown} > 1): the machine does not settle on it"
         )
     return SteadyState(
         floquet_multipliers=mu,

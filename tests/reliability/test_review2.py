@@ -281,3 +281,33 @@ def test_fit_json_carries_the_run_warnings(runs):
     assert doc["converged"] is True
     assert len(doc["warnings"]) == 1
     assert "revolutions (fewer than 20)" in doc["warnings"][0]
+
+
+# ------------------------------------------------------------------------------- stability
+
+
+def test_campbell_of_an_unstable_machine_says_so():
+    """A top-heavy machine (L = 0.5 m) got its Campbell table with no word that it grows at every spin
+    (negative damping ratios only under -v; JSON `warnings: []`)."""
+    result = _bench("campbell", "--case", "tuned", "--set", "L=0.5", "--sweep", "1:30:30", "--json")
+    assert result.exit_code == 0, result.output
+    (warning,) = json.loads(result.stdout)["warnings"]
+    assert "unstable at 30 of the 30 spins" in warning
+    assert "mode at 2.6 Hz grows at 15.7 1/s" in warning
+    assert result.stderr.startswith("Warning: the machine is unstable")
+
+
+def test_campbell_of_a_stable_machine_has_no_warning():
+    result = _bench("campbell", "--case", "tuned", "--sweep", "1:30:30", "--json")
+    assert json.loads(result.stdout)["warnings"] == []
+    assert result.stderr == ""
+
+
+def test_an_undamped_machine_is_neutral_not_unstable():
+    """Without damping the nonlinear check said "unstable (largest Floquet multiplier 1.0000 > 1)"."""
+    args = ["response", "--case", "mistuned", "--set", "d=0", "--set", "d_t=0", "--nonlinear"]
+    result = _bench(*args)
+    assert_one_line_error(
+        result.exit_code, result.stdout, result.stderr, "neutrally stable", "give it some damping"
+    )
+    assert "1.0000 > 1" not in result.stderr
