@@ -394,6 +394,8 @@ def _score(root: Path, pair: Pair, runs: Mapping[str, RunRow], channels: Path | 
     base, cand, state, notes = pair
     if not base:
         return PairRow(base, cand, state, "failed", f"{state} has no baseline run", warnings=notes)
+    if base == cand:  # scores 0 % whatever the run holds
+        return PairRow(base, cand, state, "failed", f"{base} is both baseline and candidate", warnings=notes)
     for name in (base, cand):
         run = runs.get(name)
         if run is None or run.status != "ok":

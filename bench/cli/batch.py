@@ -10,6 +10,7 @@ import click
 
 from bench.cli.helpers import echo, echo_json, emit_warnings, format_table
 from bench.cli.options import channels_option, json_option, overwrite_option, verbosity, verbosity_option
+from bench.errors import InputFormatError
 from bench.outputs import check_output
 
 #: the summary formats, by the suffix of -o
@@ -106,6 +107,9 @@ def batch_command(
     finally:
         if bar is not None:
             bar.render_finish()
+    if not result.runs:  # a wrong folder, or runs of a suffix bench does not read: no empty tables
+        why = f"; {result.warnings[0]}" if result.warnings else ""
+        raise InputFormatError(f"{directory}: no record or export found (searched recursively){why}")
     _write(result.runs_frame(), target, overwrite)
     _write(result.pairs_frame(), pairs_target, overwrite)
     journal.unlink(missing_ok=True)

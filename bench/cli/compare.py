@@ -38,6 +38,7 @@ def compare_command(
     from bench.signal.pipeline import record_orbits
 
     check_plot_path(plot_path, overwrite=overwrite)
+    _refuse_same_file(baseline_path, candidate_path)
     runs = []
     for path in (baseline_path, candidate_path):
         rec = open_input(path, channels=channel_map)
@@ -76,3 +77,20 @@ def compare_command(
     if comp.model_error is not None:
         errs = ", ".join(f"{k} {100 * v:+.1f} %" for k, v in comp.model_error.items())
         echo(f"model vs measurement (1X semi-major, simulated/measured - 1): {errs}")
+
+
+def _refuse_same_file(baseline: str, candidate: str) -> None:
+    """One file as both runs scores 0 % whatever it holds: a slip of the arguments."""
+    from pathlib import Path
+
+    from bench.errors import ParameterError
+
+    try:
+        same = Path(baseline).samefile(candidate)
+    except OSError:
+        return  # a missing file is named when it is opened
+    if same:
+        raise ParameterError(
+            f"BASELINE {baseline} and CANDIDATE {candidate} are the same file: give the run to score "
+            "against it"
+        )

@@ -22,6 +22,8 @@ from bench.units import G_N
 
 #: bound on samples per channel at the internal noise rate (memory: ~8 bytes each, a few arrays at once)
 MAX_INTERNAL_SAMPLES = 2e7
+#: largest sensor radius on the tank wall [m]: beyond it a value is a slip of the unit (as for case lengths)
+MAX_SENSOR_RADIUS = 100.0
 
 
 @dataclass(frozen=True)
@@ -72,7 +74,7 @@ class DaqConfig:
             usb6009.check_range(self.range_v)
         checks = {
             "sensitivity": (self.sensitivity, self.sensitivity > 0, "> 0 V/(m/s^2)"),
-            "noise density": (self.noise_density, self.noise_density >= 0, ">= 0"),
+            "noise density": (self.noise_density, self.noise_density >= 0, ">= 0 m/s^2/rtHz"),
             "noise corner": (self.noise_corner, self.noise_corner >= 0, ">= 0 Hz"),
             "transverse sensitivity": (self.transverse, 0 <= self.transverse < 1, "in [0, 1)"),
             "gain tolerance": (self.gain_tolerance, 0 <= self.gain_tolerance < 1, "in [0, 1)"),
@@ -81,7 +83,11 @@ class DaqConfig:
                 0 <= self.phase_tolerance_deg < 90,
                 "in [0, 90) deg",
             ),
-            "sensor radius": (self.sensor_radius, self.sensor_radius >= 0, ">= 0 m"),
+            "sensor radius": (
+                self.sensor_radius,
+                0 <= self.sensor_radius <= MAX_SENSOR_RADIUS,
+                f"in [0, {MAX_SENSOR_RADIUS:g}] m (on the tank wall; check the unit)",
+            ),
             "oversample": (self.oversample, self.oversample >= 2, ">= 2"),
         }
         for name, (value, ok, rule) in checks.items():

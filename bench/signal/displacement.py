@@ -42,6 +42,9 @@ HIGHPASS_RATIO = 0.2
 
 #: fewest revolutions of a given ``--speed`` the record must hold for a 1X fit [1]
 MIN_FIT_REVOLUTIONS = 3
+#: longest zero pad of the high-pass, in record lengths: a corner whose pads are longer is refused (a
+#: ``--highpass 1e-9Hz`` asked for pads of 3e12 samples and ended in "out of memory") [1]
+MAX_PAD_RECORDS = 100
 
 
 def one_times_speed(
@@ -105,6 +108,19 @@ def highpass_corner(speed_hz: float, highpass: float | None) -> float:
             f"--highpass must be between 0 and the 1X frequency {speed_hz:.3f} Hz, got {fc:g} Hz"
         )
     return fc
+
+
+def _check_pads(highpass: float, sample_rate: float, n: int, order: int) -> None:
+    """Refuse a corner so low that the high-pass's zero pads (:func:`~bench.signal.integrate.pad_samples`)
+    would exceed :data:`MAX_PAD_RECORDS` record lengths."""
+    pad = 0.75 * order / highpass * sample_rate  # float: a denormal corner must not overflow an int
+    if pad > MAX_PAD_RECORDS * max(n, 1):
+        lowest = 0.75 * order * sample_rate / (MAX_PAD_RECORDS * max(n, 1))
+        raise ParameterError(
+            f"--highpass {highpass:g} Hz is far below what a {n / sample_rate:g} s record resolves: its zero "
+            f"pads would be {pad:.3g} samples, {pad / max(n, 1):.3g} times the record; give at least "
+            f"{lowest:.3g} Hz"
+        )
 
 
 @dataclass(frozen=True)
@@ -209,6 +225,7 @@ def displacement(
     numpy.ndarray, shape (n_samples, n_channels)
         Displacement [m].
     """
+    _check_pads(highpass, sample_rate, acc.shape[0], order)
     options: dict[str, Any] = {"highpass": highpass, "order": order, "taper": taper}
     if method == "frequency":
         tilt = tilt_spacing is not None

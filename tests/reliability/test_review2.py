@@ -311,3 +311,48 @@ def test_an_undamped_machine_is_neutral_not_unstable():
         result.exit_code, result.stdout, result.stderr, "neutrally stable", "give it some damping"
     )
     assert "1.0000 > 1" not in result.stderr
+
+
+# ---------------------------------------------------------------------- absurd values, empty input
+
+
+@pytest.mark.parametrize("method", ["frequency", "time"])
+def test_a_high_pass_far_below_the_record_is_refused(runs, method):
+    """`--highpass 1e-9Hz` asked for zero pads of 3e12 samples: "out of memory" after the speed fit."""
+    root, _ = runs
+    result = _bench("orbits", str(root / "mis.h5"), "--highpass", "1e-9Hz", "--method", method)
+    assert_one_line_error(
+        result.exit_code, result.stdout, result.stderr, "--highpass 1e-09 Hz", "give at least"
+    )
+    assert "memory" not in result.stderr
+
+
+def test_batch_of_an_empty_folder_writes_nothing(tmp_path):
+    """An empty (or mistyped-into) folder gave two empty tables and exit status 0."""
+    (tmp_path / "lab").mkdir()
+    (tmp_path / "lab" / "README.txt").write_text("notes\n", encoding="utf-8")
+    result = _bench("batch", str(tmp_path / "lab"), "-o", str(tmp_path / "s.csv"))
+    assert_one_line_error(
+        result.exit_code, result.stdout, result.stderr, "no record or export found", "README.txt"
+    )
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["lab"]
+
+
+def test_a_run_is_not_compared_with_itself(runs, tmp_path):
+    """`compare a.h5 ./a.h5` (and a pairs file naming one file twice) scored 0 % reductions."""
+    root, _ = runs
+    result = _bench("compare", str(root / "mis.h5"), f"{root}/./mis.h5")
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "are the same file")
+    pairs = tmp_path / "pairs.toml"
+    pairs.write_text('[[pair]]\nbaseline = "mis.h5"\ncandidate = "mis.h5"\n', encoding="utf-8")
+    result = _bench("batch", str(root), "--pairs", str(pairs), "-o", str(tmp_path / "s.csv"), "--json")
+    (pair,) = json.loads(result.stdout)["pairs"]
+    assert pair["status"] == "failed"
+    assert "both baseline and candidate" in pair["reason"]
+
+
+def test_a_sensor_radius_of_a_kilometre_is_refused(tmp_path):
+    """`--radius 1e6m` (a slip of mm) made a record of sensors 1000 km off the axis without a word."""
+    result = _bench("record", "--case", "tuned", "--radius", "1e6m", "-o", str(tmp_path / "r.h5"))
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "sensor radius", "in [0, 100] m")
+    assert list(tmp_path.iterdir()) == []
