@@ -41,7 +41,7 @@ from pathlib import Path
 from typing import Any, Final
 
 from bench.errors import ParameterError, UnitError
-from bench.inputs import parse_side_toml, read_side_text
+from bench.inputs import parse_side_toml, read_side_text, side_file_kind
 from bench.rods import clamp_ratio, rod_length, rod_second_moment, rod_stiffness
 from bench.units import SI_UNITS, UNIT_FACTORS, Kind, parse_quantity
 
@@ -447,6 +447,9 @@ def _from_mapping(data: Mapping[str, Any], *, name: str, source: str) -> Params:
     where = f"case {name!r} ({source})"
     unknown = [key for key in data if key not in _TOP_KEYS]
     if unknown:
+        kind = "" if "absorber" in data else side_file_kind(dict(data))
+        if kind:
+            raise ParameterError(f"{where}: not a case file{kind}")
         raise ParameterError(
             f"{where}: unknown key(s) {', '.join(unknown)}{did_you_mean(unknown[0], _TOP_KEYS)}; "
             f"allowed: {', '.join(_TOP_KEYS)}"

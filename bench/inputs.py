@@ -116,6 +116,8 @@ def read_side_text(path: str | os.PathLike[str], what: str) -> str:
         raise InputFormatError(f"{path}: cannot read the {what}: {err.strerror or err}") from err
     if len(raw) > SIDE_FILE_MAX_BYTES:
         raise InputFormatError(f"{path}: {what} larger than {SIDE_FILE_MAX_BYTES >> 10} KiB; not a {what}")
+    if raw.startswith(HDF5_SIGNATURE):
+        raise InputFormatError(f"{path}: this is an HDF5 file (a bench record or sweep table), not a {what}")
     if raw.startswith((b"\xff\xfe", b"\xfe\xff")):
         raise InputFormatError(f"{path}: {what} is UTF-16; save it as UTF-8")
     try:
@@ -125,6 +127,39 @@ def read_side_text(path: str | os.PathLike[str], what: str) -> str:
             f"{path}: {what} is not valid UTF-8 (byte {err.start}: {raw[err.start : err.start + 1]!r}); "
             "save it as UTF-8"
         ) from err
+
+
+#: what a side file of each kind holds, by a key only it has -> (what it is, where it goes)
+_SIDE_KINDS = (
+    ("absorber", "a case file", "--case"),
+    ("channels", "a channel map", "--channels"),
+    ("geometry", "a channel map", "--channels"),
+    ("run", "a lab notebook of runs", "bench fit --runs"),
+    ("pair", "a pairs file", "bench batch --pairs"),
+    ("time_s", "a speed program", "bench record --profile"),
+)
+
+
+def side_file_kind(doc: Any) -> str:
+    """A hint naming what a side file of another kind is: ``" (this is a case file: give it with
+    --case)"``, or ``""`` when its keys say nothing.
+
+    Parameters
+    ----------
+    doc : Any
+        The parsed TOML document.
+
+    Returns
+    -------
+    str
+        The hint, to append to the error message of the reader that did not expect it.
+    """
+    if not isinstance(doc, dict):
+        return ""
+    for key, what, where in _SIDE_KINDS:
+        if key in doc:
+            return f" (this is {what}: give it with {where})"
+    return ""
 
 
 def parse_side_toml(text: str, *, where: str, what: str = "") -> dict[str, Any]:

@@ -24,7 +24,7 @@ from pathlib import Path
 from typing import Final, Protocol
 
 from bench.errors import InputFormatError
-from bench.inputs import parse_side_toml, read_side_text
+from bench.inputs import parse_side_toml, read_side_text, side_file_kind
 
 __all__ = ["RunState", "case_pairs", "load_pairs", "load_run_states", "match_states", "state_pairs"]
 
@@ -85,7 +85,9 @@ def load_pairs(path: str | os.PathLike[str]) -> list[tuple[str, str]]:
     doc = parse_side_toml(read_side_text(path, "pairs file"), where=str(path), what="pairs file")
     pairs = doc.get("pair")
     if not isinstance(pairs, list) or not pairs:
-        raise InputFormatError(f'{path}: no [[pair]] tables (baseline = "...", candidate = "...")')
+        raise InputFormatError(
+            f'{path}: no [[pair]] tables (baseline = "...", candidate = "..."){side_file_kind(doc)}'
+        )
     if set(doc) != {"pair"}:
         raise InputFormatError(
             f"{path}: unknown table or key {sorted(set(doc) - {'pair'})[0]!r}; allowed: pair"

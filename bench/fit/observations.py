@@ -40,13 +40,12 @@ from __future__ import annotations
 
 import math
 import os
-import tomllib
 from collections.abc import Mapping
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any, Final, Literal
 
-from bench.errors import InputFormatError, ParameterError
+from bench.errors import ParameterError
 
 __all__ = ["PLANES", "POINTS", "Observation", "read_observations"]
 
@@ -267,19 +266,18 @@ def read_observations(path: str | os.PathLike[str]) -> tuple[Observation, ...]:
     ...     read_observations(f)[0].semi_major
     {'top': 0.0005}
     """
+    from bench.inputs import parse_side_toml, read_side_text, side_file_kind
+
     path = Path(path)
-    if not path.is_file():
+    if not os.path.lexists(path):
         raise ParameterError(f"{path}: no such file of measured runs")
-    try:
-        data = tomllib.loads(path.read_text(encoding="utf-8"))
-    except UnicodeDecodeError as err:
-        raise InputFormatError(f"{path}: not valid UTF-8: {err}") from err
-    except tomllib.TOMLDecodeError as err:
-        raise InputFormatError(f"{path}: invalid TOML: {err}") from err
+    # a FIFO, device or directory, a record, non-UTF-8 text, 3,000-deep arrays: one line (bench.inputs)
+    data = parse_side_toml(read_side_text(path, "lab notebook"), where=str(path), what="lab notebook")
     unknown = [key for key in data if key not in ("description", "run")]
     if unknown:
+        kind = side_file_kind(data) if "run" not in data else ""
         raise ParameterError(
-            f"{path}: unknown top-level key(s) {', '.join(unknown)}; allowed: description, run"
+            f"{path}: unknown top-level key(s) {', '.join(unknown)}; allowed: description, run{kind}"
         )
     runs = data.get("run")
     if not isinstance(runs, list) or not runs:

@@ -293,7 +293,9 @@ def load_profile(path: str | os.PathLike[str]) -> SpeedProfile:
     ParameterError
         If the points are not a valid program (:func:`check_breakpoints`).
     """
-    p = Path(path)
+    from bench.inputs import regular_file
+
+    p = regular_file(path, "profile")  # a FIFO (it hung), a directory or a device: one line
     try:
         text = p.read_text(encoding="utf-8-sig")  # a byte-order mark is not part of the first row
     except (OSError, UnicodeDecodeError) as err:
@@ -314,7 +316,11 @@ def _toml_points(p: Path, text: str) -> tuple[NDArray, NDArray]:
         raise InputFormatError(f"{p}: not TOML ({err})") from None
     keys = [k for k in ("speed_hz", "speed_rpm") if k in data]
     if "time_s" not in data or len(keys) != 1:
-        raise InputFormatError(f"{p}: expected the arrays time_s and speed_hz (or speed_rpm) of numbers")
+        from bench.inputs import side_file_kind
+
+        raise InputFormatError(
+            f"{p}: expected the arrays time_s and speed_hz (or speed_rpm) of numbers{side_file_kind(data)}"
+        )
     out = []
     for key, scale in (("time_s", 1.0), (keys[0], 1.0 / 60.0 if keys[0] == "speed_rpm" else 1.0)):
         values = data[key]

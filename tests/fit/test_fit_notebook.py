@@ -66,7 +66,7 @@ def test_semi_major_axes_recover_k_a(tmp_path, tuned, truth):
 @pytest.mark.parametrize(
     ("text", "error", "match"),
     [
-        ("[[run]\n", InputFormatError, r"runs.toml: invalid TOML"),
+        ("[[run]\n", InputFormatError, r"runs.toml: not a valid TOML lab notebook"),
         ("title = 1\n", ParameterError, r"runs.toml: unknown top-level key\(s\) title"),
         ("description = 'x'\n", ParameterError, r"runs.toml: no runs"),
         ("[[run]]\nsemi_major = {top = 1e-3}\n", ParameterError, r"run\[0\]: missing required key spin_hz"),

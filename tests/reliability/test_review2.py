@@ -356,3 +356,76 @@ def test_a_sensor_radius_of_a_kilometre_is_refused(tmp_path):
     result = _bench("record", "--case", "tuned", "--radius", "1e6m", "-o", str(tmp_path / "r.h5"))
     assert_one_line_error(result.exit_code, result.stdout, result.stderr, "sensor radius", "in [0, 100] m")
     assert list(tmp_path.iterdir()) == []
+
+
+# ----------------------------------------------------------------------- side files of another kind
+
+_CASE = "absorber = 'locked'\nm = 30.0\n"
+_MAP = "[channels]\nbottom-x = { column = 'a' }\n"
+_NOTEBOOK = "[[run]]\nspin_hz = 13\nsemi_major = { top = 5e-4 }\nsemi_major_se = { top = 1e-5 }\n"
+_PAIRS = "[[pair]]\nbaseline = 'a.h5'\ncandidate = 'b.h5'\n"
+_PROFILE = "time_s = [0, 10]\nspeed_hz = [0, 13]\n"
+
+
+@pytest.mark.parametrize(
+    ("text", "args", "needle"),
+    [
+        (_MAP, ["response", "--case", "F.toml"], "this is a channel map: give it with --channels"),
+        (_NOTEBOOK, ["response", "--case", "F.toml"], "this is a lab notebook of runs"),
+        (_PROFILE, ["response", "--case", "F.toml"], "this is a speed program"),
+        (_CASE, ["fit", "--runs", "F.toml", "--case", "tuned", "--free", "k_a"], "this is a case file"),
+        (_MAP, ["fit", "--runs", "F.toml", "--case", "tuned", "--free", "k_a"], "this is a channel map"),
+        (
+            _CASE,
+            ["batch", ".", "--pairs", "F.toml", "-o", "s.csv"],
+            "this is a case file: give it with --case",
+        ),
+        (_NOTEBOOK, ["batch", ".", "--pairs", "F.toml", "-o", "s.csv"], "give it with bench fit --runs"),
+        (_PAIRS, ["record", "--case", "tuned", "--profile", "F.toml", "-o", "r.h5"], "this is a pairs file"),
+        (_CASE, ["record", "--case", "tuned", "--profile", "F.toml", "-o", "r.h5"], "this is a case file"),
+    ],
+)
+def test_a_side_file_of_another_kind_is_named(tmp_path, monkeypatch, text, args, needle):
+    """A channel map given as --case was "unknown key(s) channels; allowed: description, absorber, ...";
+    a case file as --pairs "no [[pair]] tables"; neither said what the file was."""
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "F.toml").write_text(text, encoding="utf-8")
+    result = _bench(*args)
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "F.toml", needle)
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["F.toml"]
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["response", "--case", "R.h5"],
+        ["fit", "--runs", "R.h5", "--case", "tuned", "--free", "k_a"],
+        ["batch", ".", "--pairs", "R.h5", "-o", "s.csv"],
+    ],
+)
+def test_a_record_given_as_a_side_file_is_named(runs, tmp_path, monkeypatch, args):
+    """`fit --runs run.h5` said "not valid UTF-8: 'utf-8' codec can't decode byte 0x89 ..."."""
+    root, _ = runs
+    monkeypatch.chdir(tmp_path)
+    (tmp_path / "R.h5").write_bytes((root / "mis.h5").read_bytes())
+    result = _bench(*args)
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "R.h5: this is an HDF5 file")
+
+
+@pytest.mark.parametrize(
+    "args",
+    [["record", "--case", "tuned", "--profile"], ["fit", "--case", "tuned", "--free", "k_a", "--runs"]],
+)
+def test_a_fifo_as_profile_or_notebook_is_refused_not_waited_on(tmp_path, args):
+    """`record --profile pipe.toml` blocked forever opening the FIFO (SIGTERM did not end it); `fit --runs
+    pipe.toml` called it "no such file"."""
+    import os
+
+    from reliability_harness import run_bench
+
+    fifo = tmp_path / "pipe.toml"
+    os.mkfifo(fifo)
+    extra = ["-o", str(tmp_path / "r.h5")] if args[0] == "record" else []
+    done = run_bench(*args, str(fifo), *extra, cwd=tmp_path, timeout=60)
+    assert_one_line_error(done.returncode, done.stdout, done.stderr, "pipe.toml", "FIFO")
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.toml"]
