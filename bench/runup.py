@@ -30,7 +30,7 @@ from bench.daq.chain import ChannelChain
 from bench.daq.config import DaqConfig
 from bench.daq.sensors import displacement, paper_layout, sensed_from_force, specific_force
 from bench.daq.timechain import filter_signal, folded_noise
-from bench.errors import ParameterError
+from bench.errors import ParameterError, SimulationError, StabilityError
 from bench.model.absorber import DEFAULT_YIELD, rod_bending_stress
 from bench.model.eom import Formulation
 from bench.model.profile import SpeedProfile
@@ -167,6 +167,44 @@ def _start_warning(profile: SpeedProfile) -> list[str]:
     ]
 
 
+def _unstable_speeds(
+    params: Params, profile: SpeedProfile, formulation: Formulation
+) -> list[tuple[float, str]]:
+    """The speeds of the program (201 instants) at which the linearized machine grows, each with its
+    growing mode ("mode at 2.6 Hz grows at 15.7 1/s")."""
+    from bench.model.linear import check_stability
+
+    t = np.linspace(profile.start, profile.start + profile.duration, 201)
+    grows = []
+    for f in np.unique(np.round(profile.speed(t), 6)):
+        try:
+            check_stability(params, formulation=formulation, spin_hz=max(float(f), 0.0))
+        except StabilityError as unstable:
+            grows.append((float(f), str(unstable).split(": ", 1)[-1]))
+    return grows
+
+
+def _unstable_text(params: Params, grows: list[tuple[float, str]], formulation: Formulation) -> str:
+    (f0, mode), f1 = grows[0], grows[-1][0]
+    span = f"{f0:g} Hz" if f0 == f1 else f"{f0:g} to {f1:g} Hz"
+    return (
+        f"case {params.name!r} is unstable at {span} of the speed program ({formulation} formulation; at "
+        f"{f0:g} Hz the {mode})"
+    )
+
+
+def _explain_divergence(
+    params: Params, profile: SpeedProfile, formulation: Formulation, err: SimulationError
+) -> None:
+    """Raise :class:`StabilityError` naming the speeds of the program at which the linearized machine
+    grows, when a failed transient has that cause (a top-heavy machine falls over at rest); else return."""
+    grows = _unstable_speeds(params, profile, formulation)
+    if grows:
+        raise StabilityError(
+            f"{_unstable_text(params, grows, formulation)}: the run-up diverges ({err})"
+        ) from None
+
+
 def simulate_runup(
     params: Params,
     profile: SpeedProfile,
@@ -221,9 +259,13 @@ def simulate_runup(
     def sub(a: float, b: float) -> Progress | None:
         return None if progress is None else (lambda x: progress(a + b * x))
 
-    tr = simulate_transient(
-        params, profile, formulation=formulation, dt=dt, t_end=t_end, progress=sub(0, 0.7)
-    )
+    try:
+        tr = simulate_transient(
+            params, profile, formulation=formulation, dt=dt, t_end=t_end, progress=sub(0, 0.7)
+        )
+    except SimulationError as err:
+        _explain_divergence(params, profile, formulation, err)
+        raise
     volts = np.empty((n, n_ch))
     truth_disp = np.empty((n, n_ch, 3))
     truth_acc = np.empty((n, n_ch))
@@ -246,6 +288,9 @@ def simulate_runup(
     dig = digitize(volts, sensors, cfg, delays, gains, phases)
     codes, infos, range_v = dig.codes, list(dig.infos), dig.range_v
     warnings = [*dig.warnings, *_start_warning(profile)]
+    grows = _unstable_speeds(params, profile, formulation)
+    if grows:  # it did not diverge within the program, but grows there rather than responding steadily
+        warnings.append(f"{_unstable_text(params, grows, formulation)}: the record there shows that growth")
     data = codes.astype(float) * usb6009.code_step(range_v) / cfg.sensitivity
     motion = tr.evaluate(t_nom)
     planes = plane_displacement(motion, params.L_B)

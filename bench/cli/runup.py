@@ -81,7 +81,8 @@ def record_runup(
     for warning in rec.warnings:
         click.echo(f"Warning: {warning}", err=True)
     if as_json:
-        echo_json({"path": str(target), **rec.describe(), "runup": summary.to_dict()})
+        document = {"path": str(target), **rec.describe(), "runup": summary.to_dict()}
+        echo_json({**document, "warnings": list(rec.warnings)})
         return
     echo(f"wrote {target}")
     echo(

@@ -429,3 +429,47 @@ def test_a_fifo_as_profile_or_notebook_is_refused_not_waited_on(tmp_path, args):
     done = run_bench(*args, str(fifo), *extra, cwd=tmp_path, timeout=60)
     assert_one_line_error(done.returncode, done.stdout, done.stderr, "pipe.toml", "FIFO")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["pipe.toml"]
+
+
+def test_a_run_up_of_a_machine_that_falls_over_names_the_cause(tmp_path):
+    """A top-heavy machine's run-up ended in "transient: the solution is not finite near t = 0 s"."""
+    args = ["record", "--case", "tuned", "--set", "L=0.5", "--profile", "ramp:0Hz:13Hz:5s"]
+    result = _bench(*args, "-o", str(tmp_path / "r.h5"))
+    assert_one_line_error(
+        result.exit_code,
+        result.stdout,
+        result.stderr,
+        "unstable at 0 to 13 Hz of the speed program",
+        "diverges",
+    )
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_a_run_up_through_an_unstable_range_is_warned_about(tmp_path):
+    """Growth that did not diverge within the program was recorded as if it were the machine's response."""
+    args = [
+        "record",
+        "--case",
+        "tuned",
+        "--set",
+        "k_t=0.001",
+        "--set",
+        "d_t=0",
+        "--profile",
+        "ramp:0Hz:30Hz:8s",
+    ]
+    result = _bench(*args, "-o", str(tmp_path / "r.h5"), "--json")
+    assert result.exit_code == 0, result.output
+    assert any("is unstable at 0 to" in w for w in json.loads(result.stdout)["warnings"])
+
+
+def test_a_run_up_json_has_its_warnings():
+    """`record --profile --json` had no `warnings` list (a profile starting at speed was only on stderr)."""
+    import tempfile
+
+    with tempfile.TemporaryDirectory() as tmp:
+        args = ["record", "--case", "mistuned", "--profile", "hold:13Hz:2s", "-o", f"{tmp}/r.h5", "--json"]
+        result = _bench(*args)
+    assert result.exit_code == 0, result.output
+    (warning,) = json.loads(result.stdout)["warnings"]
+    assert "starts at 13 Hz but the machine starts at rest" in warning
