@@ -34,7 +34,16 @@ from bench.pairing import (
     state_pairs,
 )
 
-__all__ = ["BatchResult", "PairRow", "RunRow", "find_runs", "load_pairs", "process_run", "run_batch"]
+__all__ = [
+    "BatchResult",
+    "PairRow",
+    "RunRow",
+    "find_runs",
+    "is_run",
+    "load_pairs",
+    "process_run",
+    "run_batch",
+]
 
 Progress = Callable[[int, int], None]
 #: most files in one Dask task (a task holds about a quarter of a worker's share, at most this many)
@@ -184,6 +193,23 @@ def _recognised(path: Path) -> bool:
     except InputFormatError:
         return False
     return True
+
+
+def is_run(path: str | os.PathLike[str]) -> bool:
+    """Whether ``path`` is a file :func:`find_runs` takes for a run (a record or an export, by content).
+
+    Parameters
+    ----------
+    path : path-like
+        The file.
+
+    Returns
+    -------
+    bool
+        False for a missing file and for the tables bench writes (:func:`bench.inputs.bench_table`).
+    """
+    target = Path(path)
+    return target.is_file() and _recognised(target)
 
 
 def find_runs(directory: str | os.PathLike[str], *, exclude: Sequence[Path] = ()) -> list[Path]:

@@ -70,7 +70,7 @@ def batch_command(
     locked-absorber run against each free-absorber run of the same unbalance) are scored like bench
     compare.
     """
-    from bench.batch import run_batch
+    from bench.batch import is_run, run_batch
 
     target = Path(output)
     if target.suffix.lower() not in SUFFIXES:
@@ -78,6 +78,13 @@ def batch_command(
     if workers is not None and scheduler is not None:
         raise click.BadParameter("give --workers or --scheduler, not both")
     pairs_target = target.with_name(f"{target.stem}.pairs{target.suffix}")
+    for out in (target, pairs_target):  # --overwrite replaces a summary, never one of the runs
+        if out.resolve().is_relative_to(Path(directory).resolve()) and is_run(out):
+            raise click.BadParameter(
+                f"{out} is one of the runs in {directory} (a record or an export), not a table bench wrote; "
+                "give another -o",
+                param_hint="-o",
+            )
     journal = target.with_name(f"{target.name}.parts.jsonl")
     check_output(target, overwrite=overwrite)
     check_output(pairs_target, overwrite=overwrite)

@@ -473,3 +473,18 @@ def test_a_run_up_json_has_its_warnings():
     assert result.exit_code == 0, result.output
     (warning,) = json.loads(result.stdout)["warnings"]
     assert "starts at 13 Hz but the machine starts at rest" in warning
+
+
+def test_batch_overwrite_never_replaces_one_of_its_runs(runs, tmp_path):
+    """`batch lab -o lab/run.csv --overwrite` (run.csv a lab export in the folder) left the export out
+    and replaced it with the summary: the run was lost."""
+    root, _ = runs
+    lab = tmp_path / "lab"
+    lab.mkdir()
+    (lab / "mis.h5").write_bytes((root / "mis.h5").read_bytes())
+    assert _bench("export", str(lab / "mis.h5"), "-o", str(lab / "run.csv"), "-q").exit_code == 0
+    before = (lab / "run.csv").read_bytes()
+    result = _bench("batch", str(lab), "-o", str(lab / "run.csv"), "--overwrite")
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "is one of the runs in")
+    assert (lab / "run.csv").read_bytes() == before
+    assert sorted(p.name for p in lab.iterdir()) == ["mis.h5", "run.csv"]
