@@ -1,7 +1,7 @@
 """``bench design``: absorber search under the rod-stress limit; linear search, nonlinear confirmation."""
 
 import math
-from typing import Any
+from typing import Any, Literal
 
 import click
 
@@ -200,7 +200,7 @@ def design_command(
     """
     if target_top and target_both:
         raise ParameterError("--target-top and --target-both: give one target")
-    target = "both" if target_both else "top"
+    target: Literal["top", "both"] = "both" if target_both else "top"
     check_plot_path(plot_path, overwrite=overwrite)
     _refuse_searched_sets(overrides)
     params = load_params(case, overrides)
