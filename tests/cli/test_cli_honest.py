@@ -125,14 +125,16 @@ def test_near_miss_names_get_a_suggestion(bench, args, needle: str) -> None:
         ("record", "--case", "mistuned", "--duration", "1s", "-o", "{tmp}/r.h5"),
         ("info", "{normal}"),
         ("orbits", "{normal}"),
-        ("compare", "{normal}", "{normal}", "--force"),
+        ("compare", "{normal}", "{copy}", "--force"),  # a file with itself is refused
         ("design", "--case", "tuned", "--no-confirm", "--length", "90mm:100mm:11"),
         ("sweep", "--case", "tuned", "--vary", "d_a=5:10:3", "--workers", "0"),
         ("export", "{normal}", "-o", "{tmp}/e.csv"),
     ],
 )
 def test_every_json_document_has_a_warnings_list(bench, records, tmp_path: Path, command) -> None:
-    args = [a.format(normal=records["normal"], tmp=tmp_path) for a in command]
+    copy = tmp_path / "copy.h5"
+    copy.write_bytes(records["normal"].read_bytes())
+    args = [a.format(normal=records["normal"], copy=copy, tmp=tmp_path) for a in command]
     doc = bench.json(*args)
     assert isinstance(doc["warnings"], list)
     assert all(isinstance(w, str) for w in doc["warnings"])
