@@ -228,7 +228,7 @@ def compare_runs(
     """Score ``candidate`` against ``baseline``, each given as ``(orbits, record, label)``.
 
     The doubts of :func:`bench.signal.quality.orbit_checks` about either run (a weak 1X, a speed off
-    the record's spin) are among the comparison's warnings.
+    the record's spin) and its clipped channels are among the comparison's warnings.
 
     Raises
     ------
@@ -238,12 +238,17 @@ def compare_runs(
     InputFormatError
         If a run has no clear 1X (:func:`bench.signal.quality.check_clear_one_times`): noise is not scored.
     """
+    from bench.signal.planes import clipping_warnings, select_planes
     from bench.signal.quality import check_clear_one_times, orbit_checks
 
     doubts = []
     for orbits, record, label in (baseline, candidate):
         check_clear_one_times(orbits, label, spin_hz=record.spin_hz, speed_hint=False)  # noise: no score
-        doubts += [f"{label}: {w}" for w in orbit_checks(orbits, record, speed_given=False)]
+        found = [
+            *orbit_checks(orbits, record, speed_given=False),
+            *clipping_warnings(record, select_planes(record, label)),
+        ]
+        doubts += [f"{label}: {w}" for w in found]
     base = describe_run(*baseline)
     cand = describe_run(*candidate)
     rel = abs(cand.speed_hz - base.speed_hz) / base.speed_hz

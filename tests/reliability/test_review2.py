@@ -488,3 +488,21 @@ def test_batch_overwrite_never_replaces_one_of_its_runs(runs, tmp_path):
     assert_one_line_error(result.exit_code, result.stdout, result.stderr, "is one of the runs in")
     assert (lab / "run.csv").read_bytes() == before
     assert sorted(p.name for p in lab.iterdir()) == ["mis.h5", "run.csv"]
+
+
+def test_compare_warns_of_a_clipped_run(runs, tmp_path):
+    """orbits warned of clipped channels (fit refuses them); compare scored them without a word."""
+    from bench.cases import load_case
+    from bench.daq.config import DaqConfig
+    from bench.records import write_record
+    from bench.simulate import simulate_record
+
+    root, _ = runs
+    clipped = tmp_path / "clip.h5"
+    rec = simulate_record(
+        load_case("mistuned").with_overrides(m_D=2.0), seed=4, config=DaqConfig(duration=1.5, range_v=1.0)
+    )
+    write_record(rec, clipped)
+    result = _bench("compare", str(clipped), str(root / "mis.h5"), "--json")
+    assert result.exit_code == 0, result.output
+    assert any("clip.h5: clipped samples in bottom-x" in w for w in json.loads(result.stdout)["warnings"])
