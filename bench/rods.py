@@ -15,7 +15,18 @@ Campos & Nicoletti (2014), section 8, Eq. (26), DOI 10.1007/s40430-014-0161-1.
 
 import math
 
-__all__ = ["clamp_ratio", "rod_length", "rod_second_moment", "rod_stiffness"]
+__all__ = [
+    "SLENDER_RATIO",
+    "clamp_ratio",
+    "rod_length",
+    "rod_second_moment",
+    "rod_stiffness",
+    "slender_warning",
+]
+
+#: shortest rod, in diameters, for which the Euler-Bernoulli beam of Eq. (26) holds: below it shear
+#: deformation and the joints' size are no longer small (a rod of 2 mm x 2.5 mm is a pin, not a beam) [1]
+SLENDER_RATIO = 10.0
 
 
 def rod_second_moment(diameter: float) -> float:
@@ -161,3 +172,33 @@ def rod_length(E: float, diameter: float, stiffness: float, k_clamp: float | Non
             break
         x -= step
     return x * perfect
+
+
+def slender_warning(length: float, diameter: float) -> list[str]:
+    """A warning when rods are too short for the beam of Eq. (26) (length below :data:`SLENDER_RATIO`
+    diameters), else nothing.
+
+    Parameters
+    ----------
+    length : float
+        Free rod length [m].
+    diameter : float
+        Rod diameter [m].
+
+    Returns
+    -------
+    list of str
+        One sentence, or empty.
+
+    Examples
+    --------
+    >>> slender_warning(0.095, 0.0025)
+    []
+    """
+    ratio = length / diameter
+    if ratio >= SLENDER_RATIO:
+        return []
+    return [
+        f"rods of {1e3 * length:g} mm x {1e3 * diameter:g} mm are {ratio:.2g} diameters long (fewer than "
+        f"{SLENDER_RATIO:g}): Eq. 26's slender beam overstates their stiffness and its stress is not theirs"
+    ]

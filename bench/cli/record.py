@@ -232,6 +232,10 @@ def record_command(
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
     warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength, gap)]
+    if params.absorber:
+        from bench.rods import slender_warning
+
+        warnings += slender_warning(params.rod_length, params.rod_diameter)
     emit_warnings(warnings)
     if as_json:
         echo_json({"path": str(target), **rec.describe(), "warnings": warnings})

@@ -506,3 +506,17 @@ def test_compare_warns_of_a_clipped_run(runs, tmp_path):
     result = _bench("compare", str(clipped), str(root / "mis.h5"), "--json")
     assert result.exit_code == 0, result.output
     assert any("clip.h5: clipped samples in bottom-x" in w for w in json.loads(result.stdout)["warnings"])
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["design", "--length", "1mm:2mm:3", "--no-confirm", "--json"],
+        ["response", "--case", "tuned", "--set", "rod_length=5mm", "--sweep", "1:30:30", "--json"],
+    ],
+)
+def test_rods_too_short_for_a_beam_are_warned_about(args):
+    """A 2 mm x 2.5 mm "rod" (omega_a 4948 Hz) was designed and reported by Eq. 26 without a word."""
+    result = _bench(*args)
+    assert result.exit_code == 0, result.output
+    assert any("diameters long (fewer than 10)" in w for w in json.loads(result.stdout)["warnings"])
