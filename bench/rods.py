@@ -19,9 +19,9 @@ __all__ = [
     "SLENDER_RATIO",
     "clamp_ratio",
     "rod_length",
+    "rod_model_warnings",
     "rod_second_moment",
     "rod_stiffness",
-    "slender_warning",
 ]
 
 #: shortest rod, in diameters, for which the Euler-Bernoulli beam of Eq. (26) holds: below it shear
@@ -174,12 +174,14 @@ def rod_length(E: float, diameter: float, stiffness: float, k_clamp: float | Non
     return x * perfect
 
 
-def slender_warning(length: float, diameter: float) -> list[str]:
-    """A warning when rods are too short for the beam of Eq. (26) (length below :data:`SLENDER_RATIO`
-    diameters), else nothing.
+def rod_model_warnings(n_rods: int, length: float, diameter: float) -> list[str]:
+    """Warnings when the rods fall outside the model of Eq. (26): fewer than 3 rods (the ring is not held
+    guided: docs/model.md, Rod clamp compliance) or rods shorter than :data:`SLENDER_RATIO` diameters.
 
     Parameters
     ----------
+    n_rods : int
+        Number of rods [1].
     length : float
         Free rod length [m].
     diameter : float
@@ -188,17 +190,23 @@ def slender_warning(length: float, diameter: float) -> list[str]:
     Returns
     -------
     list of str
-        One sentence, or empty.
+        One sentence per doubt, or empty.
 
     Examples
     --------
-    >>> slender_warning(0.095, 0.0025)
+    >>> rod_model_warnings(8, 0.095, 0.0025)
     []
     """
+    warnings = []
+    if n_rods < 3:
+        warnings.append(
+            f"{n_rods} rod(s) do not hold the ring level (a tilt stretches no rod): Eq. 26's guided ring end "
+            "overstates k_a (a free end is 4 times softer); use 3 rods or more around the ring"
+        )
     ratio = length / diameter
-    if ratio >= SLENDER_RATIO:
-        return []
-    return [
-        f"rods of {1e3 * length:g} mm x {1e3 * diameter:g} mm are {ratio:.2g} diameters long (fewer than "
-        f"{SLENDER_RATIO:g}): Eq. 26's slender beam overstates their stiffness and its stress is not theirs"
-    ]
+    if ratio < SLENDER_RATIO:
+        warnings.append(
+            f"rods of {1e3 * length:g} mm x {1e3 * diameter:g} mm are {ratio:.2g} diameters long (fewer than "
+            f"{SLENDER_RATIO:g}): Eq. 26's slender beam overstates their stiffness, its stress is not theirs"
+        )
+    return warnings

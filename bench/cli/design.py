@@ -44,7 +44,7 @@ from bench.design import (
 from bench.errors import BenchError, ParameterError
 from bench.model.absorber import tuning_stiffness
 from bench.model.eom import Formulation, absorber_values
-from bench.rods import slender_warning
+from bench.rods import rod_model_warnings
 from bench.units import Kind
 
 #: points of a range given without COUNT
@@ -240,7 +240,7 @@ def design_command(
         save_figure(plot_design(design), plot_path, overwrite=overwrite)
     warnings = [
         *_warnings(design, space),
-        *slender_warning(design.params.rod_length, design.params.rod_diameter),
+        *rod_model_warnings(design.params.n_rods, design.params.rod_length, design.params.rod_diameter),
     ]
     emit_warnings(warnings)
     if as_json:

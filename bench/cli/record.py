@@ -233,9 +233,9 @@ def record_command(
     write_record(rec, target, overwrite=overwrite)
     warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength, gap)]
     if params.absorber:
-        from bench.rods import slender_warning
+        from bench.rods import rod_model_warnings
 
-        warnings += slender_warning(params.rod_length, params.rod_diameter)
+        warnings += rod_model_warnings(params.n_rods, params.rod_length, params.rod_diameter)
     emit_warnings(warnings)
     if as_json:
         echo_json({"path": str(target), **rec.describe(), "warnings": warnings})

@@ -34,7 +34,7 @@ from bench.model.eom import Formulation, absorber_values
 from bench.model.linear import check_stability
 from bench.model.response import DEFAULT_SWEEP, Landmarks, campbell, landmarks, unbalance_response
 from bench.operating import NonlinearCheck, OperatingPoint, nonlinear_check, operating_point
-from bench.rods import slender_warning
+from bench.rods import rod_model_warnings
 
 #: spins of the Campbell data behind the critical speeds (at most)
 CAMPBELL_POINTS = 600
@@ -100,7 +100,7 @@ def response_command(
         save_figure(plot_unbalance_response(response), plot_path, overwrite=overwrite)
     warnings = _warnings(op, check)
     if params.absorber:
-        warnings += slender_warning(params.rod_length, params.rod_diameter)
+        warnings += rod_model_warnings(params.n_rods, params.rod_length, params.rod_diameter)
     emit_warnings(warnings)
     if as_json:
         document: dict[str, Any] = {

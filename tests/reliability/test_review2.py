@@ -520,3 +520,17 @@ def test_rods_too_short_for_a_beam_are_warned_about(args):
     result = _bench(*args)
     assert result.exit_code == 0, result.output
     assert any("diameters long (fewer than 10)" in w for w in json.loads(result.stdout)["warnings"])
+
+
+@pytest.mark.parametrize("n_rods", ["1", "2"])
+def test_too_few_rods_to_guide_the_ring_are_warned_about(n_rods):
+    """One or two rods cannot hold the ring level, yet Eq. 26 took their guided-end stiffness as k_a."""
+    args = ["response", "--case", "tuned", "--set", f"n_rods={n_rods}", "--sweep", "1:30:30", "--json"]
+    result = _bench(*args)
+    assert result.exit_code == 0, result.output
+    assert any("do not hold the ring level" in w for w in json.loads(result.stdout)["warnings"])
+
+
+def test_the_paper_rods_have_no_rod_warning():
+    result = _bench("response", "--case", "tuned", "--sweep", "1:30:30", "--json")
+    assert json.loads(result.stdout)["warnings"] == []
