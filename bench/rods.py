@@ -15,7 +15,18 @@ Campos & Nicoletti (2014), section 8, Eq. (26), DOI 10.1007/s40430-014-0161-1.
 
 import math
 
-__all__ = ["clamp_ratio", "rod_length", "rod_second_moment", "rod_stiffness"]
+__all__ = [
+    "SLENDER_RATIO",
+    "clamp_ratio",
+    "rod_length",
+    "rod_model_warnings",
+    "rod_second_moment",
+    "rod_stiffness",
+]
+
+#: shortest rod, in diameters, for which the Euler-Bernoulli beam of Eq. (26) holds: below it shear
+#: deformation and the joints' size are no longer small (a rod of 2 mm x 2.5 mm is a pin, not a beam) [1]
+SLENDER_RATIO = 10.0
 
 
 def rod_second_moment(diameter: float) -> float:
@@ -161,3 +172,41 @@ def rod_length(E: float, diameter: float, stiffness: float, k_clamp: float | Non
             break
         x -= step
     return x * perfect
+
+
+def rod_model_warnings(n_rods: int, length: float, diameter: float) -> list[str]:
+    """Warnings when the rods fall outside the model of Eq. (26): fewer than 3 rods (the ring is not held
+    guided: docs/model.md, Rod clamp compliance) or rods shorter than :data:`SLENDER_RATIO` diameters.
+
+    Parameters
+    ----------
+    n_rods : int
+        Number of rods [1].
+    length : float
+        Free rod length [m].
+    diameter : float
+        Rod diameter [m].
+
+    Returns
+    -------
+    list of str
+        One sentence per doubt, or empty.
+
+    Examples
+    --------
+    >>> rod_model_warnings(8, 0.095, 0.0025)
+    []
+    """
+    warnings = []
+    if n_rods < 3:
+        warnings.append(
+            f"{n_rods} rod(s) do not hold the ring level (a tilt stretches no rod): Eq. 26's guided ring end "
+            "overstates k_a (a free end is 4 times softer); use 3 rods or more around the ring"
+        )
+    ratio = length / diameter
+    if ratio < SLENDER_RATIO:
+        warnings.append(
+            f"rods of {1e3 * length:g} mm x {1e3 * diameter:g} mm are {ratio:.2g} diameters long (fewer than "
+            f"{SLENDER_RATIO:g}): Eq. 26's slender beam overstates their stiffness, its stress is not theirs"
+        )
+    return warnings

@@ -10,6 +10,7 @@ import click
 
 from bench.cli.helpers import echo, echo_json, emit_warnings, format_table
 from bench.cli.options import channels_option, json_option, overwrite_option, verbosity, verbosity_option
+from bench.errors import InputFormatError
 from bench.outputs import check_output
 
 #: the summary formats, by the suffix of -o
@@ -69,7 +70,7 @@ def batch_command(
     locked-absorber run against each free-absorber run of the same unbalance) are scored like bench
     compare.
     """
-    from bench.batch import run_batch
+    from bench.batch import is_run, run_batch
 
     target = Path(output)
     if target.suffix.lower() not in SUFFIXES:
@@ -77,6 +78,13 @@ def batch_command(
     if workers is not None and scheduler is not None:
         raise click.BadParameter("give --workers or --scheduler, not both")
     pairs_target = target.with_name(f"{target.stem}.pairs{target.suffix}")
+    for out in (target, pairs_target):  # --overwrite replaces a summary, never one of the runs
+        if out.resolve().is_relative_to(Path(directory).resolve()) and is_run(out):
+            raise click.BadParameter(
+                f"{out} is one of the runs in {directory} (a record or an export), not a table bench wrote; "
+                "give another -o",
+                param_hint="-o",
+            )
     journal = target.with_name(f"{target.name}.parts.jsonl")
     check_output(target, overwrite=overwrite)
     check_output(pairs_target, overwrite=overwrite)
@@ -106,6 +114,9 @@ def batch_command(
     finally:
         if bar is not None:
             bar.render_finish()
+    if not result.runs:  # a wrong folder, or runs of a suffix bench does not read: no empty tables
+        why = f"; {result.warnings[0]}" if result.warnings else ""
+        raise InputFormatError(f"{directory}: no record or export found (searched recursively){why}")
     _write(result.runs_frame(), target, overwrite)
     _write(result.pairs_frame(), pairs_target, overwrite)
     journal.unlink(missing_ok=True)

@@ -6,7 +6,15 @@ from typing import Any, get_args
 
 import click
 
-from bench.cli.helpers import echo, echo_json, emit_warnings, format_table, load_params, result_line
+from bench.cli.helpers import (
+    echo,
+    echo_json,
+    emit_warnings,
+    format_table,
+    load_params,
+    option_given,
+    result_line,
+)
 from bench.cli.options import (
     Quantity,
     case_option,
@@ -20,7 +28,7 @@ from bench.cli.options import (
     yield_option,
 )
 from bench.daq.usb6009 import MuxMode
-from bench.errors import UnitError
+from bench.errors import ParameterError, UnitError
 
 #: fewer revolutions than this in a record and its 1X cannot be told from the noise [-]
 MIN_RECORD_REVOLUTIONS = 5
@@ -135,7 +143,7 @@ def _range(text: str) -> float | None:
     default=None,
     metavar="PROFILE",
     help="Speed program instead of a steady spin: ramp:0Hz:13Hz:10s,hold:5s,... or a CSV/TOML of "
-    "(time, speed); the record spans it (--duration and --spin are ignored).",
+    "(time, speed); the record spans it (not with --duration or --spin).",
 )
 @click.option(
     "--gap",
@@ -183,13 +191,19 @@ def record_command(
     the whole configuration and the ground truth (docs/record-format.md).
     """
     from bench.analog import AnalogChain
-    from bench.cases import with_unbalance
     from bench.records import check_record_output, write_record
     from bench.simulate import DaqConfig, default_output_name, simulate_record
 
-    params = with_unbalance(load_params(case, overrides), unbalance)
-    if spin is not None:
-        params = params.with_overrides(spin_hz=spin)
+    if profile_spec is not None:
+        ignored = [
+            flag for name, flag in (("spin", "--spin"), ("duration", "--duration")) if option_given(name)
+        ]
+        if ignored:
+            raise ParameterError(
+                f"{' and '.join(ignored)} with --profile: the speed program sets the spin and the record's "
+                "length; give one or the other"
+            )
+    params = load_params(case, overrides, unbalance=unbalance, spin=spin)
     target = check_record_output(output or default_output_name(params), overwrite=overwrite)
     config = DaqConfig(
         sample_rate=rate,
@@ -215,6 +229,10 @@ def record_command(
     rec = simulate_record(params, config=config, formulation=formulation, seed=seed)
     write_record(rec, target, overwrite=overwrite)
     warnings = [*rec.warnings, *_run_warnings(rec, params, yield_strength, gap)]
+    if params.absorber:
+        from bench.rods import rod_model_warnings
+
+        warnings += rod_model_warnings(params.n_rods, params.rod_length, params.rod_diameter)
     emit_warnings(warnings)
     if as_json:
         echo_json({"path": str(target), **rec.describe(), "warnings": warnings})

@@ -5,7 +5,7 @@ from typing import Any
 import click
 import numpy as np
 
-from bench.cases import Params, with_unbalance
+from bench.cases import Params
 from bench.cli.helpers import (
     check_plot_path,
     echo,
@@ -34,6 +34,7 @@ from bench.model.eom import Formulation, absorber_values
 from bench.model.linear import check_stability
 from bench.model.response import DEFAULT_SWEEP, Landmarks, campbell, landmarks, unbalance_response
 from bench.operating import NonlinearCheck, OperatingPoint, nonlinear_check, operating_point
+from bench.rods import rod_model_warnings
 
 #: spins of the Campbell data behind the critical speeds (at most)
 CAMPBELL_POINTS = 600
@@ -81,9 +82,7 @@ def response_command(
 ) -> None:
     """Unbalance response per unit unbalance over a spin sweep and the orbits at the operating spin."""
     check_plot_path(plot_path, overwrite=overwrite)
-    params = with_unbalance(load_params(case, overrides), unbalance)
-    if spin is not None:
-        params = params.with_overrides(spin_hz=spin)
+    params = load_params(case, overrides, unbalance=unbalance, spin=spin)
     check_stability(params, formulation=formulation)
     start, stop, count = DEFAULT_SWEEP if sweep is None else sweep
     response = unbalance_response(params, np.linspace(start, stop, count), formulation=formulation)
@@ -100,6 +99,8 @@ def response_command(
 
         save_figure(plot_unbalance_response(response), plot_path, overwrite=overwrite)
     warnings = _warnings(op, check)
+    if params.absorber:
+        warnings += rod_model_warnings(params.n_rods, params.rod_length, params.rod_diameter)
     emit_warnings(warnings)
     if as_json:
         document: dict[str, Any] = {
