@@ -264,12 +264,32 @@ def _left_out(root: Path, exclude: Sequence[Path], files: Sequence[Path]) -> lis
     tables = [p for p in left if bench_table(p) is not None]
     left = [p for p in left if p not in tables]
     warnings = []
+    dangling = sorted(p for p in root.rglob("*") if p.is_symlink() and not p.exists())
+    if dangling:  # a run whose file was moved or deleted: not a silent gap in the summary
+        warnings.append(
+            f"left out, links to missing files: {', '.join(_name(p, root) for p in dangling[:20])}"
+        )
     for what, paths in (("not a record or an export bench recognises", left), ("tables bench wrote", tables)):
         if paths:
             names = [f"{_name(p, root)}{' (empty)' if p.stat().st_size == 0 else ''}" for p in paths[:20]]
             more = f" and {len(paths) - 20} more" if len(paths) > 20 else ""
             warnings.append(f"left out, {what}: {', '.join(names)}{more}")
     return warnings
+
+
+def _detected(path: Path) -> str | None:
+    """The format a run that failed was recognised as (its row keeps it), else None."""
+    from bench.export.mat import is_mat
+    from bench.export.uff import is_uff
+    from bench.inputs import is_hdf5
+    from bench.replay import detect_format
+
+    try:
+        if is_hdf5(path):
+            return "bench-record"
+        return "mat" if is_mat(path) else "uff" if is_uff(path) else detect_format(path)
+    except (BenchError, OSError):
+        return None
 
 
 def _format(record: Any) -> str:
@@ -334,7 +354,7 @@ def process_run(path: Path, *, root: Path, channels: Path | None = None) -> RunR
         orbits = record_orbits(record, source=str(path))
         check_clear_one_times(orbits, str(path), spin_hz=record.spin_hz, speed_hint=False)  # noise: no run
     except (BenchError, ValueError, OSError) as err:
-        return RunRow(file=name, status="failed", reason=_one_line(err))
+        return RunRow(file=name, status="failed", reason=_one_line(err), format=_detected(path))
     doubts = orbit_checks(orbits, record, speed_given=False)
     planes: dict[str, dict[str, float | None]] = {}
     for plane, orbit in orbits.planes.items():

@@ -299,6 +299,7 @@ def open_input(
     channels: str | os.PathLike[str] | None = None,
     fmt: str | None = None,
     rate: float | None = None,
+    takes_rate: bool = False,
 ) -> Record:
     """Read a bench record, or import a lab export (CSV, LVM, TDMS, UFF 58, bench's .mat, ...) into a record.
 
@@ -312,6 +313,9 @@ def open_input(
         Force an export format instead of detecting it.
     rate : float, optional
         Sample rate [Hz] for exports that do not state it.
+    takes_rate : bool, optional
+        The command has a ``--rate`` option: an export without a time axis is refused asking for it
+        (else for ``bench import --rate`` first).
 
     Raises
     ------
@@ -339,7 +343,7 @@ def open_input(
     try:
         return restore(import_file(path, channel_map=channels, fmt=fmt, rate=rate))
     except NoTimeAxisError as err:
-        if rate is not None:
+        if rate is not None or takes_rate:  # the command has --rate: the import's own words
             raise
         text = str(err).removesuffix("give the sample rate with --rate").rstrip("; ")
         raise NoTimeAxisError(

@@ -9,7 +9,14 @@ from typing import get_args
 import click
 
 from bench.cli.helpers import echo, echo_json
-from bench.cli.options import json_option, output_option, overwrite_option, verbosity, verbosity_option
+from bench.cli.options import (
+    Quantity,
+    json_option,
+    output_option,
+    overwrite_option,
+    verbosity,
+    verbosity_option,
+)
 from bench.export.writers import ExportFormat
 from bench.outputs import check_output
 
@@ -29,11 +36,22 @@ PROGRESS_ROWS = 100_000
     "of -o, like --plot].",
 )
 @output_option("File to write [default: RECORD's stem + the format's suffix in the current directory].")
+@click.option(
+    "--rate",
+    type=Quantity("frequency", positive=True),
+    default=None,
+    help="Sample rate of an export without a time axis, e.g. 1kHz (as bench import --rate).",
+)
 @overwrite_option
 @json_option
 @verbosity_option
 def export_command(
-    record_path: str, fmt: ExportFormat | None, output: str | None, overwrite: bool, as_json: bool
+    record_path: str,
+    fmt: ExportFormat | None,
+    output: str | None,
+    rate: float | None,
+    overwrite: bool,
+    as_json: bool,
 ) -> None:
     """Write a record (or any input bench reads) as CSV, LVM, MATLAB .mat, TDMS or UFF 58, samples exact.
 
@@ -49,7 +67,7 @@ def export_command(
     if source.exists() and target.resolve() == source.resolve():
         raise click.BadParameter(f"{target} is the input itself; give another -o FILE", param_hint="-o")
     check_output(target, overwrite=overwrite)
-    record = open_input(source)
+    record = open_input(source, rate=rate, takes_rate=True)
     for ch in record.channels:  # what the text formats cannot carry would not import back (issue 16)
         for what, text in (("name", ch.name), ("unit", ch.unit)):
             if any(ord(c) < 32 or ord(c) == 127 for c in text) or text != text.strip():

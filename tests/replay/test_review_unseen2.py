@@ -775,9 +775,6 @@ def test_export_of_a_one_hertz_record_imports_back(
     assert_array_equal(_bits(back.data), _bits(read_record(tmp_path / "slow.h5").data))
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bench export of an input without a time base says 'give --rate', which export lacks"
-)
 def test_export_of_an_untimed_input_gives_a_hint_export_accepts(tmp_path: Path) -> None:
     path = _write(tmp_path / "untimed.txt", "1.5\t2\n2.5\t1\n0.5\t7\n")  # no time column
     error = _refused(_bench("export", path, "-o", tmp_path / "u.csv"), "untimed.txt")
@@ -855,9 +852,6 @@ def test_batch_over_a_mixed_folder(mixed: Path, tmp_path: Path) -> None:
     assert len(pd.read_csv(out)) == len(rows)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a dangling symlink 'gone.lvm' in the folder is left out without a word"
-)
 def test_batch_names_a_dangling_run_link(mixed: Path, tmp_path: Path) -> None:
     folder = tmp_path / "runs"
     folder.mkdir()
@@ -869,9 +863,6 @@ def test_batch_names_a_dangling_run_link(mixed: Path, tmp_path: Path) -> None:
     assert listed or any("gone.lvm" in w for w in doc["warnings"]), doc["warnings"]
 
 
-@pytest.mark.xfail(
-    strict=True, reason="the row of a failed run has format None, though batch recognised the file as lvm"
-)
 def test_batch_failed_row_keeps_the_detected_format(mixed: Path, tmp_path: Path) -> None:
     """docs/interop.md: ``format`` is bench-record or the export format; a user filters the table by it."""
     doc = json.loads(_ok(_bench("batch", mixed, "-o", tmp_path / "s.csv", "--json")).stdout)
