@@ -195,8 +195,8 @@ def channels_of(export: Export, seg: Segment, channel_map: ChannelMap | None) ->
 
 
 def sample_warnings(ch: Channel | ChannelInfo, values: NDArray, clipped: int = 0) -> list[str]:
-    """What is wrong with one channel's ``values``: empty cells, ``clipped`` samples, infinities (the
-    same words for every import, the text and TDMS readers' and bench's own ``.mat`` and UFF files)."""
+    """What is wrong with the ``values`` of channel ``ch`` (named in the words): empty cells, ``clipped``
+    samples, infinities; the same words for every import (text, TDMS, bench's own ``.mat`` and UFF)."""
     out = []
     n_nan = _nan_count(values)
     if n_nan == values.size:

@@ -234,10 +234,12 @@ def test_an_export_without_time_axis_names_the_way_in(tmp_path):
     """orbits said "give the sample rate with --rate", an option it does not have."""
     path = tmp_path / "acc.csv"
     path.write_text("bottom-x,bottom-y,top-x,top-y\n" + "1,2,3,4\n" * 50, encoding="utf-8")
-    for args in (["orbits", str(path)], ["export", str(path), "-o", str(tmp_path / "x.lvm")]):
-        result = _bench(*args)
-        assert_one_line_error(result.exit_code, result.stdout, result.stderr, "bench import", "--rate RATE")
+    result = _bench("orbits", str(path))
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "bench import", "--rate RATE")
+    result = _bench("export", str(path), "-o", str(tmp_path / "x.lvm"))  # export has --rate itself
+    assert_one_line_error(result.exit_code, result.stdout, result.stderr, "give the sample rate with --rate")
     assert sorted(p.name for p in tmp_path.iterdir()) == ["acc.csv"]
+    assert _bench("export", str(path), "--rate", "1kHz", "-o", str(tmp_path / "x.lvm")).exit_code == 0
 
 
 # ------------------------------------------------------------------------------------------- fit
