@@ -26,6 +26,8 @@ __all__ = ["TACHOMETER", "ChannelMap", "ChannelSpec", "load_channel_map"]
 TACHOMETER: Final = "tachometer"
 _CHANNEL_KEYS: Final = ("sensor", "sensitivity", "sign", "unit", "range", "pulses_per_rev")
 _GEOMETRY_KEYS: Final = {"bottom_z": "bottom_z_m", "top_z": "top_z_m"}
+#: the largest plane height a map may give [m] (the paper's machine: 0.46 m between the planes)
+MAX_HEIGHT_M: Final = 5.0
 
 
 @dataclass(frozen=True)
@@ -264,7 +266,19 @@ def _geometry(doc: dict[str, Any], lines: list[str], path: Path) -> dict[str, fl
         where = f"{path}: line {_table_line(lines, key)}: [geometry]"
         if key not in _GEOMETRY_KEYS:
             raise InputFormatError(f"{where}: unknown key {key!r}; allowed: {', '.join(_GEOMETRY_KEYS)}")
-        geometry[_GEOMETRY_KEYS[key]] = _quantity(value, "length", f"{where} {key}")
+        z = geometry[_GEOMETRY_KEYS[key]] = _quantity(value, "length", f"{where} {key}")
+        if not abs(z) <= MAX_HEIGHT_M:  # 460 meant in mm, or a typo: no plane of a washer
+            raise InputFormatError(
+                f"{where}: {key} = {value!r} is {z:g} m above point A, not a plane of a machine (at most "
+                f'{MAX_HEIGHT_M:g} m); give a unit, e.g. "460 mm"'
+            )
+    if len(geometry) == 1:  # the pipeline needs both heights: one alone was ignored without a word
+        (given,) = [k for k in _GEOMETRY_KEYS if k in geo]
+        other = "top_z" if given == "bottom_z" else "bottom_z"
+        raise InputFormatError(
+            f"{path}: line {_table_line(lines, given)}: [geometry]: {given} without {other}; give both "
+            '(bottom_z = "0 m" when the bottom plane is point A)'
+        )
     if len(geometry) == 2 and not geometry["top_z_m"] > geometry["bottom_z_m"]:
         raise InputFormatError(
             f"{path}: line {_table_line(lines, 'top_z')}: [geometry]: top_z must be above bottom_z"
