@@ -569,3 +569,23 @@ def test_a_2048_hz_time_column_printed_to_nine_digits_gives_2048_hz(tmp_path: Pa
     doc = run_json("import", str(csv), "-o", str(tmp_path / "r.h5"))
     assert doc["sample_rate_hz"] == pytest.approx(2048.0, rel=1e-7)
     assert not any("not uniform" in w for w in doc["warnings"])
+
+
+@pytest.mark.xfail(
+    strict=True, reason="an import in volts exported to LVM/TDMS comes back without its sensitivities"
+)
+@pytest.mark.parametrize("fmt", ["lvm", "tdms"])
+def test_an_import_in_volts_exported_and_read_back_keeps_its_orbit(tmp_path: Path, fmt: str) -> None:
+    """docs/interop.md: an LVM or TDMS export carries "everything the orbits need" in its Notes."""
+    t, acc = accel()
+    acc[:, 3] *= -1  # top-y mounted backwards, said by the map
+    csv = write_csv(tmp_path / "v.csv", t, acc * 0.1 / G, units=("V",) * 4)
+    more = '\n[channels."ai3"]\nsensor = "top-y"\nsensitivity = "100 mV/g"\nsign = -1\n'
+    cmap = write_map(tmp_path / "v.toml", names=COLS[:3], extra='sensitivity = "100 mV/g"\n', more=more)
+    assert run("import", str(csv), "--channels", str(cmap), "-o", str(tmp_path / "v.h5")).exit_code == 0
+    out = tmp_path / f"v.{fmt}"
+    assert run("export", str(tmp_path / "v.h5"), "-o", str(out)).exit_code == 0
+    before = run_json("orbits", str(tmp_path / "v.h5"))
+    assert_truth(before, rel=0.002)
+    after = run_json("orbits", str(out))  # today: "channel 'bottom-x' is in V but states no sensitivity"
+    assert semi_axes(after) == pytest.approx(semi_axes(before), rel=1e-9)
