@@ -221,9 +221,6 @@ def test_a_map_without_geometry_warns_truthfully_that_the_tilt_is_left_in(tmp_pa
     assert bottom == pytest.approx(1.0, rel=0.01)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a [geometry] with top_z alone is imported without a word and then ignored"
-)
 def test_a_geometry_with_only_top_z_is_refused_or_warned_at_import(tmp_path: Path) -> None:
     csv, _ = export(tmp_path)
     cmap = write_map(tmp_path / "h.toml", geometry='[geometry]\ntop_z = "0.46 m"\n')
@@ -235,9 +232,6 @@ def test_a_geometry_with_only_top_z_is_refused_or_warned_at_import(tmp_path: Pat
     assert any("bottom_z" in w for w in doc["warnings"]), doc["warnings"]
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a plain-number plane height of 460 (metres, meant mm) is accepted silently"
-)
 def test_a_plane_height_of_hundreds_of_metres_is_not_silently_accepted(tmp_path: Path) -> None:
     csv, _ = export(tmp_path)
     cmap = write_map(tmp_path / "k.toml", geometry="[geometry]\nbottom_z = 0\ntop_z = 460\n")
