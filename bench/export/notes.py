@@ -109,8 +109,9 @@ def apply_bench_notes(infos: Sequence[ChannelInfo], facts: Mapping[str, Any]) ->
     """Restore an exported record's channel facts, typed fields and metadata.
 
     A channel is matched by name; what the import or a channel map already set (axis with its sign,
-    sensitivity, unit) is kept, the rest (position, axis, delay, range) is taken from the notes. Notes of
-    a format-1 record (chain, geometry, spin and unbalance inside the metadata) are read too.
+    sensitivity, unit) is kept, the rest (position, axis, delay, range, a volt channel's sensitivity) is
+    taken from the notes. Notes of a format-1 record (chain, geometry, spin and unbalance inside the
+    metadata) are read too.
 
     Parameters
     ----------
@@ -136,7 +137,17 @@ def apply_bench_notes(infos: Sequence[ChannelInfo], facts: Mapping[str, Any]) ->
         axis = ch.axis if ch.axis is not None else _triple(saved.get("axis"))
         delay = ch.delay if ch.delay else float(saved.get("delay_s") or 0.0)
         range_v = ch.range_v if ch.range_v is not None else saved.get("range_v")
-        out.append(replace(ch, position=position, axis=axis, delay=delay, range_v=range_v))
+        # a volt channel's sensitivity (an import in V with a map): the orbits need it back
+        sensitivity = ch.sensitivity
+        if (
+            sensitivity is None
+            and ch.unit == "V"
+            and isinstance(saved.get("sensitivity_v_per_m_s2"), int | float)
+        ):
+            sensitivity = float(saved["sensitivity_v_per_m_s2"])
+        out.append(
+            replace(ch, position=position, axis=axis, delay=delay, range_v=range_v, sensitivity=sensitivity)
+        )
         restored.append(ch.name)
     meta = facts.get("metadata")
     meta = meta if isinstance(meta, Mapping) else {}

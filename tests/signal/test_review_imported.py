@@ -565,9 +565,6 @@ def test_a_2048_hz_time_column_printed_to_nine_digits_gives_2048_hz(tmp_path: Pa
     assert not any("not uniform" in w for w in doc["warnings"])
 
 
-@pytest.mark.xfail(
-    strict=True, reason="an import in volts exported to LVM/TDMS comes back without its sensitivities"
-)
 @pytest.mark.parametrize("fmt", ["lvm", "tdms"])
 def test_an_import_in_volts_exported_and_read_back_keeps_its_orbit(tmp_path: Path, fmt: str) -> None:
     """docs/interop.md: an LVM or TDMS export carries "everything the orbits need" in its Notes."""
@@ -582,4 +579,5 @@ def test_an_import_in_volts_exported_and_read_back_keeps_its_orbit(tmp_path: Pat
     before = run_json("orbits", str(tmp_path / "v.h5"))
     assert_truth(before, rel=0.002)
     after = run_json("orbits", str(out))  # today: "channel 'bottom-x' is in V but states no sensitivity"
-    assert semi_axes(after) == pytest.approx(semi_axes(before), rel=1e-9)
+    for plane, axes in semi_axes(before).items():
+        assert semi_axes(after)[plane] == pytest.approx(axes, rel=1e-9)
