@@ -4,7 +4,7 @@ from __future__ import annotations
 
 import sys
 from pathlib import Path
-from typing import get_args
+from typing import Any, get_args
 
 import click
 
@@ -84,6 +84,8 @@ def export_command(
         from bench.export.uff import uff_losses
 
         warnings += uff_losses(record)
+    if fmt == "csv":
+        warnings += _csv_losses(record)
     # the import derives the rate from the time column; say so when it will not give this one back
     time = record.time[: min(record.n_samples, 1_000_000)]
     texts = [f"{t:#.17g}" for t in time[:100].tolist()]
@@ -153,3 +155,28 @@ def _format(fmt: ExportFormat | None, output: str | None) -> ExportFormat:
     if suffix in formats and suffix != fmt:
         raise click.BadParameter(f"--format {fmt} but -o {output} says {suffix}", param_hint="--format")
     return fmt
+
+
+def _csv_losses(record: Any) -> list[str]:
+    """What a CSV (time and samples only) leaves out that the orbits use, as one warning."""
+    chans = record.channels
+    lost = [
+        what
+        for what, has in (
+            ("the plane heights", record.geometry is not None),
+            ("the analog chain", record.chain is not None),
+            ("the channels' delays", any(ch.delay for ch in chans)),
+            ("sensitivities", any(ch.sensitivity is not None for ch in chans)),
+            (
+                "sensor axes and positions",
+                any(ch.axis is not None or ch.position is not None for ch in chans),
+            ),
+        )
+        if has
+    ]
+    if not lost:
+        return []
+    return [
+        f"a CSV holds the time and the samples only: {', '.join(lost)} are not in it, so its orbits differ "
+        "from the record's (an LVM, TDMS or .mat keeps them; a channel map on import gives some back)"
+    ]

@@ -537,9 +537,6 @@ def test_a_record_exported_and_imported_back_gives_the_same_orbits(
         assert b["planes"][plane]["phase_deg"] == pytest.approx(a["planes"][plane]["phase_deg"], abs=1e-4)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="bench export to CSV drops geometry, chain and delays without a warning"
-)
 def test_a_csv_export_says_what_it_drops_that_moves_the_orbit(simulated: Path, tmp_path: Path) -> None:
     out = tmp_path / "rec.csv"
     doc = run_json("export", str(simulated), "-o", str(out))
