@@ -42,7 +42,10 @@ def test_bench_record_export_reimports_bit_for_bit(bench, workdir: Path, washer:
     original = read_record(washer)
     doc = bench.json("export", str(washer), "--format", fmt)
     assert doc["output"] == f"washer.{fmt}"
-    assert doc["warnings"] == []
+    # the LVM keeps everything; the CSV says what the orbits use that it cannot hold
+    assert [w[:45] for w in doc["warnings"]] == (
+        [] if fmt == "lvm" else ["a CSV holds the time and the samples only: th"]
+    )
     (workdir / "map.toml").write_text(SENSOR_MAP)
     imported = bench.json("import", f"washer.{fmt}", "-o", "back.h5", "--channels", "map.toml")
     assert imported["format"] == ("delimited" if fmt == "csv" else "lvm")
