@@ -290,8 +290,10 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str], warnings:
         time = table[:, 0]
         why = f"named {names[0]!r}" if lay.names is not None else "it rises on every row"
         seg_notes.append(f"the first column is the time axis ({why})")
-        resolution = print_resolution(
-            [lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in rows.lines[:100]]
+        # the first and the last rows: a fixed number of significant digits (%.9g) prints late times coarser
+        resolution = max(
+            print_resolution([lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in part])
+            for part in (rows.lines[:100], rows.lines[-100:])
         )
         blocks = _loop(time, resolution, rows, seg_notes)
         for a, b in blocks or [(0, time.size)]:

@@ -547,10 +547,6 @@ def test_a_csv_export_says_what_it_drops_that_moves_the_orbit(simulated: Path, t
     assert doc["warnings"], "the export names nothing it left out"
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="a 2048 Hz time column printed to 9 digits imports as 2048.0052 Hz +-4e-9, called not uniform",
-)
 def test_a_2048_hz_time_column_printed_to_nine_digits_gives_2048_hz(tmp_path: Path) -> None:
     t, acc = accel(fs=2048.0)
     csv = tmp_path / "r.csv"
