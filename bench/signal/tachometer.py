@@ -226,7 +226,8 @@ def tachometer_speed(
         )
     if not (isinstance(pulses_per_rev, int | np.integer) and pulses_per_rev >= 1):
         raise InputFormatError(f"{source}: pulses_per_rev must be an integer >= 1, got {pulses_per_rev!r}")
-    edges = (pulse_edges(x, sample_rate) - delay)[:: int(pulses_per_rev)]
+    found = pulse_edges(x, sample_rate)[:: int(pulses_per_rev)]
+    edges = found - delay
     if edges.size < MIN_PULSES:
         raise InputFormatError(
             f"{source}: the tachometer channel has {edges.size} pulse{'s' if edges.size != 1 else ''}; "
@@ -239,6 +240,11 @@ def tachometer_speed(
     k = np.arange(edges.size, dtype=float)
     d3 = np.diff(edges, 3)
     jitter = 1.4826 * float(np.median(np.abs(d3 - np.median(d3)))) / np.sqrt(20.0) if d3.size >= 3 else 0.0
+    # hard steps (no sample on the edge): every edge at the same fraction of a sample, its time quantized
+    # to the sample grid; at a steady speed the third differences hide that (their median is 0)
+    fraction = np.mod(found * sample_rate, 1.0)
+    if found.size >= 3 and np.ptp(fraction) < 1e-6:
+        jitter = max(jitter, 1.0 / (np.sqrt(12.0) * sample_rate))
     if jitter > JITTER_SMOOTHED / sample_rate and edges.size >= SMOOTHING_EDGES:
         edges = smooth_edges(edges)
     spline = CubicSpline(edges, 2.0 * np.pi * k)

@@ -421,9 +421,6 @@ def test_a_tachometer_with_heavy_noise_is_refused_in_one_line(tmp_path: Path) ->
     one_line_error(run("track", str(csv), "--channels", str(cmap)), "t.csv", "tachometer", "--no-tachometer")
 
 
-@pytest.mark.xfail(
-    strict=True, reason="step tachometer pulses: speed_stderr_hz 1e-14 Hz against errors up to 0.096 Hz"
-)
 def test_the_tachometer_speed_error_is_within_its_stated_standard_error(tmp_path: Path) -> None:
     csv, cmap = tacho_export(tmp_path)
     doc = run_json("track", str(csv), "--channels", str(cmap))
@@ -431,10 +428,6 @@ def test_the_tachometer_speed_error_is_within_its_stated_standard_error(tmp_path
     assert np.all(error <= 5 * np.array(doc["speed_stderr_hz"]) + 1e-4), error.max()
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="step tachometer pulses at a steady 13 Hz: speed up to 0.74 % off (docs: 0.25 % on a chirp)",
-)
 def test_step_tachometer_pulses_on_a_steady_record_track_within_a_quarter_percent(tmp_path: Path) -> None:
     csv, cmap = tacho_export(tmp_path)
     doc = run_json("track", str(csv), "--channels", str(cmap))
