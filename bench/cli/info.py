@@ -7,21 +7,22 @@ from typing import Any
 import click
 
 from bench.cli.helpers import echo, echo_json, format_table, start_clock
-from bench.cli.options import json_option, verbosity_option
+from bench.cli.options import channels_option, json_option, verbosity_option
 from bench.units import G_N
 
 
 @click.command("info")
 @click.argument("path", type=click.Path(dir_okay=False))
+@channels_option
 @json_option
 @verbosity_option
-def info_command(path: str, as_json: bool) -> None:
+def info_command(path: str, channel_map: str | None, as_json: bool) -> None:
     """Summarize a record or an export: channels, rate, samples, duration, case, source, clipping."""
     from bench.inputs import open_input
     from bench.replay.importer import NoTimeAxisError
 
     try:
-        rec = open_input(path)
+        rec = open_input(path, channels=channel_map)
     except NoTimeAxisError as err:  # still described: what is there, and what is missing
         _describe_export(path, str(err), as_json)
         return

@@ -498,10 +498,6 @@ def test_json_of_a_one_plane_short_import_is_strict_json(tmp_path: Path, command
         assert "top" not in doc["planes"]
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="bench info reads exports but takes no --channels (the map's doc says every such command does)",
-)
 def test_info_of_an_export_takes_the_channel_map(tmp_path: Path) -> None:
     csv, cmap = export(tmp_path)
     doc = run_json("info", str(csv), "--channels", str(cmap))
