@@ -88,6 +88,14 @@ def check_clear_one_times(
         )
 
 
+#: mains frequencies [Hz] and how near a 1X must be to be suspected of being a hum [Hz]
+MAINS_HZ = (50.0, 60.0, 100.0)
+MAINS_WIDTH_HZ = 0.5
+#: a sample this many standard deviations from its channel's mean is a spike [-] (a sinusoid reaches
+#: 1.4, Gaussian noise over a million samples about 5)
+SPIKE_SIGMAS = 10.0
+
+
 def orbit_checks(orbits: Orbits, record: Record, *, speed_given: bool) -> list[str]:
     """The doubts about a record's orbits, one sentence each (empty when there are none).
 
@@ -139,6 +147,13 @@ def orbit_checks(orbits: Orbits, record: Record, *, speed_given: bool) -> list[s
                 f"the given speed {f1:.3f} Hz is off the spectral peak at {peak:.3f} Hz: the 1X is fitted at "
                 "the wrong frequency and underestimated; check --speed or leave it out"
             )
+    mains = next((m for m in MAINS_HZ if abs(f1 - m) <= MAINS_WIDTH_HZ), None)
+    if not speed_given and mains is not None and (spin is None or off(f1, spin)):
+        warnings.append(
+            f"the 1X was found at {f1:.3f} Hz, the mains frequency ({mains:g} Hz): a hum may have been taken "
+            "for the spin; check the wiring, or give the spin (--speed)"
+        )
+    warnings += spike_warnings(record)
     highpass = float(orbits.settings.get("highpass_hz", np.nan))
     for name, plane in orbits.planes.items():
         if plane.smax < (1.0 - SMAX_TOLERANCE) * plane.semi_major:
@@ -148,3 +163,25 @@ def orbit_checks(orbits: Orbits, record: Record, *, speed_given: bool) -> list[s
                 f"({f1:.3g} Hz) and attenuates the direct orbit; lower --highpass (default 1X / 5)"
             )
     return warnings
+
+
+def spike_warnings(record: Record) -> list[str]:
+    """A warning per channel holding samples beyond :data:`SPIKE_SIGMAS` standard deviations of its own
+    (a single-sample spike: a connector, an impact): they weigh on the 1X's least squares."""
+    out = []
+    for k, ch in enumerate(record.channels):
+        x = record.data[:, k]
+        finite = x[np.isfinite(x)]
+        if finite.size < 100:
+            continue
+        dev = np.abs(finite - finite.mean())
+        sigma = float(finite.std())
+        far = np.flatnonzero(dev > SPIKE_SIGMAS * sigma) if sigma > 0 else np.zeros(0, dtype=int)
+        if far.size and far.size <= 0.001 * finite.size + 1:
+            many = "s" if far.size != 1 else ""
+            out.append(
+                f"channel {ch.name!r}: {far.size} sample{many} beyond {SPIKE_SIGMAS:g} standard deviations "
+                f"(a spike?), the first at {far[0] / record.sample_rate:g} s: they weigh on the 1X; check "
+                "the channel"
+            )
+    return out

@@ -303,9 +303,6 @@ def test_mains_hum_weaker_than_the_1x_is_ignored(tmp_path: Path) -> None:
     assert_truth(doc, rel=0.005, orbit=small)
 
 
-@pytest.mark.xfail(
-    strict=True, reason="a 0.1 g 50 Hz hum above a small 1X is taken as the 1X (50 Hz, 0.014 mm) silently"
-)
 def test_mains_hum_stronger_than_a_small_1x_is_not_taken_for_it(tmp_path: Path) -> None:
     small = {"bottom": (0.10e-3, 0.06e-3), "top": (0.18e-3, 0.10e-3)}  # 1X: 0.67 m/s^2; hum 0.98 m/s^2
     t, acc = accel(orbit=small)
@@ -319,9 +316,6 @@ def test_mains_hum_stronger_than_a_small_1x_is_not_taken_for_it(tmp_path: Path) 
     assert doc["speed_hz"] == pytest.approx(13.0, abs=0.05) or any("50" in w for w in doc["warnings"])
 
 
-@pytest.mark.xfail(
-    strict=True, reason="one 50 g single-sample spike moves the bottom 1X by 5 % without any warning"
-)
 def test_a_single_sample_spike_is_warned_about_or_does_not_move_the_1x(tmp_path: Path) -> None:
     t, acc = accel()
     acc[1500, 0] += 50 * G
