@@ -166,8 +166,8 @@ def orbit_checks(orbits: Orbits, record: Record, *, speed_given: bool) -> list[s
 
 
 def spike_warnings(record: Record) -> list[str]:
-    """A warning per channel holding samples beyond :data:`SPIKE_SIGMAS` standard deviations of its own
-    (a single-sample spike: a connector, an impact): they weigh on the 1X's least squares."""
+    """A warning per channel of ``record`` holding samples beyond :data:`SPIKE_SIGMAS` standard deviations
+    of its own (a single-sample spike: a connector, an impact): they weigh on the 1X's least squares."""
     out = []
     for k, ch in enumerate(record.channels):
         x = record.data[:, k]

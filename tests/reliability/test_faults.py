@@ -394,7 +394,7 @@ def test_bench_alone_still_shows_the_help():
 def test_a_bug_is_an_internal_error_with_the_traceback_only_under_v(monkeypatch):
     import bench.cli.info as info
 
-    def broken(path):
+    def broken(path, **kwargs):
         raise ZeroDivisionError("float division by zero")
 
     monkeypatch.setattr("bench.inputs.open_input", broken)
