@@ -51,3 +51,35 @@ def write_tdms(path: Path, groups: dict[str, dict[str, tuple[Any, dict[str, Any]
             ]
         writer.write_segment(objects)
     return path
+
+
+def run_bench(*args: Any) -> Any:
+    """Run ``bench ARGS`` (click's runner); a traceback (any exception but click's exit) fails the test."""
+    from click.testing import CliRunner
+
+    from bench.cli import cli
+
+    result = CliRunner().invoke(cli, [str(a) for a in args])
+    if result.exception is not None and not isinstance(result.exception, SystemExit):
+        raise AssertionError(f"bench {' '.join(map(str, args))} raised {result.exception!r}\n{result.output}")
+    return result
+
+
+def refused(result: Any, *words: str) -> str:
+    """The one-line error of a refused input (exit status 2), checked to name ``words``."""
+    assert result.exit_code == 2, result.output
+    errors = [line for line in result.output.splitlines() if line.startswith("Error:")]
+    assert len(errors) == 1, result.output
+    assert "Traceback" not in result.output
+    for word in words:
+        assert word in errors[0], errors[0]
+    return errors[0]
+
+
+def same_bits(values: Any, cells: list[str]) -> None:
+    """``values`` equal ``float()`` of each cell bit for bit (a decimal comma read as a point)."""
+    import numpy as np
+    from numpy.testing import assert_array_equal
+
+    expected = np.array([float(c.replace(",", ".")) for c in cells], dtype=np.float64)
+    assert_array_equal(np.ascontiguousarray(values).view(np.uint64), expected.view(np.uint64))

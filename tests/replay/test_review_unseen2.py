@@ -22,10 +22,9 @@ from typing import Any
 import numpy as np
 import pytest
 import replay_support
-from click.testing import CliRunner, Result
+from click.testing import Result
 from numpy.testing import assert_array_equal
 
-from bench.cli import cli
 from bench.records import read_record
 from bench.replay import import_file, table
 
@@ -37,12 +36,7 @@ def _write(path: Path, text: str, newline: str = "\n", encoding: str = "utf-8") 
     return path
 
 
-def _bench(*args: str | Path) -> Result:
-    """Run ``bench ARGS``; a traceback (any exception but click's exit) fails the test."""
-    result = CliRunner().invoke(cli, [str(a) for a in args])
-    if result.exception is not None and not isinstance(result.exception, SystemExit):
-        raise AssertionError(f"bench {' '.join(map(str, args))} raised {result.exception!r}\n{result.output}")
-    return result
+_bench = replay_support.run_bench
 
 
 def _ok(result: Result) -> Result:
@@ -50,39 +44,17 @@ def _ok(result: Result) -> Result:
     return result
 
 
-def _refused(result: Result, *words: str) -> str:
-    """The one-line error of a refused input (exit status 2), checked to name ``words``."""
-    assert result.exit_code == 2, result.output
-    errors = [line for line in result.output.splitlines() if line.startswith("Error:")]
-    assert len(errors) == 1, result.output
-    assert "Traceback" not in result.output
-    for word in words:
-        assert word in errors[0], errors[0]
-    return errors[0]
+_refused = replay_support.refused
 
 
-def _same_bits(values: np.ndarray, cells: list[str]) -> None:
-    """``values`` equal ``float()`` of each cell bit for bit (a decimal comma read as a point)."""
-    expected = np.array([float(c.replace(",", ".")) for c in cells], dtype=np.float64)
-    assert_array_equal(np.ascontiguousarray(values).view(np.uint64), expected.view(np.uint64))
+_same_bits = replay_support.same_bits
 
 
 def _bits(a: np.ndarray) -> np.ndarray:
     return np.ascontiguousarray(a).view(np.uint64)
 
 
-def _tdms(path: Path, groups: dict[str, dict[str, tuple[Any, dict[str, Any]]]]) -> Path:
-    from nptdms import ChannelObject, GroupObject, RootObject, TdmsWriter
-
-    with TdmsWriter(path) as writer:
-        objects: list[Any] = [RootObject()]
-        for group, channels in groups.items():
-            objects.append(GroupObject(group))
-            objects += [
-                ChannelObject(group, name, np.asarray(v), properties=p) for name, (v, p) in channels.items()
-            ]
-        writer.write_segment(objects)
-    return path
+_tdms = replay_support.write_tdms
 
 
 def _lvm_head(*, sep: str = "\t", separator: str = "Tab", decimal: str = ".", multi: str = "No") -> str:
