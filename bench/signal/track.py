@@ -55,6 +55,9 @@ from bench.signal.speed_track import (
 from bench.signal.tachometer import TACHOMETER, pulses_warning, record_pulses_per_rev, tachometer_speed
 from bench.signal.vold_kalman import vold_kalman
 
+#: a track whose speeds spread by less than this fraction of their median is a steady run [-]
+STEADY_SPREAD = 0.05
+
 __all__ = [
     "DEFAULT_REVOLUTIONS",
     "MIN_DURATION_S",
@@ -367,7 +370,8 @@ def track_record(
     if correct_tilt and (tilt := tilt_warning(selection)):
         settings["warnings"].append(tilt)
     passage = direct.peaks(_speed_where_tracked(speed, record.time, tracked.time))
-    if not passage:
+    steady = speeds.size > 0 and float(np.ptp(speeds)) <= STEADY_SPREAD * float(np.median(speeds))
+    if not passage and not steady:  # a steady run has no passage to look for
         settings["warnings"].append(
             f"no largest excursion (passage_peak): the record's {record.duration:g} s are all within the "
             f"direct orbit's edge transients ({EDGE_PERIODS:g} periods of its {direct.highpass_hz:g} Hz "

@@ -88,3 +88,12 @@ def test_a_record_shorter_than_its_cuts_has_no_passage_peak(profile: str) -> Non
     track = track_record(record)
     assert track.passage == {}
     assert any("no largest excursion" in w for w in track.settings["warnings"])
+
+
+def test_a_steady_record_is_not_told_to_record_from_rest() -> None:
+    """A steady 3 s record has no passage to look for: the 'no largest excursion ... record longer, from
+    rest' warning was true but noise on every steady track."""
+    from bench.simulate import simulate_record
+
+    track = track_record(simulate_record(with_unbalance(load_case("mistuned"), 0.25), seed=1))
+    assert not any("no largest excursion" in w for w in track.settings["warnings"])
