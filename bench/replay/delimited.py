@@ -290,10 +290,15 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str], warnings:
         time = table[:, 0]
         why = f"named {names[0]!r}" if lay.names is not None else "it rises on every row"
         seg_notes.append(f"the first column is the time axis ({why})")
-        # the first and the last rows: a fixed number of significant digits (%.9g) prints late times coarser
+        # the first and the last rows: a fixed number of significant digits (%.9g) prints late times
+        # coarser (the last lines are read from the end of the bytes: no index of the whole file)
+        head = [tf.lines[int(i) - 1] for i in rows.lines[:100]]
+        tail = tf.lines.last(100) if rows.lines.size > 100 else []
         resolution = max(
-            print_resolution([lay.split(tf.lines[int(i) - 1])[dropped].strip() for i in part])
-            for part in (rows.lines[:100], rows.lines[-100:])
+            print_resolution(
+                [cells[dropped].strip() for line in part if len(cells := lay.split(line)) > dropped]
+            )
+            for part in (head, tail)
         )
         blocks = _loop(time, resolution, rows, seg_notes)
         for a, b in blocks or [(0, time.size)]:

@@ -116,6 +116,23 @@ class Lines(Sequence[str]):
         end = len(self.data) if j is None else self.offset(j)
         return memoryview(self.data)[self.offset(i) : end]
 
+    def last(self, n: int) -> list[str]:
+        """The last ``n`` lines (fewer in a shorter text), found from the end of the bytes: no index of
+        the lines before them is built."""
+        end = len(self.data)
+        if self.data.endswith(b"\n") or self.data.endswith(b"\r"):
+            end -= 2 if self.data.endswith(b"\r\n") else 1
+        start = pos = end
+        for _ in range(n):
+            lf = self.data.rfind(b"\n", 0, pos)  # (a CR is looked for only in a text that has one)
+            start = max(lf, self.data.rfind(b"\r", max(lf, 0), pos)) if self.has_cr else lf
+            if start < 0:
+                break
+            pos = start - 1 if self.data[start - 1 : start + 1] == b"\r\n" else start  # CRLF: one end
+        text = self.data[start + 1 : end]
+        decoded = _per_line(text) if self.encoding == BY_LINE else text.decode(self.encoding, "replace")
+        return re.split(r"\r\n|\r|\n", decoded)[-n:] if self.data else []
+
     def _line(self, i: int) -> str:
         raw = self.data[self.offset(i) : self.offset(i + 1)]
         line = _per_line(raw) if self.encoding == BY_LINE else raw.decode(self.encoding)

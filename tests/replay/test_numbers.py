@@ -278,3 +278,27 @@ def test_real_files_bit_for_bit(
     record = import_file(realdata / name)
     expected = _tokens(realdata / name, first_line, columns, sep, decimal)
     assert_array_equal(bits(record.data), bits(expected))
+
+
+@pytest.mark.parametrize(
+    "data",
+    [
+        b"a\nb\nc\n",
+        b"a\r\nb\r\nc",
+        b"a\r\nb\r\nc\r\n",
+        b"a\rb\rc\r",
+        b"",
+        b"x",
+        b"a\nb\n\n",
+        b"\n",
+        b"a\r\n\r\nb",
+    ],
+)
+def test_the_last_lines_are_those_of_the_index(data: bytes) -> None:
+    """``Lines.last`` reads the end of the bytes (no index of the whole file, which cost the import of
+    the benchmark file 0.3 s) and gives the lines the index would."""
+    from bench.replay.text import Lines
+
+    lines = Lines(data, "utf-8")
+    for n in (1, 2, 3, 10):
+        assert lines.last(n) == list(lines)[-n:]
