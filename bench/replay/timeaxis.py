@@ -15,7 +15,7 @@ from __future__ import annotations
 import math
 import re
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields
+from dataclasses import asdict, dataclass, fields, replace
 from itertools import pairwise
 from pathlib import Path
 from typing import Any
@@ -285,6 +285,59 @@ class TimeAxisReport:
         return out
 
 
+def _column_rate(
+    regular: NDArray, dt: NDArray, intervals: NDArray | None, resolution: float
+) -> RateEstimate | None:
+    """The rate the regular steps of an X column give (their sample intervals over their span, ``dt``
+    the steps between the times given, ``intervals`` the sample intervals each spans), snapped."""
+    if regular.all():  # one run of regular steps: the same sums, without the copies
+        n_runs, span = 1, float(dt.sum())
+        count = float(dt.size if intervals is None else intervals.sum())
+    else:
+        n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
+        span = float(dt[regular].sum())
+        count = float(np.count_nonzero(regular) if intervals is None else intervals[regular].sum())
+    if not span > 0:
+        return None
+    rel_tol = max(WINDOW_MARGIN * 2 * resolution * max(n_runs, 1) / span, 1e-9)
+    return _decide(count / span, rel_tol, "X column", "the X column")
+
+
+def _fitting(rate: RateEstimate, t: NDArray, at: NDArray | None, resolution: float) -> RateEstimate:
+    """``rate`` when a uniform clock at it fits the printed times ``t``; else the first rate of its
+    window that does (the snap's classes in order, then the estimate as it is); else ``rate`` (the
+    column then has gaps or repeats: :func:`analyse_time`)."""
+    if not _slips(t, at, rate.rate_hz, resolution):
+        return rate
+    est, tol = rate.estimate_hz, rate.relative_uncertainty
+    for klass in _candidates(est * (1 - tol), est * (1 + tol)):
+        for f in sorted(klass, key=lambda f: abs(f - est))[:20]:
+            if f != rate.rate_hz and not _slips(t, at, f, resolution):
+                text = (
+                    f"{f:.10g} Hz: the X column gives {est:.10g} Hz +-{tol:.2g}, snapped to the round rate "
+                    f"whose clock fits its printed times ({rate.rate_hz:.10g} Hz does not)"
+                )
+                return replace(rate, rate_hz=f, snapped=f != est, rule=text)
+    if rate.snapped and not _slips(t, at, est, resolution):
+        text = f"{est:.10g} Hz from the X column; no round rate within +-{tol:.2g} fits its printed times"
+        return replace(rate, rate_hz=est, snapped=False, rule=text)
+    return rate
+
+
+def _slips(t: NDArray, at: NDArray | None, rate_hz: float, resolution: float) -> bool:
+    """Whether the times ``t`` (of samples ``at``) leave the uniform clock of ``rate_hz`` that their
+    printing (``resolution`` [s]) allows: their residuals spread wider than two print units, or fall in
+    two clusters more than half a step apart (a repeated stamp, a dropped row)."""
+    k = np.arange(t.size, dtype=np.float64) if at is None else at.astype(np.float64)
+    r = t - k / rate_hz
+    slack = 2 * resolution * (1 + 1e-9) + 4 * float(np.spacing(max(abs(float(t[0])), abs(float(t[-1])))))
+    if float(np.ptp(r)) > slack:
+        return True
+    if float(np.ptp(r)) <= 0.5 / rate_hz:
+        return False
+    return bool(np.diff(np.sort(r)).max() > 0.5 / rate_hz)
+
+
 def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> TimeAxisReport | None:
     """Uniformity and implied rate of a time column whose print resolution is ``resolution`` [s].
 
@@ -318,24 +371,23 @@ def analyse_time(time: NDArray, lines: NDArray | None, resolution: float) -> Tim
     resolution += float(np.spacing(max(abs(float(t[0])), abs(float(t[-1])))))
     tol = 2 * resolution + 1e-6 * nominal
     regular = np.abs(steps - nominal) <= tol
+    rate = _column_rate(regular, dt, intervals, resolution)
+    # a coarse print (two print units of at least a quarter step, LabVIEW's %.3f at 1 kHz) hides dropped
+    # rows and repeated stamps among the rounding: the clock is checked against the printed times
+    coarse = rate is not None and regular.all() and 2 * resolution >= 0.25 * nominal
+    if coarse and rate is not None:
+        rate = _fitting(rate, t, at, resolution)  # a round rate the prints contradict is not taken
+    if coarse and rate is not None and _slips(t, at, rate.rate_hz, resolution):
+        # no uniform clock fits the prints at that rate: with a coarse print (a step of two print units)
+        # dropped rows and repeated stamps hide among the rounding; the steps off the median by half a
+        # step are taken as what they are, and the rate is worked again without them
+        regular = np.abs(steps - nominal) <= 0.5 * nominal
+        rate = _column_rate(regular, dt, intervals, resolution)
     irregular = np.flatnonzero(~regular)
     after = [int(i) + 1 if at is None else int(at[i + 1]) for i in irregular[:20]]  # sample index
     irregular_lines = tuple(int(lines[k]) if lines is not None else k for k in after)
     missing = np.flatnonzero(~ok) if ok is not None else np.zeros(0, dtype=np.int64)
     missing_lines = tuple(int(lines[k]) if lines is not None else int(k) for k in missing[:20])
-    if irregular.size:
-        n_runs = 1 + int(np.count_nonzero(np.diff(regular.astype(np.int8)) == 1)) + (0 if regular[0] else -1)
-        span = float(dt[regular].sum())
-        count = float(np.count_nonzero(regular) if intervals is None else intervals[regular].sum())
-    else:  # one run of regular steps: the same sums, without the copies
-        n_runs = 1
-        span = float(dt.sum())
-        count = float(dt.size if intervals is None else intervals.sum())
-    rate = None
-    if span > 0:
-        estimate = count / span
-        rel_tol = max(WINDOW_MARGIN * 2 * resolution * max(n_runs, 1) / span, 1e-9)
-        rate = _decide(estimate, rel_tol, "X column", "the X column")
     return TimeAxisReport(
         nominal_step_s=nominal,
         n_steps=int(steps.size),

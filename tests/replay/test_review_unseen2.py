@@ -524,10 +524,6 @@ def test_dropped_rows_and_repeated_stamps_printed_to_the_microsecond_are_warned(
     assert any("not uniform" in w for w in record.warnings)
 
 
-@pytest.mark.xfail(
-    strict=True,
-    reason="with a time printed to 1 ms (%.3f) at 1 kHz dropped or repeated rows are 'uniform', unwarned",
-)
 @pytest.mark.parametrize("fault", ["dropped-rows", "repeated-stamp"])
 def test_dropped_rows_and_repeated_stamps_printed_to_the_millisecond_are_warned(
     tmp_path: Path, fault: str

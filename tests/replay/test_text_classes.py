@@ -302,3 +302,19 @@ def test_a_rate_of_exactly_one_hertz_is_warned_about(tmp_path) -> None:
     path.write_text("time,a\n0,1\n1,2\n2,3\n3,4\n")
     assert any("exactly 1 Hz" in w for w in import_file(path).warnings)
     assert not any("exactly 1 Hz" in w for w in import_file(path, rate=1000.0).warnings)
+
+
+@pytest.mark.parametrize(
+    ("rate", "rows", "expected"), [(1024.0, 50, 1024.0), (1024.0, 5000, 1024.0), (1000.0, 100, 1000.0)]
+)
+def test_a_time_printed_to_the_millisecond_gives_the_clock_that_fits_it(
+    tmp_path, rate: float, rows: int, expected: float
+) -> None:
+    """%.3f at 1024 Hz over 50 rows: the round 1000 Hz lies in the estimate's window and was taken,
+    though no 1 kHz clock fits the printed times; the snap now takes the first round rate whose clock
+    does, and no warning is given for an axis that is uniform."""
+    path = tmp_path / "ms.csv"
+    path.write_text("time,a\n" + "".join(f"{k / rate:.3f},{k}\n" for k in range(rows)))
+    rec = import_file(path)
+    assert rec.sample_rate == expected
+    assert not any("not uniform" in w for w in rec.warnings)
