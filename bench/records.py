@@ -24,10 +24,10 @@ from numpy.typing import NDArray
 
 from bench import __version__
 from bench.analog import AnalogChain
-from bench.errors import BenchError, InputFormatError
+from bench.errors import BenchError, InputFormatError, ParameterError
 from bench.fields import field_rows, from_attrs, stored, stored_fields, to_attrs
 from bench.hdf5io import create_checked, read_attrs, read_dataset, write_attrs
-from bench.outputs import jsonable, write_atomic
+from bench.outputs import check_output, jsonable, write_atomic
 
 FORMAT_NAME = "bench-record"
 FORMAT_VERSION = 2
@@ -331,9 +331,6 @@ RECORD_SUFFIXES = (".h5", ".hdf5")
 def check_record_output(path: str | os.PathLike[str], *, overwrite: bool) -> Path:
     """Refuse a record's output ``path`` early (see :func:`bench.outputs.check_output` for ``overwrite``),
     and one without an HDF5 suffix: ``-o other.csv --overwrite`` would put a record over an export."""
-    from bench.errors import ParameterError
-    from bench.outputs import check_output
-
     target = check_output(path, overwrite=overwrite)
     if target.suffix.lower() not in RECORD_SUFFIXES:
         raise ParameterError(f"-o {target}: a record is an HDF5 file; use the suffix .h5")

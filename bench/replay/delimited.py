@@ -18,13 +18,12 @@ from collections.abc import Sequence
 from dataclasses import dataclass, replace
 
 import numpy as np
-from numpy.typing import NDArray
 
 from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment
 from bench.replay.table import LineReader, Rows, scan_rows
 from bench.replay.text import NAN, Lines, TextFile, canonical_unit, split_quoted
-from bench.replay.timeaxis import check_forward, continue_clock, loop_blocks, print_resolution
+from bench.replay.timeaxis import check_forward, loop_blocks, loop_segments, print_resolution
 from bench.units import COLUMN_UNITS, TIME_LABELS
 
 __all__ = ["TIME_NAMES", "one_column", "read_delimited", "sniff_delimiter", "whitespace_columns"]
@@ -300,7 +299,7 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str], warnings:
             )
             for part in (head, tail)
         )
-        blocks = _loop(time, resolution, rows, seg_notes)
+        blocks = loop_segments(time, resolution, rows.lines, "time column", seg_notes)  # class 4
         for a, b in blocks or [(0, time.size)]:
             check_forward(time[a:b], rows.lines[a:b], tf.path, what=f"{names[0]!r}")
         scale = _TIME_SCALES.get(labels[0].strip().lower(), 1.0) if labels else 1.0
@@ -329,26 +328,6 @@ def _segment(tf: TextFile, lay: _Layout, rows: Rows, notes: list[str], warnings:
     return (
         [seg.rows(a, b, f"segment 1, block {k + 1}") for k, (a, b) in enumerate(blocks)] if blocks else [seg]
     )
-
-
-def _loop(time: NDArray, resolution: float, rows: Rows, notes: list[str]) -> list[tuple[int, int]] | None:
-    """The blocks of a time column that restarts at its first value (Write To Spreadsheet File in a
-    loop), None when it does not or when they are regular (read as one series, ``time`` rewritten)."""
-    blocks = loop_blocks(time)
-    if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
-        return None
-    where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
-    if continue_clock(time, blocks, resolution):
-        notes.append(
-            f"the time column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
-            f"{where}): read as one series, each block's time continuing the previous one"
-        )
-        return None
-    notes.append(
-        f"the time column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), blocks "
-        "of different lengths or steps: each block is a segment"
-    )
-    return blocks
 
 
 def _bare(unit: str) -> str:

@@ -23,7 +23,7 @@ from bench.errors import InputFormatError
 from bench.replay.export import Channel, Export, Segment, split_by_time_base
 from bench.replay.table import LineReader, Rows, scan_rows
 from bench.replay.text import Lines, TextFile, cell_number, parse_stamp, sniff_decimal
-from bench.replay.timeaxis import check_forward, continue_clock, loop_blocks, print_resolution
+from bench.replay.timeaxis import check_forward, loop_segments, print_resolution
 
 __all__ = ["SEGMENT_TAGS", "read_lvm"]
 
@@ -255,27 +255,12 @@ def _slow(st: _State, layout: _Layout, decimal: str, comments: list[str]) -> Lin
 
 def _blocks(rows: Rows, layout: _Layout, resolution: float, notes: list[str]) -> list[tuple[int, int]]:
     """Row ranges of the segments of a table: one per block when the (single) X column falls back to
-    its first value, else one (also when the blocks are regular and so read as one series)."""
+    its first value (:func:`~bench.replay.timeaxis.loop_segments`), else one."""
     n = rows.values.shape[0]
     if len(layout.x_cols) != 1 or n < 2:
         return [(0, n)]
     x = rows.values[:, layout.x_cols[0]]
-    blocks = loop_blocks(x)
-    if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
-        return [(0, n)]  # no restart to the first X value (a step back is reported by check_forward)
-    where = f"lines {', '.join(str(int(rows.lines[a])) for a, _ in blocks[1:6])}..."
-    if continue_clock(x, blocks, resolution):
-        notes.append(
-            f"the X column restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
-            f"{where}), each block of the same length and step (the last one may be shorter): read as one "
-            "series, the X of each block continuing the previous one"
-        )
-        return [(0, n)]
-    notes.append(
-        f"the X column restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
-        "blocks of different lengths or steps: each block is a segment"
-    )
-    return blocks
+    return loop_segments(x, resolution, rows.lines, "X column", notes) or [(0, n)]
 
 
 def _header_number(text: str) -> float | None:

@@ -181,8 +181,9 @@ def decode(raw: bytes) -> tuple[str, str, bool]:
     bom = raw.startswith(BOM)
     raw = raw.removeprefix(BOM)
     encoding = _encoding(raw)
-    text = "".join(_per_line(line) for line in raw.splitlines(keepends=True)) if encoding == BY_LINE else None
-    return text if text is not None else raw.decode(encoding), encoding, bom
+    if encoding == BY_LINE:
+        return "".join(_per_line(line) for line in raw.splitlines(keepends=True)), encoding, bom
+    return raw.decode(encoding), encoding, bom
 
 
 #: the encoding of a file that is UTF-8 but for some lines (a script's UTF-8 header on a LabVIEW

@@ -31,6 +31,7 @@ __all__ = [
     "check_forward",
     "continue_clock",
     "loop_blocks",
+    "loop_segments",
     "print_resolution",
     "rate_from_step",
     "snap_rate",
@@ -142,6 +143,31 @@ def continue_clock(x: NDArray, blocks: list[tuple[int, int]], resolution: float)
         return False
     x[:] = first[within] + turn * (n * step)
     return True
+
+
+def loop_segments(
+    x: NDArray, resolution: float, lines: NDArray, column: str, notes: list[str]
+) -> list[tuple[int, int]] | None:
+    """The rule for an X column ``x`` that falls back to its first value (a LabVIEW loop appending a
+    block a turn; ``column`` names it in the note added to ``notes``, ``lines`` the file line of each
+    row): None when it does not restart, or when its blocks are regular (:func:`continue_clock`: ``x``
+    is then rewritten to one series); else the row ranges of the blocks, each a segment."""
+    blocks = loop_blocks(x)
+    if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
+        return None  # no restart to the first X value (a step back is reported by check_forward)
+    where = f"lines {', '.join(str(int(lines[a])) for a, _ in blocks[1:6])}..."
+    if continue_clock(x, blocks, resolution):
+        notes.append(
+            f"the {column} restarts every {blocks[0][1]} rows ({len(blocks)} blocks appended by a loop, "
+            f"{where}), each block of the same length and step (the last one may be shorter): read as one "
+            "series, each block's X continuing the previous one's sample clock"
+        )
+        return None
+    notes.append(
+        f"the {column} restarts at {len(blocks) - 1} rows (blocks appended by a loop, {where}), "
+        "blocks of different lengths or steps: each block is a segment"
+    )
+    return blocks
 
 
 def _candidates(lo: float, hi: float) -> list[list[float]]:

@@ -32,6 +32,8 @@ Keyphasor). ``docs/orbits.md`` ("Order tracking", "With a tachometer").
 
 from __future__ import annotations
 
+from typing import Any
+
 import numpy as np
 from numpy.typing import NDArray
 
@@ -267,12 +269,12 @@ def tachometer_speed(
     )
 
 
-def record_pulses_per_rev(record: Record) -> int:
+def record_pulses_per_rev(record: Record) -> Any:
     """The pulses a revolution of the ``record``'s tachometer channel: its ``pulses_per_rev`` (from the
-    channel map, kept in the channel's ``extra``), else 1."""
+    channel map, kept in the channel's ``extra``) as stored, else 1 (:func:`tachometer_speed` refuses
+    what is not an integer >= 1)."""
     c = record.channel_names.index(TACHOMETER)
-    value = record.channels[c].extra.get("pulses_per_rev", 1)
-    return int(value) if isinstance(value, int | float) and value == int(value) else value
+    return record.channels[c].extra.get("pulses_per_rev", 1)
 
 
 def pulses_warning(angle: NDArray, acceleration: NDArray, pulses_per_rev: int = 1) -> str | None:
