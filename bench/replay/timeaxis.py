@@ -150,8 +150,9 @@ def loop_segments(
 ) -> list[tuple[int, int]] | None:
     """The rule for an X column ``x`` that falls back to its first value (a LabVIEW loop appending a
     block a turn; ``column`` names it in the note added to ``notes``, ``lines`` the file line of each
-    row): None when it does not restart, or when its blocks are regular (:func:`continue_clock`: ``x``
-    is then rewritten to one series); else the row ranges of the blocks, each a segment."""
+    row): None when it does not restart, or when its blocks are regular within the print
+    ``resolution`` [s] (:func:`continue_clock`: ``x`` is then rewritten to one series); else the row
+    ranges of the blocks, each a segment."""
     blocks = loop_blocks(x)
     if blocks is None or min(b - a for a, b in blocks[:-1]) < 2:
         return None  # no restart to the first X value (a step back is reported by check_forward)
